@@ -1,1 +1,58 @@
-fn main() {}
+//! `shipcargo` — command-line front end of the workspace.
+//!
+//! Each subcommand family lives in its own module; this file only dispatches and turns errors into exit
+//! codes: 2 for bad input (a message naming the field and value), 1 for a failure of the computation.
+
+mod beam_cmd;
+mod error;
+mod hbm_cmd;
+mod hydro_cmd;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+pub use error::CliError;
+
+/// Coupled hydro-structural dynamics of stiff cargo on heavy-lift vessels.
+#[derive(Parser, Debug)]
+#[command(name = "shipcargo", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Natural frequencies and mode shapes of a beam model (TOML).
+    Modal(beam_cmd::ModalArgs),
+    /// Static deflection, spring forces and internal forces of a beam model (TOML).
+    Static(beam_cmd::StaticArgs),
+    /// Harmonic balance solve / frequency continuation of a user-defined system (TOML).
+    Hbm(hbm_cmd::HbmArgs),
+    /// Hydrodynamic databases: import, RAOs, sectional fits, pressure distributions.
+    Hydro(hydro_cmd::HydroArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            // clap prints help/version on stdout with exit 0 and usage errors on stderr with exit 2.
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
+        }
+    };
+    let result = match cli.command {
+        Command::Modal(args) => beam_cmd::run_modal(&args),
+        Command::Static(args) => beam_cmd::run_static(&args),
+        Command::Hbm(args) => hbm_cmd::run(&args),
+        Command::Hydro(args) => hydro_cmd::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}
