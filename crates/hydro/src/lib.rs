@@ -1,14 +1,7 @@
-pub fn add(left: u64, right: u64) -> u64 {
-    left + right
-}
+//! Hydrodynamic database, importers, rigid-body RAOs, wave kinematics, sectional distribution fitting and
+//! wave-pressure distributions (see README.md).
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn it_works() {
-        let result = add(2, 2);
-        assert_eq!(result, 4);
-    }
-}
+// Owned by the wave/fit/pressure side: plain functions on numbers, independent of the database type.
+pub mod fit;
+pub mod pressure;
+pub mod waves;
