@@ -1,0 +1,9 @@
+//! `shipcargo._core`: the pyo3 extension module behind the `shipcargo` Python package.
+
+use pyo3::prelude::*;
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

@@ -1,0 +1,481 @@
+//! HBM results: a single periodic solution and a continuation branch.
+//!
+//! Harmonic coefficients are stored per DOF in the NLvib ordering the whole project uses,
+//! `[Q0, Qc1, Qs1, ..., QcH, QsH]`, with q(t) = Q0 + sum_k (Qc_k cos k w t + Qs_k sin k w t).
+
+use crate::error::{invalid, Result};
+use crate::h5util::{
+    check_shape, create_group, get_attr_map, get_scalar, get_str, get_str_list, has_attr,
+    open_group, read_ds, read_opt_ds, set_attr_map, set_scalar, set_str, set_str_list, write_ds,
+    AttrValue,
+};
+use crate::record::{Record, TAG_ATTRS};
+use hdf5::types::VarLenUnicode;
+use hdf5::Group;
+use ndarray::{Array0, Array1, Array2, Array3, Ix1, Ix2, Ix3};
+use num_complex::Complex64;
+use std::collections::BTreeMap;
+
+const COEFF_ORDER: &str = "per DOF [Q0, Qc1, Qs1, ..., QcH, QsH]; \
+    q(t) = Q0 + sum_k (Qc_k cos(k omega t) + Qs_k sin(k omega t))";
+
+/// A point of a branch where something happens: a fold (turning point) or a change of stability.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BranchMarker {
+    /// Index of the branch point at (or just before) the event.
+    pub point_index: u64,
+    /// Excitation frequency of the event, rad/s (may be interpolated between points).
+    pub omega: f64,
+    /// Fundamental amplitude per DOF at the event.
+    pub amplitude: Vec<f64>,
+    /// `"fold"`, `"period_doubling"`, `"neimark_sacker"`, ...
+    pub kind: String,
+}
+
+/// A continuation branch as stored. `n` points, `n_dof` DOFs, `H` harmonics.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BranchRecord {
+    /// Excitation frequency of each point, rad/s, (n,).
+    pub omega: Array1<f64>,
+    /// Excitation scale factor of each point for amplitude continuation, (n,); `None` for a
+    /// frequency sweep at fixed excitation.
+    pub excitation_scale: Option<Array1<f64>>,
+    /// Harmonic coefficients, (n, n_dof, 2H+1).
+    pub coefficients: Array3<f64>,
+    /// Fundamental amplitude sqrt(Qc1^2 + Qs1^2), (n, n_dof).
+    pub amplitude: Array2<f64>,
+    /// max_t |q(t)| over one period with all harmonics, (n, n_dof).
+    pub peak: Array2<f64>,
+    /// Hill stability of each point, (n,); `None` if stability was not computed.
+    pub stable: Option<Array1<bool>>,
+    /// Floquet exponents of each point, (n, m), 1/s; `None` if not computed.
+    pub floquet_exponents: Option<Array2<Complex64>>,
+    /// Newton iterations of each point's corrector, (n,).
+    pub newton_iterations: Array1<u32>,
+    /// Residual norm at convergence, (n,).
+    pub residual_norm: Array1<f64>,
+    /// Arc-length step that produced each point, (n,); `None` if not recorded.
+    pub step_size: Option<Array1<f64>>,
+    /// Turning points of the branch.
+    pub folds: Vec<BranchMarker>,
+    /// Stability changes (including folds when stability was computed).
+    pub stability_changes: Vec<BranchMarker>,
+    /// Number of harmonics H.
+    pub harmonics: u32,
+    /// Number of AFT time samples per period N.
+    pub samples: u32,
+    /// Why the continuation stopped (e.g. "reached end value", "step below minimum at omega = ...").
+    pub termination: String,
+    /// Optional DOF names (length n_dof).
+    pub dof_names: Option<Vec<String>>,
+    /// Solver settings (tolerances, step bounds, ...), stored as attributes of the branch group.
+    pub settings: BTreeMap<String, AttrValue>,
+}
+
+const BRANCH_RESERVED: &[&str] = &[
+    "harmonics",
+    "samples",
+    "n_points",
+    "n_dof",
+    "termination",
+    "dof_names",
+    "coefficient_order",
+];
+
+fn write_markers(parent: &Group, name: &str, markers: &[BranchMarker], n_dof: usize) -> Result<()> {
+    let g = create_group(parent, name)?;
+    let nf = markers.len();
+    let mut amp = Array2::<f64>::zeros((nf, n_dof));
+    for (i, m) in markers.iter().enumerate() {
+        if m.amplitude.len() != n_dof {
+            return Err(invalid(
+                format!("{name}[{i}].amplitude"),
+                format!(
+                    "has {} entries, expected n_dof = {n_dof}",
+                    m.amplitude.len()
+                ),
+            ));
+        }
+        for (j, a) in m.amplitude.iter().enumerate() {
+            amp[[i, j]] = *a;
+        }
+    }
+    let idx = Array1::from_iter(markers.iter().map(|m| m.point_index));
+    let om = Array1::from_iter(markers.iter().map(|m| m.omega));
+    let kinds = markers
+        .iter()
+        .map(|m| {
+            m.kind
+                .parse::<VarLenUnicode>()
+                .map_err(|e| invalid(format!("{name}.kind"), e.to_string()))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    write_ds(
+        &g,
+        "point_index",
+        &idx,
+        "1",
+        "index of the branch point at or just before the event",
+    )?;
+    write_ds(
+        &g,
+        "omega",
+        &om,
+        "rad/s",
+        "excitation frequency of the event",
+    )?;
+    write_ds(
+        &g,
+        "amplitude",
+        &amp,
+        "DOF units",
+        "fundamental amplitude per DOF at the event",
+    )?;
+    write_ds(
+        &g,
+        "kind",
+        &Array1::from(kinds),
+        "",
+        "fold | period_doubling | neimark_sacker",
+    )?;
+    Ok(())
+}
+
+fn read_markers(parent: &Group, name: &str) -> Result<Vec<BranchMarker>> {
+    let g = open_group(parent, name)?;
+    let idx = read_ds::<u64, Ix1>(&g, "point_index")?;
+    let om = read_ds::<f64, Ix1>(&g, "omega")?;
+    let amp = read_ds::<f64, Ix2>(&g, "amplitude")?;
+    let kind = read_ds::<VarLenUnicode, Ix1>(&g, "kind")?;
+    let n = idx.len();
+    if om.len() != n || amp.nrows() != n || kind.len() != n {
+        return Err(crate::error::schema(
+            g.name(),
+            "point_index, omega, amplitude and kind differ in length",
+        ));
+    }
+    Ok((0..n)
+        .map(|i| BranchMarker {
+            point_index: idx[i],
+            omega: om[i],
+            amplitude: amp.row(i).to_vec(),
+            kind: kind[i].as_str().to_owned(),
+        })
+        .collect())
+}
+
+impl Record for BranchRecord {
+    const KIND: &'static str = "hbm_branch";
+
+    fn validate(&self) -> Result<()> {
+        let n = self.omega.len();
+        let (cn, n_dof, nc) = self.coefficients.dim();
+        check_shape("branch.coefficients", &[cn], &[n])?;
+        if nc != 2 * self.harmonics as usize + 1 {
+            return Err(invalid(
+                "branch.coefficients",
+                format!(
+                    "last dimension {nc} is not 2H+1 = {} for harmonics = {}",
+                    2 * self.harmonics + 1,
+                    self.harmonics
+                ),
+            ));
+        }
+        check_shape("branch.amplitude", self.amplitude.shape(), &[n, n_dof])?;
+        check_shape("branch.peak", self.peak.shape(), &[n, n_dof])?;
+        check_shape(
+            "branch.newton_iterations",
+            self.newton_iterations.shape(),
+            &[n],
+        )?;
+        check_shape("branch.residual_norm", self.residual_norm.shape(), &[n])?;
+        if let Some(s) = &self.stable {
+            check_shape("branch.stable", s.shape(), &[n])?;
+        }
+        if let Some(s) = &self.excitation_scale {
+            check_shape("branch.excitation_scale", s.shape(), &[n])?;
+        }
+        if let Some(s) = &self.step_size {
+            check_shape("branch.step_size", s.shape(), &[n])?;
+        }
+        if let Some(f) = &self.floquet_exponents {
+            check_shape("branch.floquet_exponents", &[f.nrows()], &[n])?;
+        }
+        if let Some(d) = &self.dof_names {
+            check_shape("branch.dof_names", &[d.len()], &[n_dof])?;
+        }
+        Ok(())
+    }
+
+    fn write_body(&self, g: &Group) -> Result<()> {
+        let (n, n_dof, _) = self.coefficients.dim();
+        set_scalar(g, "harmonics", self.harmonics as i64)?;
+        set_scalar(g, "samples", self.samples as i64)?;
+        set_scalar(g, "n_points", n as i64)?;
+        set_scalar(g, "n_dof", n_dof as i64)?;
+        set_str(g, "termination", &self.termination)?;
+        set_str(g, "coefficient_order", COEFF_ORDER)?;
+        if let Some(d) = &self.dof_names {
+            set_str_list(g, "dof_names", d)?;
+        }
+        set_attr_map(g, &self.settings, &[TAG_ATTRS, BRANCH_RESERVED].concat())?;
+
+        write_ds(g, "omega", &self.omega, "rad/s", "excitation frequency")?;
+        if let Some(s) = &self.excitation_scale {
+            write_ds(
+                g,
+                "excitation_scale",
+                s,
+                "1",
+                "factor on the excitation (amplitude continuation)",
+            )?;
+        }
+        let c = write_ds(
+            g,
+            "coefficients",
+            &self.coefficients,
+            "DOF units",
+            "harmonic coefficients, dims (point, dof, coefficient)",
+        )?;
+        set_str(&c, "coefficient_order", COEFF_ORDER)?;
+        write_ds(
+            g,
+            "amplitude",
+            &self.amplitude,
+            "DOF units",
+            "fundamental amplitude sqrt(Qc1^2 + Qs1^2), dims (point, dof)",
+        )?;
+        write_ds(
+            g,
+            "peak",
+            &self.peak,
+            "DOF units",
+            "max over one period of |q(t)| with all harmonics, dims (point, dof)",
+        )?;
+        if let Some(s) = &self.stable {
+            write_ds(
+                g,
+                "stable",
+                s,
+                "",
+                "Hill stability: all Floquet exponents have negative real part",
+            )?;
+        }
+        if let Some(f) = &self.floquet_exponents {
+            write_ds(
+                g,
+                "floquet_exponents",
+                f,
+                "1/s",
+                "Floquet exponents per point (Hill's method), dims (point, exponent)",
+            )?;
+        }
+        write_ds(
+            g,
+            "newton_iterations",
+            &self.newton_iterations,
+            "1",
+            "Newton iterations of the corrector",
+        )?;
+        write_ds(
+            g,
+            "residual_norm",
+            &self.residual_norm,
+            "force units",
+            "norm of the harmonic balance residual at convergence",
+        )?;
+        if let Some(s) = &self.step_size {
+            write_ds(
+                g,
+                "step_size",
+                s,
+                "1",
+                "arc-length step (scaled space) that produced the point",
+            )?;
+        }
+        write_markers(g, "folds", &self.folds, n_dof)?;
+        write_markers(g, "stability_changes", &self.stability_changes, n_dof)?;
+        Ok(())
+    }
+
+    fn read_body(g: &Group) -> Result<Self> {
+        let harmonics: i64 = get_scalar(g, "harmonics")?;
+        let samples: i64 = get_scalar(g, "samples")?;
+        let dof_names = if has_attr(g, "dof_names") {
+            Some(get_str_list(g, "dof_names")?)
+        } else {
+            None
+        };
+        let rec = BranchRecord {
+            omega: read_ds(g, "omega")?,
+            excitation_scale: read_opt_ds(g, "excitation_scale")?,
+            coefficients: read_ds::<f64, Ix3>(g, "coefficients")?,
+            amplitude: read_ds(g, "amplitude")?,
+            peak: read_ds(g, "peak")?,
+            stable: read_opt_ds(g, "stable")?,
+            floquet_exponents: read_opt_ds(g, "floquet_exponents")?,
+            newton_iterations: read_ds(g, "newton_iterations")?,
+            residual_norm: read_ds(g, "residual_norm")?,
+            step_size: read_opt_ds(g, "step_size")?,
+            folds: read_markers(g, "folds")?,
+            stability_changes: read_markers(g, "stability_changes")?,
+            harmonics: u32::try_from(harmonics)
+                .map_err(|_| crate::error::schema(g.name(), "harmonics out of range"))?,
+            samples: u32::try_from(samples)
+                .map_err(|_| crate::error::schema(g.name(), "samples out of range"))?,
+            termination: get_str(g, "termination")?,
+            dof_names,
+            settings: get_attr_map(g, &[TAG_ATTRS, BRANCH_RESERVED].concat())?,
+        };
+        rec.validate()
+            .map_err(|e| crate::error::schema(g.name(), e.to_string()))?;
+        Ok(rec)
+    }
+}
+
+/// One periodic solution at a fixed frequency.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolutionRecord {
+    /// Excitation frequency, rad/s.
+    pub omega: f64,
+    /// Harmonic coefficients, (n_dof, 2H+1).
+    pub coefficients: Array2<f64>,
+    /// Fundamental amplitude per DOF, (n_dof,).
+    pub amplitude: Array1<f64>,
+    /// max_t |q(t)| per DOF, (n_dof,).
+    pub peak: Array1<f64>,
+    pub converged: bool,
+    pub newton_iterations: u32,
+    pub residual_norm: f64,
+    /// Hill stability; `None` if not computed.
+    pub stable: Option<bool>,
+    /// Floquet exponents, 1/s; `None` if not computed.
+    pub floquet_exponents: Option<Array1<Complex64>>,
+    pub harmonics: u32,
+    pub samples: u32,
+    pub dof_names: Option<Vec<String>>,
+    pub settings: BTreeMap<String, AttrValue>,
+}
+
+const SOLUTION_RESERVED: &[&str] = &[
+    "harmonics",
+    "samples",
+    "n_dof",
+    "converged",
+    "newton_iterations",
+    "residual_norm",
+    "stable",
+    "dof_names",
+    "coefficient_order",
+];
+
+impl Record for SolutionRecord {
+    const KIND: &'static str = "hbm_solution";
+
+    fn validate(&self) -> Result<()> {
+        let (n_dof, nc) = self.coefficients.dim();
+        if nc != 2 * self.harmonics as usize + 1 {
+            return Err(invalid(
+                "solution.coefficients",
+                format!(
+                    "second dimension {nc} is not 2H+1 for harmonics = {}",
+                    self.harmonics
+                ),
+            ));
+        }
+        check_shape("solution.amplitude", self.amplitude.shape(), &[n_dof])?;
+        check_shape("solution.peak", self.peak.shape(), &[n_dof])?;
+        if let Some(d) = &self.dof_names {
+            check_shape("solution.dof_names", &[d.len()], &[n_dof])?;
+        }
+        Ok(())
+    }
+
+    fn write_body(&self, g: &Group) -> Result<()> {
+        set_scalar(g, "harmonics", self.harmonics as i64)?;
+        set_scalar(g, "samples", self.samples as i64)?;
+        set_scalar(g, "n_dof", self.coefficients.nrows() as i64)?;
+        set_scalar(g, "converged", self.converged)?;
+        set_scalar(g, "newton_iterations", self.newton_iterations as i64)?;
+        set_scalar(g, "residual_norm", self.residual_norm)?;
+        if let Some(s) = self.stable {
+            set_scalar(g, "stable", s)?;
+        }
+        set_str(g, "coefficient_order", COEFF_ORDER)?;
+        if let Some(d) = &self.dof_names {
+            set_str_list(g, "dof_names", d)?;
+        }
+        set_attr_map(g, &self.settings, &[TAG_ATTRS, SOLUTION_RESERVED].concat())?;
+        write_ds(
+            g,
+            "omega",
+            &Array0::from_elem((), self.omega),
+            "rad/s",
+            "excitation frequency",
+        )?;
+        write_ds(
+            g,
+            "coefficients",
+            &self.coefficients,
+            "DOF units",
+            "harmonic coefficients, dims (dof, coefficient)",
+        )?;
+        write_ds(
+            g,
+            "amplitude",
+            &self.amplitude,
+            "DOF units",
+            "fundamental amplitude sqrt(Qc1^2 + Qs1^2)",
+        )?;
+        write_ds(
+            g,
+            "peak",
+            &self.peak,
+            "DOF units",
+            "max over one period of |q(t)|",
+        )?;
+        if let Some(f) = &self.floquet_exponents {
+            write_ds(
+                g,
+                "floquet_exponents",
+                f,
+                "1/s",
+                "Floquet exponents (Hill's method)",
+            )?;
+        }
+        Ok(())
+    }
+
+    fn read_body(g: &Group) -> Result<Self> {
+        let omega = read_ds::<f64, ndarray::Ix0>(g, "omega")?.into_scalar();
+        let it: i64 = get_scalar(g, "newton_iterations")?;
+        let h: i64 = get_scalar(g, "harmonics")?;
+        let n: i64 = get_scalar(g, "samples")?;
+        let rec = SolutionRecord {
+            omega,
+            coefficients: read_ds(g, "coefficients")?,
+            amplitude: read_ds(g, "amplitude")?,
+            peak: read_ds(g, "peak")?,
+            converged: get_scalar(g, "converged")?,
+            newton_iterations: it.clamp(0, u32::MAX as i64) as u32,
+            residual_norm: get_scalar(g, "residual_norm")?,
+            stable: if has_attr(g, "stable") {
+                Some(get_scalar(g, "stable")?)
+            } else {
+                None
+            },
+            floquet_exponents: read_opt_ds(g, "floquet_exponents")?,
+            harmonics: h.clamp(0, u32::MAX as i64) as u32,
+            samples: n.clamp(0, u32::MAX as i64) as u32,
+            dof_names: if has_attr(g, "dof_names") {
+                Some(get_str_list(g, "dof_names")?)
+            } else {
+                None
+            },
+            settings: get_attr_map(g, &[TAG_ATTRS, SOLUTION_RESERVED].concat())?,
+        };
+        rec.validate()
+            .map_err(|e| crate::error::schema(g.name(), e.to_string()))?;
+        Ok(rec)
+    }
+}
