@@ -1,14 +1,31 @@
-pub fn add(left: u64, right: u64) -> u64 {
-    left + right
-}
+//! Generic harmonic balance engine (AFT) for M q'' + D q' + K q + f_nl(q, q') = f_ex(t) with a linear part
+//! given per harmonic as a dynamic stiffness Z_k(omega): condensation onto the nonlinear coordinates,
+//! damped Newton with scaling, pseudo-arclength continuation in frequency and amplitude, Hill stability,
+//! time reconstruction and a Newmark integrator for cross-checks. It knows nothing about ships.
+//!
+//! Conventions (docs/hbm.md): q(t) = Q0 + sum_k (Qc_k cos k w t + Qs_k sin k w t); real unknowns ordered
+//! harmonic-major `[Q0; Qc1; Qs1; ...; QcH; QsH]` with one block of n values each (NLvib's ordering);
+//! complex amplitude Q_k = Qc_k - i Qs_k; element forces are positive in compression.
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+pub mod continuation;
+pub mod elements;
+pub mod error;
+pub mod fourier;
+pub mod linear;
+pub mod newmark;
+pub mod newton;
+pub mod problem;
+pub mod spec;
+pub mod stability;
+pub mod time;
 
-    #[test]
-    fn it_works() {
-        let result = add(2, 2);
-        assert_eq!(result, 4);
-    }
-}
+pub use continuation::{continue_branch, Branch, BranchPoint, ContinuationSettings, Fold, Parameter, Progress, StabilityChange, Termination};
+pub use elements::{Law, NonlinearElement, Regularization};
+pub use error::{HbmError, NewtonFailure};
+pub use fourier::FourierBasis;
+pub use linear::{ConstantMdk, LinearPart};
+pub use newton::{NewtonReport, NewtonSettings};
+pub use num_complex::Complex64;
+pub use problem::{Excitation, Formulation, HbmProblem, HbmSettings, Solution};
+pub use spec::SystemSpec;
+pub use stability::{Bifurcation, Stability};

@@ -1,0 +1,581 @@
+//! Pseudo-arclength continuation in frequency or excitation amplitude (Krack & Gross ch. 4.2;
+//! hbm-notes "Continuation"): tangent predictor, corrector orthogonal to the tangent, step adapted to the
+//! corrector's iteration count within bounds, folds from sign changes of the tangent's parameter component,
+//! Hill stability per point with markers where it changes.
+
+use crate::error::{HbmError, NewtonFailure};
+use crate::newton::{dense_solve, inf_norm_scaled};
+use crate::problem::{Formulation, FrequencyData, HbmProblem, HbmSettings};
+use crate::stability::{self, Bifurcation};
+use faer::Mat;
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// Continuation parameter.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Parameter {
+    /// Excitation frequency omega [rad/s] at fixed amplitude scale `lambda`.
+    #[default]
+    Frequency,
+    /// Amplitude scale lambda of the harmonics k >= 1 of the excitation at fixed `omega`.
+    Amplitude,
+}
+
+/// Continuation settings (the `[continuation]` table).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ContinuationSettings {
+    pub parameter: Parameter,
+    /// Start and end value of the parameter (`from` may be larger than `to`).
+    pub from: f64,
+    pub to: f64,
+    /// Initial arc-length step, in parameter units (it equals the parameter increment where the response
+    /// does not change); the unknowns are scaled by the first point's largest coefficient.
+    pub step: f64,
+    /// Step bounds; default step/1000 (small steps are needed where a contact closes: grazing) and 5 step.
+    pub step_min: Option<f64>,
+    pub step_max: Option<f64>,
+    pub max_points: usize,
+    /// Fixed frequency for amplitude continuation.
+    pub omega: Option<f64>,
+    /// Fixed amplitude scale for frequency continuation (default 1).
+    pub lambda: f64,
+    /// Compute Hill stability at every point.
+    pub stability: bool,
+    /// Corrector iterations before the step is halved.
+    pub max_corrector_iterations: usize,
+    /// Corrector tolerance on the scaled residual.
+    pub tolerance: f64,
+}
+
+impl Default for ContinuationSettings {
+    fn default() -> Self {
+        Self {
+            parameter: Parameter::Frequency,
+            from: 0.0,
+            to: 0.0,
+            step: 0.0,
+            step_min: None,
+            step_max: None,
+            max_points: 5000,
+            omega: None,
+            lambda: 1.0,
+            stability: true,
+            max_corrector_iterations: 15,
+            tolerance: 1e-10,
+        }
+    }
+}
+
+impl ContinuationSettings {
+    pub fn validate(&self) -> Result<(), HbmError> {
+        let bad = |f: &str, m: String| Err(HbmError::input(format!("continuation.{f}"), m));
+        if !self.from.is_finite() || !self.to.is_finite() || self.from == self.to {
+            return bad("to", format!("from = {} and to = {} must be finite and different", self.from, self.to));
+        }
+        if !(self.step > 0.0 && self.step.is_finite()) {
+            return bad("step", format!("must be positive, got {}", self.step));
+        }
+        if self.parameter == Parameter::Frequency && (self.from <= 0.0 || self.to <= 0.0) {
+            return bad("from", format!("frequencies must be positive (from = {}, to = {})", self.from, self.to));
+        }
+        if self.parameter == Parameter::Amplitude && !matches!(self.omega, Some(w) if w > 0.0 && w.is_finite()) {
+            return bad("omega", "amplitude continuation needs a positive fixed omega".into());
+        }
+        if let (Some(a), Some(b)) = (self.step_min, self.step_max) {
+            if !(a > 0.0 && a <= b) {
+                return bad("step_min", format!("need 0 < step_min <= step_max (got {a}, {b})"));
+            }
+        }
+        if self.max_points < 1 {
+            return bad("max_points", "must be at least 1".into());
+        }
+        Ok(())
+    }
+}
+
+/// One point of a branch.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BranchPoint {
+    pub omega: f64,
+    pub lambda: f64,
+    /// All n DOFs, harmonic-major [Q0 (n); Qc1 (n); Qs1 (n); ...].
+    pub coefficients: Vec<f64>,
+    /// Fundamental amplitude sqrt(Qc1^2 + Qs1^2) per DOF.
+    pub amplitude: Vec<f64>,
+    /// max_t |q_i(t)| per DOF over the period (all harmonics).
+    pub peak: Vec<f64>,
+    pub newton_iterations: usize,
+    pub residual_norm: f64,
+    /// Arc-length step that led to this point (scaled units; 0 for the first point).
+    pub step: f64,
+    /// Parameter component of the unit tangent (scaled); its sign change marks a fold.
+    pub tangent_parameter: f64,
+    pub stable: Option<bool>,
+    /// Floquet exponents (Re, Im) when stability was computed.
+    pub floquet_exponents: Option<Vec<(f64, f64)>>,
+}
+
+/// A turning point of the branch (interpolated between points `index - 1` and `index`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Fold {
+    pub index: usize,
+    pub omega: f64,
+    pub lambda: f64,
+    /// Interpolated fundamental amplitude per DOF.
+    pub amplitude: Vec<f64>,
+}
+
+/// A change of stability between points `index - 1` and `index`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StabilityChange {
+    pub index: usize,
+    pub omega: f64,
+    pub lambda: f64,
+    pub kind: Bifurcation,
+    /// True if the branch becomes stable at this change.
+    pub becomes_stable: bool,
+}
+
+/// Why a branch ended.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Termination {
+    ReachedEnd,
+    MaxPoints,
+    /// The parameter left [min - 10 %, max + 10 %] of the range (the branch turned back).
+    LeftRange { parameter: f64 },
+    /// The corrector failed with the smallest step: the branch cannot be continued here.
+    StepTooSmall { parameter: f64, step: f64, failure: NewtonFailure },
+    /// A linear solve failed (e.g. undamped resonance).
+    LinearFailure { parameter: f64, message: String },
+    /// The progress callback asked to stop.
+    Cancelled,
+}
+
+/// A continued branch of periodic solutions, ready to be stored (HDF5) or printed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Branch {
+    pub hbm: HbmSettings,
+    pub continuation: ContinuationSettings,
+    pub n_dof: usize,
+    pub points: Vec<BranchPoint>,
+    pub folds: Vec<Fold>,
+    pub stability_changes: Vec<StabilityChange>,
+    pub termination: Termination,
+    /// Why stability is missing, if it was asked for and could not be computed.
+    pub stability_note: Option<String>,
+    pub wall_time_s: f64,
+    pub total_newton_iterations: usize,
+}
+
+impl Branch {
+    pub fn omega(&self) -> Vec<f64> {
+        self.points.iter().map(|p| p.omega).collect()
+    }
+    /// True if the branch reached the end value.
+    pub fn complete(&self) -> bool {
+        self.termination == Termination::ReachedEnd
+    }
+    /// Largest fundamental amplitude of `dof` over the points, with its frequency.
+    pub fn max_amplitude(&self, dof: usize) -> Option<(f64, f64)> {
+        self.points.iter().map(|p| (p.amplitude[dof], p.omega)).max_by(|a, b| a.0.total_cmp(&b.0))
+    }
+}
+
+/// What the progress callback sees after each point.
+pub struct Progress<'a> {
+    pub index: usize,
+    pub point: &'a BranchPoint,
+    /// Fraction of the parameter range covered, 0..1 (not monotone around folds).
+    pub fraction: f64,
+}
+
+/// Amplitude and peak per DOF from harmonic-major coefficients.
+pub fn amplitudes_and_peaks(problem: &HbmProblem, coefficients: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let n = problem.n_dof();
+    let b = problem.basis();
+    let nco = b.n_coef();
+    let mut amp = vec![0.0; n];
+    let mut peak = vec![0.0; n];
+    let mut c = vec![0.0; nco];
+    let mut s = vec![0.0; b.samples()];
+    for i in 0..n {
+        for (blk, cv) in c.iter_mut().enumerate() {
+            *cv = coefficients[blk * n + i];
+        }
+        amp[i] = c[1].hypot(c[2]);
+        b.synthesize(&c, &mut s);
+        peak[i] = s.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    }
+    (amp, peak)
+}
+
+struct Continuer<'a> {
+    problem: &'a HbmProblem,
+    par: Parameter,
+    fixed_omega: f64,
+    fixed_lambda: f64,
+    xs: f64,
+    ps: f64,
+    rs: f64,
+    fd: Option<FrequencyData>,
+}
+
+impl<'a> Continuer<'a> {
+    fn omega_lambda(&self, p: f64) -> (f64, f64) {
+        match self.par {
+            Parameter::Frequency => (p, self.fixed_lambda),
+            Parameter::Amplitude => (self.fixed_omega, p),
+        }
+    }
+
+    fn fd(&mut self, omega: f64) -> Result<&mut FrequencyData, HbmError> {
+        let stale = self.fd.as_ref().is_none_or(|f| f.omega != omega);
+        if stale {
+            self.fd = Some(self.problem.frequency_data(omega)?);
+        }
+        Ok(self.fd.as_mut().expect("just set"))
+    }
+
+    /// Scaled residual, Jacobian [J_u, J_s] (n x (n+1)) at scaled y = [x/xs; p/ps].
+    fn eval(&mut self, y: &[f64], jac: bool) -> Result<(Vec<f64>, Option<Mat<f64>>), HbmError> {
+        let n = y.len() - 1;
+        let p = y[n] * self.ps;
+        let x: Vec<f64> = y[..n].iter().map(|v| v * self.xs).collect();
+        let (omega, lambda) = self.omega_lambda(p);
+        let (xs, ps, rs, par) = (self.xs, self.ps, self.rs, self.par);
+        let problem = self.problem;
+        let fd = self.fd(omega)?;
+        let ev = problem.eval(fd, &x, lambda, jac);
+        let r: Vec<f64> = ev.residual.iter().map(|v| v / rs).collect();
+        if !jac {
+            return Ok((r, None));
+        }
+        let j = ev.jacobian.expect("requested");
+        let dp = match par {
+            Parameter::Frequency => ev.d_omega.expect("requested"),
+            Parameter::Amplitude => ev.d_lambda.expect("requested"),
+        };
+        let mut a = Mat::<f64>::zeros(n, n + 1);
+        for i in 0..n {
+            for k in 0..n {
+                a[(i, k)] = j[(i, k)] * xs / rs;
+            }
+            a[(i, n)] = dp[i] * ps / rs;
+        }
+        Ok((r, Some(a)))
+    }
+}
+
+/// Unit tangent of the solution curve: null vector of [J_u, J_s], bordered with the previous tangent so
+/// that it keeps its orientation (t . t_prev = 1 before normalising).
+fn tangent(a: &Mat<f64>, t_prev: &[f64]) -> Option<Vec<f64>> {
+    let n = a.nrows();
+    let mut b = Mat::<f64>::zeros(n + 1, n + 1);
+    for i in 0..n {
+        for k in 0..=n {
+            b[(i, k)] = a[(i, k)];
+        }
+    }
+    for k in 0..=n {
+        b[(n, k)] = t_prev[k];
+    }
+    let mut rhs = vec![0.0; n + 1];
+    rhs[n] = 1.0;
+    let t = dense_solve(&b, &rhs)?;
+    let norm = t.iter().map(|v| v * v).sum::<f64>().sqrt();
+    Some(t.iter().map(|v| v / norm).collect())
+}
+
+/// Continue a branch of `problem` with `settings`. `progress` is called after every point; returning
+/// `false` stops the continuation (Termination::Cancelled). Fails only if the first point cannot be solved.
+pub fn continue_branch(
+    problem: &HbmProblem,
+    settings: &ContinuationSettings,
+    progress: &mut dyn FnMut(&Progress) -> bool,
+) -> Result<Branch, HbmError> {
+    settings.validate()?;
+    let t0 = Instant::now();
+    let par = settings.parameter;
+    let fixed_omega = settings.omega.unwrap_or(0.0);
+    let mut c = Continuer { problem, par, fixed_omega, fixed_lambda: settings.lambda, xs: 1.0, ps: 1.0, rs: 1.0, fd: None };
+    let (omega0, lambda0) = c.omega_lambda(settings.from);
+    // First point: fixed-parameter Newton from the linear response.
+    let first = {
+        let fd = c.fd(omega0)?;
+        problem.solve_with(fd, lambda0, None)?
+    };
+    let (xs0, rs0) = problem.scales(c.fd.as_ref().expect("set"), lambda0);
+    let xmax = first.unknowns.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    c.xs = xmax.max(xs0).max(1e-300);
+    c.rs = rs0;
+    c.ps = settings.from.abs().max(settings.to.abs()).max(1e-300);
+    let dir = (settings.to - settings.from).signum();
+    let ds0 = settings.step / c.ps;
+    let ds_min = settings.step_min.unwrap_or(settings.step / 1000.0) / c.ps;
+    let ds_max = settings.step_max.unwrap_or(settings.step * 5.0) / c.ps;
+    let (lo, hi) = (settings.from.min(settings.to), settings.from.max(settings.to));
+    let span = hi - lo;
+
+    let full = if settings.stability { Some(problem.with_formulation(Formulation::Full)?) } else { None };
+    let mut stability_note: Option<String> = None;
+
+    let n = problem.n_unknowns();
+    let mut y: Vec<f64> = first.unknowns.iter().map(|v| v / c.xs).chain(std::iter::once(settings.from / c.ps)).collect();
+    let mut t_prev = vec![0.0; n + 1];
+    t_prev[n] = dir;
+    let (_, a0) = c.eval(&y, true)?;
+    let mut t = tangent(&a0.expect("requested"), &t_prev).unwrap_or(t_prev.clone());
+
+    let mut branch = Branch {
+        hbm: problem.settings().clone(),
+        continuation: settings.clone(),
+        n_dof: problem.n_dof(),
+        points: Vec::new(),
+        folds: Vec::new(),
+        stability_changes: Vec::new(),
+        termination: Termination::MaxPoints,
+        stability_note: None,
+        wall_time_s: 0.0,
+        total_newton_iterations: 0,
+    };
+
+    // Records a converged point; returns false if the callback cancels.
+    let mut record = |c: &mut Continuer,
+                      branch: &mut Branch,
+                      y: &[f64],
+                      iters: usize,
+                      res: f64,
+                      step: f64,
+                      tp: f64,
+                      note: &mut Option<String>|
+     -> Result<bool, HbmError> {
+        let p = y[n] * c.ps;
+        let (omega, lambda) = c.omega_lambda(p);
+        let x: Vec<f64> = y[..n].iter().map(|v| v * c.xs).collect();
+        let fd = c.fd(omega)?;
+        let coefficients = problem.recover(fd, &x, lambda);
+        let (amplitude, peak) = amplitudes_and_peaks(problem, &coefficients);
+        let (mut stable, mut floquet) = (None, None);
+        let mut stab_obj = None;
+        if let Some(full) = &full {
+            if note.is_none() {
+                let q = problem.to_full_unknowns(fd, &x, lambda);
+                match stability::hill(full, fd, &q, lambda) {
+                    Ok(s) => {
+                        stable = Some(s.stable);
+                        floquet = Some(s.exponents.clone());
+                        stab_obj = Some(s);
+                    }
+                    Err(e) => *note = Some(e.to_string()),
+                }
+            }
+        }
+        let point = BranchPoint {
+            omega,
+            lambda,
+            coefficients,
+            amplitude,
+            peak,
+            newton_iterations: iters,
+            residual_norm: res,
+            step,
+            tangent_parameter: tp,
+            stable,
+            floquet_exponents: floquet,
+        };
+        let idx = branch.points.len();
+        if let Some(prev) = branch.points.last() {
+            if prev.tangent_parameter * tp < 0.0 {
+                // linear interpolation of the zero of the tangent's parameter component
+                let w = prev.tangent_parameter / (prev.tangent_parameter - tp);
+                let lerp = |a: f64, b: f64| a + w * (b - a);
+                branch.folds.push(Fold {
+                    index: idx,
+                    omega: lerp(prev.omega, omega),
+                    lambda: lerp(prev.lambda, lambda),
+                    amplitude: prev.amplitude.iter().zip(point.amplitude.iter()).map(|(a, b)| lerp(*a, *b)).collect(),
+                });
+            }
+            if let (Some(s0), Some(s1)) = (prev.stable, stable) {
+                if s0 != s1 {
+                    // classify by the critical exponent of the unstable side
+                    let kind = if s1 {
+                        let fl = prev.floquet_exponents.as_ref().expect("stable implies exponents");
+                        let crit = fl.iter().copied().max_by(|a, b| a.0.total_cmp(&b.0)).unwrap_or((0.0, 0.0));
+                        stability::Stability { stable: false, exponents: vec![], critical: crit }.classify(prev.omega)
+                    } else {
+                        stab_obj.as_ref().expect("computed").classify(omega)
+                    };
+                    branch.stability_changes.push(StabilityChange {
+                        index: idx,
+                        omega: 0.5 * (prev.omega + omega),
+                        lambda: 0.5 * (prev.lambda + lambda),
+                        kind,
+                        becomes_stable: s1,
+                    });
+                }
+            }
+        }
+        branch.total_newton_iterations += iters;
+        branch.points.push(point);
+        let fraction = ((p - settings.from) / (settings.to - settings.from)).clamp(0.0, 1.0);
+        Ok(progress(&Progress { index: idx, point: branch.points.last().expect("pushed"), fraction }))
+    };
+
+    if !record(&mut c, &mut branch, &y, first.newton.iterations, first.newton.residual_norm, 0.0, t[n], &mut stability_note)? {
+        branch.termination = Termination::Cancelled;
+        branch.wall_time_s = t0.elapsed().as_secs_f64();
+        branch.stability_note = stability_note;
+        return Ok(branch);
+    }
+
+    let mut ds = ds0;
+    let tol = settings.tolerance;
+    'outer: while branch.points.len() < settings.max_points {
+        // predictor + corrector, halving the step on failure
+        let (y_new, iters, res) = loop {
+            let yp: Vec<f64> = y.iter().zip(t.iter()).map(|(a, b)| a + ds * b).collect();
+            match corrector(&mut c, &yp, &t, tol, settings.max_corrector_iterations) {
+                Ok(Ok(v)) => break v,
+                Ok(Err(failure)) => {
+                    if ds <= ds_min * (1.0 + 1e-12) {
+                        branch.termination = Termination::StepTooSmall { parameter: yp[n] * c.ps, step: ds * c.ps, failure };
+                        break 'outer;
+                    }
+                    ds = (ds * 0.5).max(ds_min);
+                }
+                Err(e) => {
+                    if ds <= ds_min * (1.0 + 1e-12) {
+                        branch.termination = Termination::LinearFailure { parameter: yp[n] * c.ps, message: e.to_string() };
+                        break 'outer;
+                    }
+                    ds = (ds * 0.5).max(ds_min);
+                }
+            }
+        };
+        let (_, a) = c.eval(&y_new, true)?;
+        let t_new = tangent(&a.expect("requested"), &t).unwrap_or(t.clone());
+        let p_new = y_new[n] * c.ps;
+        let passed_end = (p_new - settings.to) * dir >= 0.0;
+        if passed_end {
+            // land exactly on the end value: fixed-parameter Newton from the interpolated state
+            let p_old = y[n] * c.ps;
+            let w = ((settings.to - p_old) / (p_new - p_old)).clamp(0.0, 1.0);
+            let x_int: Vec<f64> = (0..n).map(|i| (y[i] + w * (y_new[i] - y[i])) * c.xs).collect();
+            let (omega, lambda) = c.omega_lambda(settings.to);
+            let fd = c.fd(omega)?;
+            match problem.solve_with(fd, lambda, Some(&x_int)) {
+                Ok(sol) => {
+                    let ye: Vec<f64> = sol.unknowns.iter().map(|v| v / c.xs).chain(std::iter::once(settings.to / c.ps)).collect();
+                    let tpar = t_new[n];
+                    if !record(&mut c, &mut branch, &ye, sol.newton.iterations, sol.newton.residual_norm, ds, tpar, &mut stability_note)? {
+                        branch.termination = Termination::Cancelled;
+                        break 'outer;
+                    }
+                }
+                Err(_) => {
+                    if !record(&mut c, &mut branch, &y_new, iters, res, ds, t_new[n], &mut stability_note)? {
+                        branch.termination = Termination::Cancelled;
+                        break 'outer;
+                    }
+                }
+            }
+            branch.termination = Termination::ReachedEnd;
+            break;
+        }
+        if !record(&mut c, &mut branch, &y_new, iters, res, ds, t_new[n], &mut stability_note)? {
+            branch.termination = Termination::Cancelled;
+            break;
+        }
+        if p_new < lo - 0.1 * span || p_new > hi + 0.1 * span {
+            branch.termination = Termination::LeftRange { parameter: p_new };
+            break;
+        }
+        // step control from the corrector effort (NLvib-like: grow when easy, shrink when hard)
+        let cosang: f64 = t.iter().zip(t_new.iter()).map(|(a, b)| a * b).sum();
+        if iters <= 3 && cosang > 0.99 {
+            ds = (ds * 1.5).min(ds_max);
+        } else if iters >= 8 || cosang < 0.9 {
+            ds = (ds * 0.5).max(ds_min);
+        }
+        y = y_new;
+        t = t_new;
+    }
+    branch.wall_time_s = t0.elapsed().as_secs_f64();
+    branch.stability_note = stability_note;
+    Ok(branch)
+}
+
+type CorrectorOutcome = Result<(Vec<f64>, usize, f64), NewtonFailure>;
+
+/// Newton on [R(y) = 0; t . (y - y_p) = 0] with backtracking.
+fn corrector(c: &mut Continuer, yp: &[f64], t: &[f64], tol: f64, max_it: usize) -> Result<CorrectorOutcome, HbmError> {
+    let n = yp.len() - 1;
+    let mut y = yp.to_vec();
+    let aug = |r: &[f64], y: &[f64]| -> Vec<f64> {
+        let mut v = r.to_vec();
+        v.push(t.iter().zip(y.iter().zip(yp.iter())).map(|(ti, (a, b))| ti * (a - b)).sum());
+        v
+    };
+    let (r, _) = c.eval(&y, false)?;
+    let mut ra = aug(&r, &y);
+    let mut rn = inf_norm_scaled(&ra, 1.0);
+    let mut last_step = 0.0;
+    let mut last_damping = 1.0;
+    for it in 0..=max_it {
+        if rn <= tol {
+            return Ok(Ok((y, it, rn)));
+        }
+        if it == max_it {
+            break;
+        }
+        let (_, a) = c.eval(&y, true)?;
+        let a = a.expect("requested");
+        let mut b = Mat::<f64>::zeros(n + 1, n + 1);
+        for i in 0..n {
+            for k in 0..=n {
+                b[(i, k)] = a[(i, k)];
+            }
+        }
+        for k in 0..=n {
+            b[(n, k)] = t[k];
+        }
+        let neg: Vec<f64> = ra.iter().map(|v| -v).collect();
+        let Some(dy) = dense_solve(&b, &neg) else {
+            return Ok(Err(NewtonFailure { iterations: it, residual_norm: rn, last_step_norm: last_step, last_damping, reason: "singular extended Jacobian".into() }));
+        };
+        let mut alpha = 1.0;
+        let mut best: Option<(f64, f64, Vec<f64>, Vec<f64>)> = None;
+        loop {
+            let yt: Vec<f64> = y.iter().zip(dy.iter()).map(|(a, d)| a + alpha * d).collect();
+            let rt = match c.eval(&yt, false) {
+                Ok((r, _)) => aug(&r, &yt),
+                Err(_) => vec![f64::INFINITY],
+            };
+            let rtn = inf_norm_scaled(&rt, 1.0);
+            if best.as_ref().is_none_or(|b| rtn < b.1) {
+                best = Some((alpha, rtn, yt, rt));
+            }
+            if rtn <= (1.0 - 1e-4 * alpha) * rn || alpha * 0.5 < 1.0 / 32.0 {
+                break;
+            }
+            alpha *= 0.5;
+        }
+        let (al, bn, yb, rb) = best.expect("one trial");
+        if !bn.is_finite() {
+            return Ok(Err(NewtonFailure { iterations: it + 1, residual_norm: rn, last_step_norm: last_step, last_damping, reason: "non-finite residual".into() }));
+        }
+        last_step = dy.iter().fold(0.0f64, |m, d| m.max((al * d).abs()));
+        last_damping = al;
+        y = yb;
+        ra = rb;
+        rn = bn;
+        if last_step < 1e-15 && rn <= tol.sqrt() {
+            return Ok(Ok((y, it + 1, rn)));
+        }
+    }
+    Ok(Err(NewtonFailure { iterations: max_it, residual_norm: rn, last_step_norm: last_step, last_damping, reason: "max iterations".into() }))
+}

@@ -1,0 +1,203 @@
+//! Newmark time integration (average acceleration, gamma = 1/2, beta = 1/4) with Newton iterations on the
+//! nonlinear element forces, for dense small systems. Used to confirm HBM steady states by integrating
+//! until the response is periodic.
+
+use crate::elements::NonlinearElement;
+use crate::error::{HbmError, NewtonFailure};
+use crate::newton::dense_solve;
+use faer::Mat;
+
+/// M q'' + D q' + K q + sum_e W_e f_e(W_e^T q, W_e^T q') = f(t).
+pub struct NewmarkSystem {
+    pub mass: Mat<f64>,
+    pub damping: Mat<f64>,
+    pub stiffness: Mat<f64>,
+    pub elements: Vec<NonlinearElement>,
+}
+
+/// Harmonic load f(t) = F0 + sum_k (Fc_k cos k w t + Fs_k sin k w t), per DOF.
+#[derive(Debug, Clone)]
+pub struct HarmonicLoad {
+    pub omega: f64,
+    pub mean: Vec<f64>,
+    /// (k, cos amplitudes, sin amplitudes)
+    pub harmonics: Vec<(usize, Vec<f64>, Vec<f64>)>,
+}
+
+impl HarmonicLoad {
+    pub fn eval(&self, t: f64, out: &mut [f64]) {
+        out.copy_from_slice(&self.mean);
+        for (k, c, s) in &self.harmonics {
+            let a = *k as f64 * self.omega * t;
+            let (sa, ca) = a.sin_cos();
+            for i in 0..out.len() {
+                out[i] += c[i] * ca + s[i] * sa;
+            }
+        }
+    }
+}
+
+/// Samples of the last integrated period and how periodic it was.
+pub struct SteadyState {
+    /// q[i][j] at t_j = t_start + j dt over the last period (j = 0..steps_per_period)
+    pub q: Vec<Vec<f64>>,
+    /// max_i |q_i(t_end) - q_i(t_end - T)| / max |q| over the last two periods
+    pub periodicity_error: f64,
+    pub periods: usize,
+}
+
+impl NewmarkSystem {
+    fn n(&self) -> usize {
+        self.mass.nrows()
+    }
+
+    fn nonlinear(&self, q: &[f64], v: &[f64], kt: &mut Mat<f64>, ct: &mut Mat<f64>, f: &mut [f64]) {
+        let n = self.n();
+        f.iter_mut().for_each(|x| *x = 0.0);
+        for i in 0..n {
+            for j in 0..n {
+                kt[(i, j)] = 0.0;
+                ct[(i, j)] = 0.0;
+            }
+        }
+        for el in &self.elements {
+            let w = &el.direction;
+            let g: f64 = (0..n).map(|i| w[i] * q[i]).sum();
+            let gd: f64 = (0..n).map(|i| w[i] * v[i]).sum();
+            let e = el.eval(g, gd);
+            for i in 0..n {
+                if w[i] == 0.0 {
+                    continue;
+                }
+                f[i] += w[i] * e.force;
+                for j in 0..n {
+                    kt[(i, j)] += w[i] * w[j] * e.dfdg;
+                    ct[(i, j)] += w[i] * w[j] * e.dfdgdot;
+                }
+            }
+        }
+    }
+
+    /// Integrate `steps` steps of size `dt` from (q0, v0); `on_step(t, q)` sees every state.
+    pub fn integrate(
+        &self,
+        load: &HarmonicLoad,
+        q0: &[f64],
+        v0: &[f64],
+        dt: f64,
+        steps: usize,
+        on_step: &mut dyn FnMut(f64, &[f64]),
+    ) -> Result<(Vec<f64>, Vec<f64>), HbmError> {
+        let n = self.n();
+        for (name, a) in [("damping", &self.damping), ("stiffness", &self.stiffness)] {
+            if a.nrows() != n || a.ncols() != n {
+                return Err(HbmError::input(name, format!("is {}x{}, expected {n}x{n}", a.nrows(), a.ncols())));
+            }
+        }
+        let (gamma, beta) = (0.5, 0.25);
+        let mut q = q0.to_vec();
+        let mut v = v0.to_vec();
+        let mut kt = Mat::<f64>::zeros(n, n);
+        let mut ct = Mat::<f64>::zeros(n, n);
+        let mut fnl = vec![0.0; n];
+        let mut fex = vec![0.0; n];
+        // initial acceleration from the equation of motion
+        load.eval(0.0, &mut fex);
+        self.nonlinear(&q, &v, &mut kt, &mut ct, &mut fnl);
+        let rhs: Vec<f64> = (0..n)
+            .map(|i| fex[i] - fnl[i] - (0..n).map(|j| self.damping[(i, j)] * v[j] + self.stiffness[(i, j)] * q[j]).sum::<f64>())
+            .collect();
+        let mut a = dense_solve(&self.mass, &rhs).ok_or_else(|| HbmError::input("mass", "singular mass matrix"))?;
+        let mut t = 0.0;
+        on_step(t, &q);
+        for _ in 0..steps {
+            t += dt;
+            load.eval(t, &mut fex);
+            let mut qn = q.clone();
+            let mut converged = false;
+            let mut last = (0.0, 0);
+            for it in 0..50 {
+                let an: Vec<f64> = (0..n).map(|i| (qn[i] - q[i]) / (beta * dt * dt) - v[i] / (beta * dt) - (0.5 / beta - 1.0) * a[i]).collect();
+                let vn: Vec<f64> = (0..n).map(|i| v[i] + dt * ((1.0 - gamma) * a[i] + gamma * an[i])).collect();
+                self.nonlinear(&qn, &vn, &mut kt, &mut ct, &mut fnl);
+                let mut r = vec![0.0; n];
+                let mut scale = 0.0f64;
+                for i in 0..n {
+                    let mut s = fnl[i] - fex[i];
+                    for j in 0..n {
+                        s += self.mass[(i, j)] * an[j] + self.damping[(i, j)] * vn[j] + self.stiffness[(i, j)] * qn[j];
+                    }
+                    r[i] = -s;
+                    scale = scale.max(fex[i].abs()).max(fnl[i].abs());
+                }
+                let rn = r.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                last = (rn, it);
+                if rn <= 1e-11 * scale.max(1e-300) || (it > 0 && rn == 0.0) {
+                    converged = true;
+                    break;
+                }
+                let keff = Mat::<f64>::from_fn(n, n, |i, j| {
+                    self.stiffness[(i, j)]
+                        + kt[(i, j)]
+                        + gamma / (beta * dt) * (self.damping[(i, j)] + ct[(i, j)])
+                        + self.mass[(i, j)] / (beta * dt * dt)
+                });
+                let dq = dense_solve(&keff, &r).ok_or_else(|| HbmError::Linear(format!("singular Newmark matrix at t = {t}")))?;
+                let dn = dq.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                for i in 0..n {
+                    qn[i] += dq[i];
+                }
+                let qn_max = qn.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                if dn <= 1e-14 * qn_max.max(1e-300) {
+                    converged = true;
+                    break;
+                }
+            }
+            if !converged {
+                return Err(HbmError::NotConverged {
+                    omega: load.omega,
+                    failure: NewtonFailure { iterations: last.1, residual_norm: last.0, last_step_norm: 0.0, last_damping: 1.0, reason: format!("Newmark step at t = {t}") },
+                });
+            }
+            let an: Vec<f64> = (0..n).map(|i| (qn[i] - q[i]) / (beta * dt * dt) - v[i] / (beta * dt) - (0.5 / beta - 1.0) * a[i]).collect();
+            let vn: Vec<f64> = (0..n).map(|i| v[i] + dt * ((1.0 - gamma) * a[i] + gamma * an[i])).collect();
+            q = qn;
+            v = vn;
+            a = an;
+            on_step(t, &q);
+        }
+        Ok((q, v))
+    }
+
+    /// Integrate `periods` periods of the load with `steps_per_period` steps each from rest (or q0) and
+    /// return the last period.
+    pub fn steady_state(&self, load: &HarmonicLoad, q0: &[f64], periods: usize, steps_per_period: usize) -> Result<SteadyState, HbmError> {
+        let n = self.n();
+        let period = 2.0 * std::f64::consts::PI / load.omega;
+        let dt = period / steps_per_period as f64;
+        let total = periods * steps_per_period;
+        let mut hist: Vec<Vec<f64>> = Vec::with_capacity(2 * steps_per_period + 1);
+        let keep_from = total.saturating_sub(2 * steps_per_period);
+        let mut step = 0usize;
+        self.integrate(load, q0, &vec![0.0; n], dt, total, &mut |_, q| {
+            if step >= keep_from {
+                hist.push(q.to_vec());
+            }
+            step += 1;
+        })?;
+        let m = hist.len();
+        let last: Vec<Vec<f64>> = hist[m - steps_per_period - 1..].to_vec();
+        let prev: Vec<Vec<f64>> = hist[..=steps_per_period.min(m - 1)].to_vec();
+        let qmax = last.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs())).max(1e-300);
+        let mut err = 0.0f64;
+        if prev.len() == last.len() {
+            for (a, b) in last.iter().zip(prev.iter()) {
+                for i in 0..n {
+                    err = err.max((a[i] - b[i]).abs());
+                }
+            }
+        }
+        let q = (0..n).map(|i| last.iter().map(|s| s[i]).collect()).collect();
+        Ok(SteadyState { q, periodicity_error: err / qmax, periods })
+    }
+}

@@ -1,0 +1,153 @@
+//! Damped Newton method with scaling of unknowns and residual (Krack & Gross ch. 4.1; Armijo backtracking).
+
+use crate::error::{HbmError, NewtonFailure};
+use faer::linalg::solvers::Solve;
+use faer::Mat;
+use serde::{Deserialize, Serialize};
+
+/// Newton settings. The residual is measured as max_i |R_i| / r_scale and must fall below `tolerance`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct NewtonSettings {
+    pub tolerance: f64,
+    pub max_iterations: usize,
+    /// Smallest line-search factor tried before accepting the best trial step anyway.
+    pub min_damping: f64,
+}
+
+impl Default for NewtonSettings {
+    fn default() -> Self {
+        Self { tolerance: 1e-10, max_iterations: 40, min_damping: 1.0 / 64.0 }
+    }
+}
+
+/// Outcome of a converged Newton iteration.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct NewtonReport {
+    pub iterations: usize,
+    pub residual_norm: f64,
+    pub last_step_norm: f64,
+}
+
+/// Residual evaluator: returns the residual and, when asked, the Jacobian (both unscaled).
+pub trait Residual {
+    fn eval(&mut self, x: &[f64], jacobian: bool) -> Result<(Vec<f64>, Option<Mat<f64>>), HbmError>;
+}
+
+impl<F> Residual for F
+where
+    F: FnMut(&[f64], bool) -> Result<(Vec<f64>, Option<Mat<f64>>), HbmError>,
+{
+    fn eval(&mut self, x: &[f64], jacobian: bool) -> Result<(Vec<f64>, Option<Mat<f64>>), HbmError> {
+        self(x, jacobian)
+    }
+}
+
+pub(crate) fn inf_norm_scaled(r: &[f64], scale: f64) -> f64 {
+    r.iter().fold(0.0f64, |m, v| if v.is_finite() { m.max(v.abs()) } else { f64::INFINITY }) / scale
+}
+
+/// Solve A x = b (dense, partial pivoting); `None` if A is numerically singular or the result non-finite.
+pub(crate) fn dense_solve(a: &Mat<f64>, b: &[f64]) -> Option<Vec<f64>> {
+    let n = b.len();
+    // Column equilibration keeps the pivot test meaningful when unknowns have different units.
+    let mut cs = vec![1.0; n];
+    for (j, c) in cs.iter_mut().enumerate() {
+        let m = (0..n).fold(0.0f64, |m, i| m.max(a[(i, j)].abs()));
+        if m > 0.0 {
+            *c = 1.0 / m;
+        }
+    }
+    let a2 = Mat::<f64>::from_fn(n, n, |i, j| a[(i, j)] * cs[j]);
+    let lu = a2.partial_piv_lu();
+    let u = lu.U();
+    let maxd = (0..n).map(|i| u[(i, i)].abs()).fold(0.0, f64::max);
+    let mind = (0..n).map(|i| u[(i, i)].abs()).fold(f64::INFINITY, f64::min);
+    if n > 0 && !(mind > 1e-15 * maxd) {
+        return None;
+    }
+    let mut rhs = Mat::<f64>::from_fn(n, 1, |i, _| b[i]);
+    lu.solve_in_place(rhs.as_mut());
+    let x: Vec<f64> = (0..n).map(|i| rhs[(i, 0)] * cs[i]).collect();
+    if x.iter().all(|v| v.is_finite()) {
+        Some(x)
+    } else {
+        None
+    }
+}
+
+/// Damped Newton iteration from `x0`. `x_scale` (per unknown) measures step sizes, `r_scale` the residual.
+/// Returns the solution or a [`NewtonFailure`] with the diagnostics of the last iterate (and that iterate).
+pub fn solve(
+    f: &mut dyn Residual,
+    x0: &[f64],
+    x_scale: &[f64],
+    r_scale: f64,
+    s: &NewtonSettings,
+) -> Result<Result<(Vec<f64>, NewtonReport), (Vec<f64>, NewtonFailure)>, HbmError> {
+    let mut x = x0.to_vec();
+    let (mut r, _) = f.eval(&x, false)?;
+    let mut rn = inf_norm_scaled(&r, r_scale);
+    let mut last_step = 0.0;
+    let mut last_damping = 1.0;
+    for it in 0..=s.max_iterations {
+        if rn <= s.tolerance {
+            return Ok(Ok((x, NewtonReport { iterations: it, residual_norm: rn, last_step_norm: last_step })));
+        }
+        if it == s.max_iterations {
+            break;
+        }
+        let (_, jac) = f.eval(&x, true)?;
+        let jac = jac.expect("jacobian requested");
+        let neg: Vec<f64> = r.iter().map(|v| -v).collect();
+        let Some(dx) = dense_solve(&jac, &neg) else {
+            return Ok(Err((
+                x,
+                NewtonFailure { iterations: it, residual_norm: rn, last_step_norm: last_step, last_damping, reason: "singular Jacobian".into() },
+            )));
+        };
+        // Backtracking on the scaled residual; if no trial decreases it, keep the best one (a kink of a
+        // piecewise-linear contact law can make every short step look bad while the full step is fine).
+        let mut alpha = 1.0;
+        let mut best: Option<(f64, f64, Vec<f64>, Vec<f64>)> = None;
+        loop {
+            let xt: Vec<f64> = x.iter().zip(dx.iter()).map(|(a, d)| a + alpha * d).collect();
+            let (rt, _) = f.eval(&xt, false)?;
+            let rtn = inf_norm_scaled(&rt, r_scale);
+            let better = best.as_ref().is_none_or(|b| rtn < b.1);
+            if better {
+                best = Some((alpha, rtn, xt, rt));
+            }
+            if rtn <= (1.0 - 1e-4 * alpha) * rn || alpha * 0.5 < s.min_damping {
+                break;
+            }
+            alpha *= 0.5;
+        }
+        let (a, bn, xb, rb) = best.expect("at least one trial");
+        if !bn.is_finite() {
+            return Ok(Err((
+                x,
+                NewtonFailure { iterations: it + 1, residual_norm: rn, last_step_norm: last_step, last_damping, reason: "non-finite residual".into() },
+            )));
+        }
+        last_step = dx.iter().zip(x_scale.iter()).fold(0.0f64, |m, (d, sc)| m.max((a * d / sc).abs()));
+        last_damping = a;
+        x = xb;
+        r = rb;
+        rn = bn;
+        // Stagnation at round-off: the step no longer changes x.
+        if last_step < 1e-15 && rn <= s.tolerance.sqrt() {
+            return Ok(Ok((x, NewtonReport { iterations: it + 1, residual_norm: rn, last_step_norm: last_step })));
+        }
+    }
+    Ok(Err((
+        x,
+        NewtonFailure {
+            iterations: s.max_iterations,
+            residual_norm: rn,
+            last_step_norm: last_step,
+            last_damping,
+            reason: "max iterations".into(),
+        },
+    )))
+}

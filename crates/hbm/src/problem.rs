@@ -1,0 +1,871 @@
+//! The harmonic balance problem: residual and analytic Jacobian in the condensed and the full
+//! (uncondensed) formulation, recovery of all DOFs, reactions at imposed DOFs, and the fixed-frequency solve.
+//!
+//! Real unknowns are ordered harmonic-major as in NLvib: `[X0 (m); Xc1 (m); Xs1 (m); ...; XcH; XsH]` where m
+//! is the number of coordinates (DOFs in the full form, nonlinear elements in the condensed form); block b
+//! is 0 for the mean, 2k-1 for cos k tau and 2k for sin k tau. Complex harmonic X_k = Xc_k - i Xs_k.
+
+use crate::elements::NonlinearElement;
+use crate::error::HbmError;
+use crate::fourier::{default_samples, FourierBasis};
+use crate::linear::{HarmonicFactor, LinearPart, LinearSolver};
+use crate::newton::{self, NewtonReport, NewtonSettings};
+use faer::Mat;
+use num_complex::Complex64 as C64;
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+
+/// Which equations Newton solves.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Formulation {
+    /// Harmonics of the element coordinates g_e only (receptance per harmonic; hbm-notes "Condensation").
+    #[default]
+    Condensed,
+    /// All free DOFs (dense Jacobian; for cross-checks and small systems).
+    Full,
+}
+
+/// Harmonic balance settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HbmSettings {
+    pub harmonics: usize,
+    pub samples: usize,
+    pub formulation: Formulation,
+    pub newton: NewtonSettings,
+}
+
+impl HbmSettings {
+    pub fn new(harmonics: usize) -> Self {
+        Self { harmonics, samples: default_samples(harmonics), formulation: Formulation::Condensed, newton: NewtonSettings::default() }
+    }
+}
+
+/// Harmonic excitation. Complex amplitudes F_k = Fc_k - i Fs_k, so f(t) = Re(sum F_k e^{i k w t}).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Excitation {
+    /// (harmonic k, force amplitudes over all n DOFs). k = 0 is the static load (gravity, pretension).
+    pub force: Vec<(usize, Vec<C64>)>,
+    /// DOFs (0-based) with imposed displacement (one-way mode, thesis eq. 5.4).
+    pub imposed_dofs: Vec<usize>,
+    /// (harmonic k, displacement amplitudes over `imposed_dofs`).
+    pub imposed: Vec<(usize, Vec<C64>)>,
+}
+
+/// Everything that depends on the frequency only: factorisations, receptances, linear responses.
+pub struct FrequencyData {
+    pub omega: f64,
+    factors: Vec<HarmonicFactor>,
+    /// Y_k = (Z_k^cc)^{-1} W_c (nc x ne)
+    y: Vec<Mat<C64>>,
+    /// H_k = W_c^T Y_k and dH_k/domega (ne x ne)
+    h: Vec<Mat<C64>>,
+    dh: Vec<Mat<C64>>,
+    /// q_ex,k = Z^-1 (F_c,k - Z^co Q^o_k) and its omega derivative (unit amplitude scale)
+    qex: Vec<Vec<C64>>,
+    /// g_ex,k = W_c^T q_ex,k + W_o^T Q^o_k and its omega derivative
+    gex: Vec<Vec<C64>>,
+    dgex: Vec<Vec<C64>>,
+    /// Real block form of Z^cc (and derivative) per harmonic, built on demand for the full formulation.
+    zreal: Option<(Vec<Mat<f64>>, Vec<Mat<f64>>)>,
+}
+
+/// AFT result for one element.
+pub struct ElementAft {
+    /// Force coefficients (2H+1).
+    pub force: Vec<f64>,
+    /// dF/dG including the velocity term, row-major (2H+1)^2.
+    pub jac: Vec<f64>,
+    /// dF/dGdot (velocity part alone, for Hill's method), row-major; zeros if not velocity dependent.
+    pub jac_velocity: Vec<f64>,
+    /// dF/domega at fixed coefficients (through the velocity).
+    pub domega: Vec<f64>,
+}
+
+/// Residual of a formulation with its derivatives.
+pub struct Evaluation {
+    pub residual: Vec<f64>,
+    pub jacobian: Option<Mat<f64>>,
+    pub d_omega: Option<Vec<f64>>,
+    pub d_lambda: Option<Vec<f64>>,
+}
+
+/// A converged periodic solution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Solution {
+    pub omega: f64,
+    /// Excitation amplitude scale (1 = the excitation as given; it multiplies harmonics k >= 1).
+    pub lambda: f64,
+    /// Coefficients of all n DOFs (free and imposed), harmonic-major, length n (2H+1).
+    pub coefficients: Vec<f64>,
+    /// Unknowns of the formulation that was solved.
+    pub unknowns: Vec<f64>,
+    pub newton: NewtonReport,
+}
+
+/// Harmonic balance problem: linear part, nonlinear elements, excitation, settings.
+pub struct HbmProblem {
+    linear: Arc<dyn LinearPart>,
+    solver: LinearSolver,
+    basis: FourierBasis,
+    elements: Vec<NonlinearElement>,
+    /// W restricted to free / imposed DOFs, sparse (local index, weight)
+    wc: Vec<Vec<(usize, f64)>>,
+    wo: Vec<Vec<(usize, f64)>>,
+    /// excitation per harmonic 0..=H on free DOFs, on imposed DOFs, and imposed displacements
+    fc: Vec<Vec<C64>>,
+    fo: Vec<Vec<C64>>,
+    qo: Vec<Vec<C64>>,
+    settings: HbmSettings,
+}
+
+fn czero() -> C64 {
+    C64::new(0.0, 0.0)
+}
+
+impl HbmProblem {
+    pub fn new(
+        linear: Arc<dyn LinearPart>,
+        elements: Vec<NonlinearElement>,
+        excitation: &Excitation,
+        settings: HbmSettings,
+    ) -> Result<Self, HbmError> {
+        let n = linear.n_dof();
+        if settings.harmonics == 0 {
+            return Err(HbmError::input("hbm.harmonics", "must be at least 1"));
+        }
+        let basis = FourierBasis::new(settings.harmonics, settings.samples)?;
+        let mut imposed = excitation.imposed_dofs.clone();
+        imposed.sort_unstable();
+        let solver = LinearSolver::new(linear.as_ref(), &imposed)?;
+        let h = settings.harmonics;
+        let (nc, no) = (solver.free().len(), solver.imposed().len());
+        let mut local = vec![(false, 0usize); n];
+        for (l, &i) in solver.free().iter().enumerate() {
+            local[i] = (false, l);
+        }
+        for (l, &i) in solver.imposed().iter().enumerate() {
+            local[i] = (true, l);
+        }
+        let (mut wc, mut wo) = (Vec::new(), Vec::new());
+        for (e, el) in elements.iter().enumerate() {
+            if el.direction.len() != n {
+                return Err(HbmError::input(format!("nonlinear[{e}].direction"), format!("has {} entries, expected {n}", el.direction.len())));
+            }
+            if el.direction.iter().all(|&w| w == 0.0) || el.direction.iter().any(|w| !w.is_finite()) {
+                return Err(HbmError::input(format!("nonlinear[{e}].direction"), "must be finite and not all zero"));
+            }
+            let (mut c, mut o) = (Vec::new(), Vec::new());
+            for (i, &w) in el.direction.iter().enumerate() {
+                if w != 0.0 {
+                    let (imp, l) = local[i];
+                    if imp { o.push((l, w)) } else { c.push((l, w)) }
+                }
+            }
+            if c.is_empty() {
+                return Err(HbmError::input(format!("nonlinear[{e}].direction"), "acts only on imposed DOFs (its force would be a known load)"));
+            }
+            wc.push(c);
+            wo.push(o);
+        }
+        let mut fc = vec![vec![czero(); nc]; h + 1];
+        let mut fo = vec![vec![czero(); no]; h + 1];
+        for (k, f) in &excitation.force {
+            if *k > h {
+                return Err(HbmError::input("excitation", format!("force harmonic {k} exceeds hbm.harmonics = {h}")));
+            }
+            if f.len() != n {
+                return Err(HbmError::input("excitation", format!("force of harmonic {k} has {} entries, expected {n}", f.len())));
+            }
+            for (i, v) in f.iter().enumerate() {
+                let (imp, l) = local[i];
+                if imp { fo[*k][l] += v } else { fc[*k][l] += v }
+            }
+        }
+        let mut qo = vec![vec![czero(); no]; h + 1];
+        for (k, q) in &excitation.imposed {
+            if *k > h {
+                return Err(HbmError::input("excitation.imposed", format!("harmonic {k} exceeds hbm.harmonics = {h}")));
+            }
+            if q.len() != excitation.imposed_dofs.len() {
+                return Err(HbmError::input("excitation.imposed", format!("harmonic {k} has {} values for {} imposed DOFs", q.len(), no)));
+            }
+            for (v, &dof) in q.iter().zip(excitation.imposed_dofs.iter()) {
+                qo[*k][local[dof].1] += v;
+            }
+        }
+        Ok(Self { linear, solver, basis, elements, wc, wo, fc, fo, qo, settings })
+    }
+
+    pub fn n_dof(&self) -> usize {
+        self.solver.n_dof()
+    }
+    pub fn n_free(&self) -> usize {
+        self.solver.free().len()
+    }
+    pub fn n_elements(&self) -> usize {
+        self.elements.len()
+    }
+    pub fn harmonics(&self) -> usize {
+        self.settings.harmonics
+    }
+    pub fn basis(&self) -> &FourierBasis {
+        &self.basis
+    }
+    pub fn settings(&self) -> &HbmSettings {
+        &self.settings
+    }
+    pub fn elements(&self) -> &[NonlinearElement] {
+        &self.elements
+    }
+    pub fn linear(&self) -> &dyn LinearPart {
+        self.linear.as_ref()
+    }
+    pub fn linear_solver(&self) -> &LinearSolver {
+        &self.solver
+    }
+    /// Number of real unknowns of the configured formulation.
+    pub fn n_unknowns(&self) -> usize {
+        self.n_unknowns_of(self.settings.formulation)
+    }
+    pub fn n_unknowns_of(&self, f: Formulation) -> usize {
+        let m = match f {
+            Formulation::Condensed => self.elements.len(),
+            Formulation::Full => self.n_free(),
+        };
+        m * self.basis.n_coef()
+    }
+
+    fn lam_k(k: usize, lambda: f64) -> f64 {
+        if k == 0 { 1.0 } else { lambda }
+    }
+
+    /// Factorise every harmonic at `omega` and compute receptances and linear responses.
+    pub fn frequency_data(&self, omega: f64) -> Result<FrequencyData, HbmError> {
+        if !omega.is_finite() || omega <= 0.0 {
+            return Err(HbmError::input("omega", format!("must be positive and finite, got {omega}")));
+        }
+        let (nc, ne, no) = (self.n_free(), self.elements.len(), self.solver.imposed().len());
+        let h = self.settings.harmonics;
+        let mut fd = FrequencyData {
+            omega,
+            factors: Vec::with_capacity(h + 1),
+            y: Vec::new(),
+            h: Vec::new(),
+            dh: Vec::new(),
+            qex: Vec::new(),
+            gex: Vec::new(),
+            dgex: Vec::new(),
+            zreal: None,
+        };
+        for k in 0..=h {
+            let f = self.solver.factor(self.linear.as_ref(), k, omega)?;
+            // columns: W_c of every element, then the excitation b_k, then Z'^cc applied (filled below)
+            let mut rhs = Mat::<C64>::zeros(nc, ne + 1);
+            for (e, w) in self.wc.iter().enumerate() {
+                for &(i, v) in w {
+                    rhs[(i, e)] = C64::new(v, 0.0);
+                }
+            }
+            let mut b = self.fc[k].clone();
+            let mut zq = vec![czero(); nc];
+            self.solver.apply_co(&f, false, &self.qo[k], &mut zq);
+            for (bi, z) in b.iter_mut().zip(zq.iter()) {
+                *bi -= z;
+            }
+            for (i, v) in b.iter().enumerate() {
+                rhs[(i, ne)] = *v;
+            }
+            self.solver.solve(&f, &mut rhs)?;
+            // derivative: d(Z^-1 x) = Z^-1 (dx - Z' Z^-1 x); dx = -Z'^co Q^o for the excitation column
+            let mut drhs = Mat::<C64>::zeros(nc, ne + 1);
+            for col in 0..=ne {
+                let x: Vec<C64> = (0..nc).map(|i| rhs[(i, col)]).collect();
+                let mut y = vec![czero(); nc];
+                self.solver.apply_cc(&f, true, &x, &mut y);
+                if col == ne {
+                    self.solver.apply_co(&f, true, &self.qo[k], &mut y);
+                }
+                for i in 0..nc {
+                    drhs[(i, col)] = -y[i];
+                }
+            }
+            self.solver.solve(&f, &mut drhs)?;
+            let mut hk = Mat::<C64>::zeros(ne, ne);
+            let mut dhk = Mat::<C64>::zeros(ne, ne);
+            let mut g = vec![czero(); ne];
+            let mut dg = vec![czero(); ne];
+            for (r, w) in self.wc.iter().enumerate() {
+                for &(i, v) in w {
+                    for c in 0..ne {
+                        hk[(r, c)] += rhs[(i, c)] * v;
+                        dhk[(r, c)] += drhs[(i, c)] * v;
+                    }
+                    g[r] += rhs[(i, ne)] * v;
+                    dg[r] += drhs[(i, ne)] * v;
+                }
+                for &(i, v) in &self.wo[r] {
+                    g[r] += self.qo[k][i] * v;
+                }
+            }
+            let _ = no;
+            fd.y.push(rhs.subcols(0, ne).to_owned());
+            fd.qex.push((0..nc).map(|i| rhs[(i, ne)]).collect());
+            fd.h.push(hk);
+            fd.dh.push(dhk);
+            fd.gex.push(g);
+            fd.dgex.push(dg);
+            fd.factors.push(f);
+        }
+        Ok(fd)
+    }
+
+    fn ensure_zreal(&self, fd: &mut FrequencyData) {
+        if fd.zreal.is_some() {
+            return;
+        }
+        let nc = self.n_free();
+        let mut zs = Vec::new();
+        let mut dzs = Vec::new();
+        for f in &fd.factors {
+            let k = f.harmonic;
+            let mk = |z: Mat<C64>| -> Mat<f64> {
+                if k == 0 {
+                    Mat::from_fn(nc, nc, |i, j| z[(i, j)].re)
+                } else {
+                    // [Re; -Im] rows of Z (c - i s): [[Zr, Zi], [-Zi, Zr]]
+                    Mat::from_fn(2 * nc, 2 * nc, |i, j| {
+                        let (bi, ii) = (i / nc, i % nc);
+                        let (bj, jj) = (j / nc, j % nc);
+                        let z = z[(ii, jj)];
+                        match (bi, bj) {
+                            (0, 0) | (1, 1) => z.re,
+                            (0, 1) => z.im,
+                            _ => -z.im,
+                        }
+                    })
+                }
+            };
+            zs.push(mk(self.solver.dense_cc(f, false)));
+            dzs.push(mk(self.solver.dense_cc(f, true)));
+        }
+        fd.zreal = Some((zs, dzs));
+    }
+
+    /// AFT of element `e` for its coordinate coefficients `g` (2H+1, including any base motion).
+    pub fn element_aft(&self, e: usize, g: &[f64], omega: f64, jacobian: bool) -> ElementAft {
+        let b = &self.basis;
+        let (nn, nco) = (b.samples(), b.n_coef());
+        let el = &self.elements[e];
+        let mut gs = vec![0.0; nn];
+        let mut vs = vec![0.0; nn];
+        let mut gd = vec![0.0; nco];
+        b.synthesize(g, &mut gs);
+        b.derivative(g, omega, &mut gd);
+        b.synthesize(&gd, &mut vs);
+        let mut fs = vec![0.0; nn];
+        let mut dg = vec![0.0; nn];
+        let mut dv = vec![0.0; nn];
+        for j in 0..nn {
+            let ev = el.eval(gs[j], vs[j]);
+            fs[j] = ev.force;
+            dg[j] = ev.dfdg;
+            dv[j] = ev.dfdgdot;
+        }
+        let mut force = vec![0.0; nco];
+        b.analyze(&fs, &mut force);
+        let mut jac = vec![0.0; nco * nco];
+        let mut jac_velocity = vec![0.0; nco * nco];
+        let mut domega = vec![0.0; nco];
+        if jacobian {
+            b.product_matrix(&b.spectrum(&dg), &mut jac);
+            if el.law.velocity_dependent() {
+                b.product_matrix(&b.spectrum(&dv), &mut jac_velocity);
+                // dF/dG += A_v Nabla(omega); dF/domega = A_v Nabla(1) G
+                let nab = b.derivative_matrix(omega);
+                let mut g1 = vec![0.0; nco];
+                b.derivative(g, 1.0, &mut g1);
+                for r in 0..nco {
+                    for c in 0..nco {
+                        let mut s = 0.0;
+                        for m in 0..nco {
+                            s += jac_velocity[r * nco + m] * nab[m * nco + c];
+                        }
+                        jac[r * nco + c] += s;
+                    }
+                    domega[r] = (0..nco).map(|m| jac_velocity[r * nco + m] * g1[m]).sum();
+                }
+            }
+        }
+        ElementAft { force, jac, jac_velocity, domega }
+    }
+
+    /// Element coordinate coefficients from full unknowns Q (free DOFs) plus imposed base motion.
+    fn element_coords_full(&self, q: &[f64], lambda: f64) -> Vec<Vec<f64>> {
+        let (nc, h) = (self.n_free(), self.settings.harmonics);
+        let nco = 2 * h + 1;
+        (0..self.elements.len())
+            .map(|e| {
+                let mut g = vec![0.0; nco];
+                for (blk, gb) in g.iter_mut().enumerate() {
+                    for &(i, w) in &self.wc[e] {
+                        *gb += w * q[blk * nc + i];
+                    }
+                }
+                for &(i, w) in &self.wo[e] {
+                    g[0] += w * self.qo[0][i].re;
+                    for k in 1..=h {
+                        let z = self.qo[k][i] * lambda;
+                        g[2 * k - 1] += w * z.re;
+                        g[2 * k] += w * (-z.im);
+                    }
+                }
+                g
+            })
+            .collect()
+    }
+
+    /// Residual (+ derivatives) of the condensed balance G - g_ex(w, lambda) + H(w) F(G) = 0.
+    pub fn eval_condensed(&self, fd: &FrequencyData, x: &[f64], lambda: f64, derivatives: bool) -> Evaluation {
+        let (ne, h) = (self.elements.len(), self.settings.harmonics);
+        let nco = 2 * h + 1;
+        let omega = fd.omega;
+        let afts: Vec<ElementAft> = (0..ne)
+            .map(|e| {
+                let g: Vec<f64> = (0..nco).map(|b| x[b * ne + e]).collect();
+                self.element_aft(e, &g, omega, derivatives)
+            })
+            .collect();
+        let nx = ne * nco;
+        let mut r = x.to_vec();
+        let mut dw = vec![0.0; nx];
+        let mut dl = vec![0.0; nx];
+        for k in 0..=h {
+            let lk = Self::lam_k(k, lambda);
+            for i in 0..ne {
+                let gx = fd.gex[k][i] * lk;
+                let dgx = fd.dgex[k][i] * lk;
+                let mut hf = czero();
+                let mut dhf = czero();
+                let mut hdf = czero();
+                for j in 0..ne {
+                    let f = &afts[j];
+                    let fk = if k == 0 { C64::new(f.force[0], 0.0) } else { C64::new(f.force[2 * k - 1], -f.force[2 * k]) };
+                    let dfk = if k == 0 { C64::new(f.domega[0], 0.0) } else { C64::new(f.domega[2 * k - 1], -f.domega[2 * k]) };
+                    hf += fd.h[k][(i, j)] * fk;
+                    dhf += fd.dh[k][(i, j)] * fk;
+                    hdf += fd.h[k][(i, j)] * dfk;
+                }
+                if k == 0 {
+                    r[i] += -gx.re + hf.re;
+                    dw[i] = -dgx.re + dhf.re + hdf.re;
+                    dl[i] = 0.0;
+                } else {
+                    r[(2 * k - 1) * ne + i] += -gx.re + hf.re;
+                    r[(2 * k) * ne + i] += gx.im - hf.im;
+                    dw[(2 * k - 1) * ne + i] = -dgx.re + dhf.re + hdf.re;
+                    dw[(2 * k) * ne + i] = dgx.im - dhf.im - hdf.im;
+                    dl[(2 * k - 1) * ne + i] = -fd.gex[k][i].re;
+                    dl[(2 * k) * ne + i] = fd.gex[k][i].im;
+                }
+            }
+        }
+        if !derivatives {
+            return Evaluation { residual: r, jacobian: None, d_omega: None, d_lambda: None };
+        }
+        // J = I + Hreal * blockdiag_e(dF_e/dG_e); Hreal per harmonic [[Hr, Hi], [-Hi, Hr]] on (c, s).
+        let mut jac = Mat::<f64>::zeros(nx, nx);
+        for i in 0..nx {
+            jac[(i, i)] = 1.0;
+        }
+        for k in 0..=h {
+            let rows: Vec<usize> = if k == 0 { vec![0] } else { vec![2 * k - 1, 2 * k] };
+            for (ri, &rb) in rows.iter().enumerate() {
+                for (ci, &cb) in rows.iter().enumerate() {
+                    for i in 0..ne {
+                        for j in 0..ne {
+                            let hz = fd.h[k][(i, j)];
+                            let coef = if k == 0 {
+                                hz.re
+                            } else {
+                                match (ri, ci) {
+                                    (0, 0) | (1, 1) => hz.re,
+                                    (0, 1) => hz.im,
+                                    _ => -hz.im,
+                                }
+                            };
+                            if coef == 0.0 {
+                                continue;
+                            }
+                            let a = &afts[j].jac;
+                            for col in 0..nco {
+                                let v = a[cb * nco + col];
+                                if v != 0.0 {
+                                    jac[(rb * ne + i, col * ne + j)] += coef * v;
+                                }
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        Evaluation { residual: r, jacobian: Some(jac), d_omega: Some(dw), d_lambda: Some(dl) }
+    }
+
+    /// Residual (+ derivatives) of the full balance Z^cc Q + W_c F - b(w, lambda) = 0 on the free DOFs.
+    pub fn eval_full(&self, fd: &mut FrequencyData, q: &[f64], lambda: f64, derivatives: bool) -> Evaluation {
+        self.ensure_zreal(fd);
+        let (nc, ne, h) = (self.n_free(), self.elements.len(), self.settings.harmonics);
+        let nco = 2 * h + 1;
+        let nx = nc * nco;
+        let omega = fd.omega;
+        let (zs, dzs) = fd.zreal.as_ref().expect("built");
+        let coords = self.element_coords_full(q, lambda);
+        let afts: Vec<ElementAft> = (0..ne).map(|e| self.element_aft(e, &coords[e], omega, derivatives)).collect();
+        let mut r = vec![0.0; nx];
+        let mut dw = vec![0.0; nx];
+        let mut dl = vec![0.0; nx];
+        for k in 0..=h {
+            let lk = Self::lam_k(k, lambda);
+            let (off, m) = if k == 0 { (0, nc) } else { ((2 * k - 1) * nc, 2 * nc) };
+            let z = &zs[k];
+            let dz = &dzs[k];
+            for i in 0..m {
+                let mut s = 0.0;
+                let mut ds = 0.0;
+                for j in 0..m {
+                    s += z[(i, j)] * q[off + j];
+                    ds += dz[(i, j)] * q[off + j];
+                }
+                r[off + i] = s;
+                dw[off + i] = ds;
+            }
+            // b_k = F_c - Z^co Q^o (times lambda for k >= 1); db/dw = -Z'^co Q^o
+            let f = &fd.factors[k];
+            let mut zq = vec![czero(); nc];
+            self.solver.apply_co(f, false, &self.qo[k], &mut zq);
+            let mut dzq = vec![czero(); nc];
+            self.solver.apply_co(f, true, &self.qo[k], &mut dzq);
+            for i in 0..nc {
+                let b = self.fc[k][i] - zq[i];
+                let db = -dzq[i];
+                if k == 0 {
+                    r[i] -= b.re;
+                    dw[i] -= db.re;
+                } else {
+                    r[off + i] -= lk * b.re;
+                    r[off + nc + i] += lk * b.im;
+                    dw[off + i] -= lk * db.re;
+                    dw[off + nc + i] += lk * db.im;
+                    dl[off + i] = -b.re;
+                    dl[off + nc + i] = b.im;
+                }
+            }
+        }
+        for (e, a) in afts.iter().enumerate() {
+            for &(i, w) in &self.wc[e] {
+                for blk in 0..nco {
+                    r[blk * nc + i] += w * a.force[blk];
+                    dw[blk * nc + i] += w * a.domega[blk];
+                }
+            }
+        }
+        if !derivatives {
+            return Evaluation { residual: r, jacobian: None, d_omega: None, d_lambda: None };
+        }
+        // d(base)/dlambda for elements touching imposed DOFs
+        for (e, a) in afts.iter().enumerate() {
+            if self.wo[e].is_empty() {
+                continue;
+            }
+            let mut db = vec![0.0; nco];
+            for &(i, w) in &self.wo[e] {
+                for k in 1..=h {
+                    db[2 * k - 1] += w * self.qo[k][i].re;
+                    db[2 * k] -= w * self.qo[k][i].im;
+                }
+            }
+            for &(i, w) in &self.wc[e] {
+                for rb in 0..nco {
+                    let s: f64 = (0..nco).map(|c| a.jac[rb * nco + c] * db[c]).sum();
+                    dl[rb * nc + i] += w * s;
+                }
+            }
+        }
+        let mut jac = Mat::<f64>::zeros(nx, nx);
+        for k in 0..=h {
+            let (off, m) = if k == 0 { (0, nc) } else { ((2 * k - 1) * nc, 2 * nc) };
+            for i in 0..m {
+                for j in 0..m {
+                    jac[(off + i, off + j)] = zs[k][(i, j)];
+                }
+            }
+        }
+        for (e, a) in afts.iter().enumerate() {
+            for &(i, wi) in &self.wc[e] {
+                for &(j, wj) in &self.wc[e] {
+                    for rb in 0..nco {
+                        for cb in 0..nco {
+                            let v = a.jac[rb * nco + cb];
+                            if v != 0.0 {
+                                jac[(rb * nc + i, cb * nc + j)] += wi * wj * v;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        Evaluation { residual: r, jacobian: Some(jac), d_omega: Some(dw), d_lambda: Some(dl) }
+    }
+
+    /// Evaluate the configured formulation.
+    pub fn eval(&self, fd: &mut FrequencyData, x: &[f64], lambda: f64, derivatives: bool) -> Evaluation {
+        match self.settings.formulation {
+            Formulation::Condensed => self.eval_condensed(fd, x, lambda, derivatives),
+            Formulation::Full => self.eval_full(fd, x, lambda, derivatives),
+        }
+    }
+
+    /// Linear response (elements inactive) as the initial guess of the configured formulation.
+    pub fn linear_guess(&self, fd: &FrequencyData, lambda: f64) -> Vec<f64> {
+        self.linear_guess_of(self.settings.formulation, fd, lambda)
+    }
+
+    pub fn linear_guess_of(&self, f: Formulation, fd: &FrequencyData, lambda: f64) -> Vec<f64> {
+        let h = self.settings.harmonics;
+        let (m, src) = match f {
+            Formulation::Condensed => (self.elements.len(), &fd.gex),
+            Formulation::Full => (self.n_free(), &fd.qex),
+        };
+        let mut x = vec![0.0; m * (2 * h + 1)];
+        for k in 0..=h {
+            let lk = Self::lam_k(k, lambda);
+            for i in 0..m {
+                let v = src[k][i] * lk;
+                if k == 0 {
+                    x[i] = v.re;
+                } else {
+                    x[(2 * k - 1) * m + i] = v.re;
+                    x[(2 * k) * m + i] = -v.im;
+                }
+            }
+        }
+        x
+    }
+
+    /// Scales (unknown, residual) of the configured formulation from the linear response magnitude.
+    pub fn scales(&self, fd: &FrequencyData, lambda: f64) -> (f64, f64) {
+        let gap = self.elements.iter().fold(0.0f64, |m, e| m.max(e.gap.abs()));
+        match self.settings.formulation {
+            Formulation::Condensed => {
+                let g = self.linear_guess(fd, lambda);
+                let s = g.iter().fold(gap, |m, v| m.max(v.abs())).max(1e-300);
+                (s, s)
+            }
+            Formulation::Full => {
+                let g = self.linear_guess(fd, lambda);
+                let xs = g.iter().fold(gap, |m, v| m.max(v.abs())).max(1e-300);
+                let fs = self.fc.iter().flatten().fold(0.0f64, |m, v| m.max(v.norm()));
+                let fs = if fs > 0.0 {
+                    fs
+                } else {
+                    // imposed-displacement-only excitation: measure forces by Z^co Q^o
+                    let mut m = 0.0f64;
+                    for f in &fd.factors {
+                        let mut zq = vec![czero(); self.n_free()];
+                        self.solver.apply_co(f, false, &self.qo[f.harmonic], &mut zq);
+                        m = zq.iter().fold(m, |a, v| a.max(v.norm()));
+                    }
+                    m.max(1e-300)
+                };
+                (xs, fs)
+            }
+        }
+    }
+
+    /// Element forces (coefficients, per element) at unknowns `x` of the configured formulation.
+    pub fn element_forces(&self, fd: &FrequencyData, x: &[f64], lambda: f64) -> Vec<Vec<f64>> {
+        let coords = self.element_coordinates(x, lambda);
+        (0..self.elements.len()).map(|e| self.element_aft(e, &coords[e], fd.omega, false).force).collect()
+    }
+
+    /// Element coordinate coefficients g_e (with base motion) at unknowns `x`.
+    pub fn element_coordinates(&self, x: &[f64], lambda: f64) -> Vec<Vec<f64>> {
+        let (ne, nco) = (self.elements.len(), self.basis.n_coef());
+        match self.settings.formulation {
+            Formulation::Condensed => (0..ne).map(|e| (0..nco).map(|b| x[b * ne + e]).collect()).collect(),
+            Formulation::Full => self.element_coords_full(x, lambda),
+        }
+    }
+
+    /// Coefficients of all n DOFs (harmonic-major) from the unknowns: the recovery
+    /// q_c,k = q_ex,k - Y_k F_k in the condensed form (hbm-notes, "Condensation").
+    pub fn recover(&self, fd: &FrequencyData, x: &[f64], lambda: f64) -> Vec<f64> {
+        let (n, nc, h) = (self.n_dof(), self.n_free(), self.settings.harmonics);
+        let nco = 2 * h + 1;
+        let mut out = vec![0.0; n * nco];
+        let free = self.solver.free();
+        match self.settings.formulation {
+            Formulation::Full => {
+                for b in 0..nco {
+                    for (l, &i) in free.iter().enumerate() {
+                        out[b * n + i] = x[b * nc + l];
+                    }
+                }
+            }
+            Formulation::Condensed => {
+                let forces = self.element_forces(fd, x, lambda);
+                for k in 0..=h {
+                    let lk = Self::lam_k(k, lambda);
+                    for (l, &i) in free.iter().enumerate() {
+                        let mut q = fd.qex[k][l] * lk;
+                        for (e, f) in forces.iter().enumerate() {
+                            let fk = if k == 0 { C64::new(f[0], 0.0) } else { C64::new(f[2 * k - 1], -f[2 * k]) };
+                            q -= fd.y[k][(l, e)] * fk;
+                        }
+                        if k == 0 {
+                            out[i] = q.re;
+                        } else {
+                            out[(2 * k - 1) * n + i] = q.re;
+                            out[(2 * k) * n + i] = -q.im;
+                        }
+                    }
+                }
+            }
+        }
+        for (l, &i) in self.solver.imposed().iter().enumerate() {
+            for k in 0..=h {
+                let z = self.qo[k][l] * Self::lam_k(k, lambda);
+                if k == 0 {
+                    out[i] = z.re;
+                } else {
+                    out[(2 * k - 1) * n + i] = z.re;
+                    out[(2 * k) * n + i] = -z.im;
+                }
+            }
+        }
+        out
+    }
+
+    /// Reaction forces at the imposed DOFs, R^o = Z^oc Q^c + Z^oo Q^o + W_o F_nl - F^o (the force the
+    /// prescribed motion must apply; thesis eq. 5.4 with the sign correction of hbm-notes), harmonic-major
+    /// coefficients over the imposed DOFs (sorted).
+    pub fn reactions(&self, fd: &FrequencyData, coefficients: &[f64], x: &[f64], lambda: f64) -> Vec<f64> {
+        let (n, h) = (self.n_dof(), self.settings.harmonics);
+        let free = self.solver.free();
+        let imp = self.solver.imposed();
+        let no = imp.len();
+        let nco = 2 * h + 1;
+        let mut out = vec![0.0; no * nco];
+        if no == 0 {
+            return out;
+        }
+        let forces = self.element_forces(fd, x, lambda);
+        let cplx = |v: &[f64], b: usize, k: usize, i: usize| -> C64 {
+            let _ = b;
+            if k == 0 { C64::new(v[i], 0.0) } else { C64::new(v[(2 * k - 1) * n + i], -v[(2 * k) * n + i]) }
+        };
+        for k in 0..=h {
+            let f = &fd.factors[k];
+            let qc: Vec<C64> = free.iter().map(|&i| cplx(coefficients, 0, k, i)).collect();
+            let qo: Vec<C64> = imp.iter().map(|&i| cplx(coefficients, 0, k, i)).collect();
+            let mut r = vec![czero(); no];
+            self.solver.apply_oc(f, &qc, &mut r);
+            self.solver.apply_oo(f, &qo, &mut r);
+            for (e, fe) in forces.iter().enumerate() {
+                let fk = if k == 0 { C64::new(fe[0], 0.0) } else { C64::new(fe[2 * k - 1], -fe[2 * k]) };
+                for &(i, w) in &self.wo[e] {
+                    r[i] += fk * w;
+                }
+            }
+            for i in 0..no {
+                let v = r[i] - self.fo[k][i] * Self::lam_k(k, lambda);
+                if k == 0 {
+                    out[i] = v.re;
+                } else {
+                    out[(2 * k - 1) * no + i] = v.re;
+                    out[(2 * k) * no + i] = -v.im;
+                }
+            }
+        }
+        out
+    }
+
+    /// Solve at fixed `omega` and amplitude scale `lambda` from `initial` (or the linear response).
+    pub fn solve(&self, omega: f64, lambda: f64, initial: Option<&[f64]>) -> Result<Solution, HbmError> {
+        let mut fd = self.frequency_data(omega)?;
+        self.solve_with(&mut fd, lambda, initial)
+    }
+
+    /// As [`Self::solve`] with precomputed frequency data.
+    pub fn solve_with(&self, fd: &mut FrequencyData, lambda: f64, initial: Option<&[f64]>) -> Result<Solution, HbmError> {
+        let nx = self.n_unknowns();
+        let x0 = match initial {
+            Some(x) if x.len() == nx => x.to_vec(),
+            Some(x) => return Err(HbmError::input("initial", format!("has {} unknowns, expected {nx}", x.len()))),
+            None => self.linear_guess(fd, lambda),
+        };
+        let (xs, rs) = self.scales(fd, lambda);
+        let omega = fd.omega;
+        let outcome = {
+            let mut res = |x: &[f64], jac: bool| -> Result<(Vec<f64>, Option<Mat<f64>>), HbmError> {
+                let ev = self.eval(fd, x, lambda, jac);
+                Ok((ev.residual, ev.jacobian))
+            };
+            newton::solve(&mut res, &x0, &vec![xs; nx], rs, &self.settings.newton)?
+        };
+        match outcome {
+            Ok((x, report)) => {
+                let coefficients = self.recover(fd, &x, lambda);
+                Ok(Solution { omega, lambda, coefficients, unknowns: x, newton: report })
+            }
+            Err((_, failure)) => Err(HbmError::NotConverged { omega, failure }),
+        }
+    }
+
+    /// Convert unknowns of the configured formulation into the other formulation's unknowns.
+    pub fn to_full_unknowns(&self, fd: &FrequencyData, x: &[f64], lambda: f64) -> Vec<f64> {
+        match self.settings.formulation {
+            Formulation::Full => x.to_vec(),
+            Formulation::Condensed => {
+                let all = self.recover(fd, x, lambda);
+                let (n, nc) = (self.n_dof(), self.n_free());
+                let mut q = vec![0.0; nc * self.basis.n_coef()];
+                for b in 0..self.basis.n_coef() {
+                    for (l, &i) in self.solver.free().iter().enumerate() {
+                        q[b * nc + l] = all[b * n + i];
+                    }
+                }
+                q
+            }
+        }
+    }
+
+    /// A copy of this problem with another formulation (same linear part, elements and excitation).
+    pub fn with_formulation(&self, f: Formulation) -> Result<HbmProblem, HbmError> {
+        let mut settings = self.settings.clone();
+        settings.formulation = f;
+        Ok(HbmProblem {
+            linear: self.linear.clone(),
+            solver: LinearSolver::new(self.linear.as_ref(), self.solver.imposed())?,
+            basis: self.basis.clone(),
+            elements: self.elements.clone(),
+            wc: self.wc.clone(),
+            wo: self.wo.clone(),
+            fc: self.fc.clone(),
+            fo: self.fo.clone(),
+            qo: self.qo.clone(),
+            settings,
+        })
+    }
+
+    /// Element force velocity Jacobians (dF/dGdot) at full unknowns, for Hill's method.
+    pub(crate) fn element_afts_full(&self, q: &[f64], omega: f64, lambda: f64) -> Vec<ElementAft> {
+        let coords = self.element_coords_full(q, lambda);
+        (0..self.elements.len()).map(|e| self.element_aft(e, &coords[e], omega, true)).collect()
+    }
+
+    pub(crate) fn wc(&self) -> &[Vec<(usize, f64)>] {
+        &self.wc
+    }
+}

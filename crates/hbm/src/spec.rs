@@ -1,0 +1,400 @@
+//! The user-facing system definition (TOML for the CLI, dicts via serde_json for Python): serde types,
+//! validation with messages that name the field, and construction of the [`HbmProblem`].
+//!
+//! Schema (docs/hbm.md has the full description):
+//! ```toml
+//! [system]
+//! mass = [[1.0, 0.0], [0.0, 1.0]]
+//! damping = [[0.06, -0.03], [-0.03, 0.06]]
+//! stiffness = [[2.0, -1.0], [-1.0, 2.0]]
+//! [excitation]             # f(t) = cos * cos(w t) + sin * sin(w t) (+ static)
+//! cos = [0.0, 0.1]
+//! [[nonlinear]]
+//! type = "unilateral_spring"
+//! direction = [1.0, 0.0]
+//! stiffness = 100.0
+//! gap = 1.0
+//! [hbm]
+//! harmonics = 21
+//! samples = 1024
+//! [continuation]
+//! from = 0.8
+//! to = 0.5
+//! step = 0.0085
+//! ```
+
+use crate::continuation::{continue_branch, Branch, ContinuationSettings, Progress};
+use crate::elements::{Law, NonlinearElement, Regularization};
+use crate::error::HbmError;
+use crate::fourier::default_samples;
+use crate::linear::ConstantMdk;
+use crate::newton::NewtonSettings;
+use crate::problem::{Excitation, Formulation, HbmProblem, HbmSettings};
+use num_complex::Complex64 as C64;
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MatricesSpec {
+    pub mass: Vec<Vec<f64>>,
+    #[serde(default)]
+    pub damping: Option<Vec<Vec<f64>>>,
+    pub stiffness: Vec<Vec<f64>>,
+}
+
+/// A higher force harmonic: f += cos * cos(k w t) + sin * sin(k w t).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForceHarmonicSpec {
+    pub harmonic: usize,
+    #[serde(default)]
+    pub cos: Option<Vec<f64>>,
+    #[serde(default)]
+    pub sin: Option<Vec<f64>>,
+}
+
+/// Imposed displacement of one DOF (1-based): q = static + cos cos(w t) + sin sin(w t).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ImposedSpec {
+    pub dof: usize,
+    #[serde(default, rename = "static")]
+    pub static_: f64,
+    #[serde(default)]
+    pub cos: f64,
+    #[serde(default)]
+    pub sin: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct ExcitationSpec {
+    #[serde(default)]
+    pub cos: Option<Vec<f64>>,
+    #[serde(default)]
+    pub sin: Option<Vec<f64>>,
+    #[serde(default, rename = "static")]
+    pub static_: Option<Vec<f64>>,
+    #[serde(default)]
+    pub harmonics: Vec<ForceHarmonicSpec>,
+    #[serde(default)]
+    pub imposed: Vec<ImposedSpec>,
+}
+
+fn default_form() -> Regularization {
+    Regularization::Tanh
+}
+fn default_parameter() -> f64 {
+    1000.0
+}
+
+/// One nonlinear element; `type` selects the law, `direction` is W over all DOFs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum NonlinearSpec {
+    UnilateralSpring {
+        direction: Vec<f64>,
+        stiffness: f64,
+        #[serde(default)]
+        gap: f64,
+    },
+    RegularizedUnilateral {
+        direction: Vec<f64>,
+        stiffness: f64,
+        #[serde(default)]
+        gap: f64,
+        #[serde(default = "default_form")]
+        form: Regularization,
+        /// Regularisation parameter p [1/length]; the thesis uses 1000.
+        #[serde(default = "default_parameter")]
+        parameter: f64,
+    },
+    CubicSpring {
+        direction: Vec<f64>,
+        stiffness: f64,
+        #[serde(default)]
+        gap: f64,
+    },
+    Polynomial {
+        direction: Vec<f64>,
+        /// Coefficients of u, u^2, u^3, ...
+        coefficients: Vec<f64>,
+        #[serde(default)]
+        gap: f64,
+    },
+    TanhFriction {
+        direction: Vec<f64>,
+        friction_force: f64,
+        velocity_scale: f64,
+    },
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HbmSpec {
+    pub harmonics: i64,
+    #[serde(default)]
+    pub samples: Option<i64>,
+    #[serde(default)]
+    pub formulation: Formulation,
+    #[serde(default)]
+    pub newton: NewtonSettings,
+}
+
+/// The whole system definition.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SystemSpec {
+    pub system: MatricesSpec,
+    #[serde(default)]
+    pub excitation: ExcitationSpec,
+    #[serde(default)]
+    pub nonlinear: Vec<NonlinearSpec>,
+    pub hbm: HbmSpec,
+    #[serde(default)]
+    pub continuation: Option<ContinuationSettings>,
+}
+
+fn check_square(name: &str, a: &[Vec<f64>], n: usize, symmetric: bool) -> Result<(), HbmError> {
+    if a.len() != n {
+        return Err(HbmError::input(format!("system.{name}"), format!("has {} rows, expected {n} (the size of system.stiffness)", a.len())));
+    }
+    let mut amax = 0.0f64;
+    for (i, row) in a.iter().enumerate() {
+        if row.len() != n {
+            return Err(HbmError::input(format!("system.{name}[{i}]"), format!("has {} entries, expected {n} (matrix must be square)", row.len())));
+        }
+        for (j, v) in row.iter().enumerate() {
+            if !v.is_finite() {
+                return Err(HbmError::input(format!("system.{name}[{i}][{j}]"), format!("non-finite value {v}")));
+            }
+            amax = amax.max(v.abs());
+        }
+    }
+    if symmetric {
+        for i in 0..n {
+            for j in 0..i {
+                if (a[i][j] - a[j][i]).abs() > 1e-9 * amax {
+                    return Err(HbmError::input(
+                        format!("system.{name}"),
+                        format!("must be symmetric: [{i}][{j}] = {} but [{j}][{i}] = {}", a[i][j], a[j][i]),
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn check_vec(field: &str, v: &[f64], n: usize) -> Result<(), HbmError> {
+    if v.len() != n {
+        return Err(HbmError::input(field, format!("has {} entries, expected {n} (one per DOF)", v.len())));
+    }
+    if let Some((i, x)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+        return Err(HbmError::input(format!("{field}[{i}]"), format!("non-finite value {x}")));
+    }
+    Ok(())
+}
+
+impl SystemSpec {
+    pub fn from_toml_str(s: &str) -> Result<Self, HbmError> {
+        let spec: SystemSpec = toml::from_str(s).map_err(|e| HbmError::input("toml", e.to_string()))?;
+        spec.validate()?;
+        Ok(spec)
+    }
+
+    pub fn from_json_str(s: &str) -> Result<Self, HbmError> {
+        let spec: SystemSpec = serde_json::from_str(s).map_err(|e| HbmError::input("json", e.to_string()))?;
+        spec.validate()?;
+        Ok(spec)
+    }
+
+    pub fn n_dof(&self) -> usize {
+        self.system.stiffness.len()
+    }
+
+    pub fn validate(&self) -> Result<(), HbmError> {
+        let n = self.n_dof();
+        if n == 0 {
+            return Err(HbmError::input("system.stiffness", "is empty"));
+        }
+        check_square("stiffness", &self.system.stiffness, n, true)?;
+        check_square("mass", &self.system.mass, n, true)?;
+        if let Some(d) = &self.system.damping {
+            check_square("damping", d, n, false)?;
+        }
+        let ex = &self.excitation;
+        for (name, v) in [("cos", &ex.cos), ("sin", &ex.sin), ("static", &ex.static_)] {
+            if let Some(v) = v {
+                check_vec(&format!("excitation.{name}"), v, n)?;
+            }
+        }
+        let h = self.hbm.harmonics;
+        if h <= 0 {
+            return Err(HbmError::input("hbm.harmonics", format!("must be a positive integer, got {h}")));
+        }
+        if let Some(s) = self.hbm.samples {
+            if s < 2 * h + 1 {
+                return Err(HbmError::input("hbm.samples", format!("{s} samples cannot resolve {h} harmonics (need at least 2H+1 = {})", 2 * h + 1)));
+            }
+        }
+        for (i, fh) in ex.harmonics.iter().enumerate() {
+            if fh.harmonic == 0 || fh.harmonic as i64 > h {
+                return Err(HbmError::input(format!("excitation.harmonics[{i}].harmonic"), format!("must be in 1..={h}, got {}", fh.harmonic)));
+            }
+            for (name, v) in [("cos", &fh.cos), ("sin", &fh.sin)] {
+                if let Some(v) = v {
+                    check_vec(&format!("excitation.harmonics[{i}].{name}"), v, n)?;
+                }
+            }
+        }
+        let mut seen = vec![false; n];
+        for (i, im) in ex.imposed.iter().enumerate() {
+            if im.dof == 0 || im.dof > n {
+                return Err(HbmError::input(format!("excitation.imposed[{i}].dof"), format!("must be in 1..={n} (1-based), got {}", im.dof)));
+            }
+            if seen[im.dof - 1] {
+                return Err(HbmError::input(format!("excitation.imposed[{i}].dof"), format!("DOF {} is imposed twice", im.dof)));
+            }
+            seen[im.dof - 1] = true;
+            if ![im.static_, im.cos, im.sin].iter().all(|v| v.is_finite()) {
+                return Err(HbmError::input(format!("excitation.imposed[{i}]"), "non-finite value"));
+            }
+        }
+        for (e, el) in self.nonlinear.iter().enumerate() {
+            let f = |name: &str| format!("nonlinear[{e}].{name}");
+            let pos = |name: &str, v: f64| -> Result<(), HbmError> {
+                if v > 0.0 && v.is_finite() { Ok(()) } else { Err(HbmError::input(f(name), format!("must be positive, got {v}"))) }
+            };
+            let fin = |name: &str, v: f64| -> Result<(), HbmError> {
+                if v.is_finite() { Ok(()) } else { Err(HbmError::input(f(name), format!("must be finite, got {v}"))) }
+            };
+            let dir = match el {
+                NonlinearSpec::UnilateralSpring { direction, stiffness, gap } => {
+                    pos("stiffness", *stiffness)?;
+                    fin("gap", *gap)?;
+                    direction
+                }
+                NonlinearSpec::RegularizedUnilateral { direction, stiffness, gap, parameter, .. } => {
+                    pos("stiffness", *stiffness)?;
+                    fin("gap", *gap)?;
+                    pos("parameter", *parameter)?;
+                    direction
+                }
+                NonlinearSpec::CubicSpring { direction, stiffness, gap } => {
+                    fin("stiffness", *stiffness)?;
+                    fin("gap", *gap)?;
+                    direction
+                }
+                NonlinearSpec::Polynomial { direction, coefficients, gap } => {
+                    if coefficients.is_empty() {
+                        return Err(HbmError::input(f("coefficients"), "must not be empty"));
+                    }
+                    for c in coefficients {
+                        fin("coefficients", *c)?;
+                    }
+                    fin("gap", *gap)?;
+                    direction
+                }
+                NonlinearSpec::TanhFriction { direction, friction_force, velocity_scale } => {
+                    fin("friction_force", *friction_force)?;
+                    pos("velocity_scale", *velocity_scale)?;
+                    direction
+                }
+            };
+            check_vec(&f("direction"), dir, n)?;
+            if dir.iter().all(|&w| w == 0.0) {
+                return Err(HbmError::input(f("direction"), "must not be all zero"));
+            }
+            if dir.iter().enumerate().all(|(i, &w)| w == 0.0 || seen[i]) {
+                return Err(HbmError::input(f("direction"), "acts only on imposed DOFs"));
+            }
+        }
+        if let Some(c) = &self.continuation {
+            c.validate()?;
+        }
+        Ok(())
+    }
+
+    pub fn hbm_settings(&self) -> HbmSettings {
+        let h = self.hbm.harmonics.max(1) as usize;
+        HbmSettings {
+            harmonics: h,
+            samples: self.hbm.samples.map(|s| s as usize).unwrap_or_else(|| default_samples(h)),
+            formulation: self.hbm.formulation,
+            newton: self.hbm.newton,
+        }
+    }
+
+    pub fn elements(&self) -> Vec<NonlinearElement> {
+        self.nonlinear
+            .iter()
+            .map(|el| match el {
+                NonlinearSpec::UnilateralSpring { direction, stiffness, gap } => {
+                    NonlinearElement { law: Law::Unilateral { stiffness: *stiffness }, direction: direction.clone(), gap: *gap }
+                }
+                NonlinearSpec::RegularizedUnilateral { direction, stiffness, gap, form, parameter } => NonlinearElement {
+                    law: Law::RegularizedUnilateral { stiffness: *stiffness, form: *form, parameter: *parameter },
+                    direction: direction.clone(),
+                    gap: *gap,
+                },
+                NonlinearSpec::CubicSpring { direction, stiffness, gap } => {
+                    NonlinearElement { law: Law::Cubic { stiffness: *stiffness }, direction: direction.clone(), gap: *gap }
+                }
+                NonlinearSpec::Polynomial { direction, coefficients, gap } => {
+                    NonlinearElement { law: Law::Polynomial { coefficients: coefficients.clone() }, direction: direction.clone(), gap: *gap }
+                }
+                NonlinearSpec::TanhFriction { direction, friction_force, velocity_scale } => NonlinearElement {
+                    law: Law::TanhFriction { friction_force: *friction_force, velocity_scale: *velocity_scale },
+                    direction: direction.clone(),
+                    gap: 0.0,
+                },
+            })
+            .collect()
+    }
+
+    pub fn excitation(&self) -> Excitation {
+        let n = self.n_dof();
+        let ex = &self.excitation;
+        let z = vec![0.0; n];
+        let mut force = Vec::new();
+        if let Some(s) = &ex.static_ {
+            force.push((0, s.iter().map(|&v| C64::new(v, 0.0)).collect()));
+        }
+        let c = ex.cos.as_ref().unwrap_or(&z);
+        let s = ex.sin.as_ref().unwrap_or(&z);
+        force.push((1, c.iter().zip(s.iter()).map(|(&c, &s)| C64::new(c, -s)).collect()));
+        for fh in &ex.harmonics {
+            let c = fh.cos.as_ref().unwrap_or(&z);
+            let s = fh.sin.as_ref().unwrap_or(&z);
+            force.push((fh.harmonic, c.iter().zip(s.iter()).map(|(&c, &s)| C64::new(c, -s)).collect()));
+        }
+        let imposed_dofs: Vec<usize> = ex.imposed.iter().map(|i| i.dof - 1).collect();
+        let mut imposed = Vec::new();
+        if !imposed_dofs.is_empty() {
+            imposed.push((0, ex.imposed.iter().map(|i| C64::new(i.static_, 0.0)).collect()));
+            imposed.push((1, ex.imposed.iter().map(|i| C64::new(i.cos, -i.sin)).collect()));
+        }
+        Excitation { force, imposed_dofs, imposed }
+    }
+
+    /// Validate and build the harmonic balance problem.
+    pub fn build(&self) -> Result<HbmProblem, HbmError> {
+        self.validate()?;
+        let n = self.n_dof();
+        let zero = vec![vec![0.0; n]; n];
+        let d = self.system.damping.as_ref().unwrap_or(&zero);
+        let lin = ConstantMdk::from_dense(&self.system.mass, d, &self.system.stiffness)?;
+        HbmProblem::new(Arc::new(lin), self.elements(), &self.excitation(), self.hbm_settings())
+    }
+
+    /// Build and run the `[continuation]` of this system.
+    pub fn run(&self, progress: &mut dyn FnMut(&Progress) -> bool) -> Result<Branch, HbmError> {
+        let Some(c) = &self.continuation else {
+            return Err(HbmError::input("continuation", "missing [continuation] table (from, to, step)"));
+        };
+        let problem = self.build()?;
+        continue_branch(&problem, c, progress)
+    }
+}

@@ -1,0 +1,142 @@
+//! Stability by Hill's method (Krack & Gross ch. 5.2; hbm-notes "Stability (Hill)").
+//!
+//! Perturbing the periodic solution by e^{lambda t} p(t) gives the quadratic eigenproblem
+//! [lambda^2 (I (x) M) + lambda (2 Nabla (x) M + I (x) D + dF/dQdot) + J] P = 0 with J = dR/dQ of the full
+//! harmonic balance. It is linearised to the standard eigenproblem of
+//! [[0, I], [-Mt^-1 J, -Mt^-1 Ct]] (size 2 n (2H+1)) and the 2n exponents with the smallest |Im lambda|
+//! are kept as the Floquet exponents; Floquet multipliers mu = exp(lambda 2 pi / omega).
+
+use crate::error::HbmError;
+use crate::problem::{FrequencyData, HbmProblem};
+use faer::linalg::solvers::Solve;
+use faer::Mat;
+use num_complex::Complex64 as C64;
+use serde::{Deserialize, Serialize};
+
+/// Kind of a stability change between two neighbouring branch points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Bifurcation {
+    /// A real multiplier through +1 (turning point / branch point).
+    Fold,
+    /// A real multiplier through -1.
+    PeriodDoubling,
+    /// A complex pair of multipliers through the unit circle.
+    NeimarkSacker,
+}
+
+/// Hill stability of one periodic solution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Stability {
+    pub stable: bool,
+    /// Selected Floquet exponents as (Re, Im).
+    pub exponents: Vec<(f64, f64)>,
+    /// The exponent with the largest real part.
+    pub critical: (f64, f64),
+}
+
+impl Stability {
+    /// Classify the critical exponent by its multiplier's angle (|Im lambda| / omega near 0: +1, near 1/2: -1).
+    pub fn classify(&self, omega: f64) -> Bifurcation {
+        let r = self.critical.1.abs() / omega;
+        if r < 0.05 {
+            Bifurcation::Fold
+        } else if (r - 0.5).abs() < 0.05 {
+            Bifurcation::PeriodDoubling
+        } else {
+            Bifurcation::NeimarkSacker
+        }
+    }
+}
+
+/// Largest size 2 n (2H+1) for which the dense Hill eigenproblem is attempted.
+pub const HILL_MAX: usize = 3000;
+
+/// Hill stability at the full (uncondensed) unknowns `q` of `full` (a problem in the Full formulation).
+pub fn hill(full: &HbmProblem, fd: &mut FrequencyData, q: &[f64], lambda: f64) -> Result<Stability, HbmError> {
+    let lin = full.linear();
+    let (Some(mv), Some(dv)) = (lin.mass_values(), lin.damping_values()) else {
+        return Err(HbmError::input("stability", "the linear part provides no constant mass/damping matrices for Hill's method"));
+    };
+    let solver = full.linear_solver();
+    let m = solver.dense_cc_real(&mv);
+    let d = solver.dense_cc_real(&dv);
+    let nc = full.n_free();
+    let nco = full.basis().n_coef();
+    let nx = nc * nco;
+    if 2 * nx > HILL_MAX {
+        return Err(HbmError::input("stability", format!("Hill matrix of size {} exceeds {HILL_MAX}; reduce the model first", 2 * nx)));
+    }
+    let omega = fd.omega;
+    let ev = full.eval_full(fd, q, lambda, true);
+    let j = ev.jacobian.expect("requested");
+    let afts = full.element_afts_full(q, omega, lambda);
+    // Ct = 2 Nabla (x) M + I (x) D + W A_v W^T
+    let nab = full.basis().derivative_matrix(omega);
+    let mut ct = Mat::<f64>::zeros(nx, nx);
+    for b in 0..nco {
+        for i in 0..nc {
+            for jj in 0..nc {
+                ct[(b * nc + i, b * nc + jj)] += d[(i, jj)];
+            }
+        }
+        for b2 in 0..nco {
+            let nb = nab[b * nco + b2];
+            if nb != 0.0 {
+                for i in 0..nc {
+                    for jj in 0..nc {
+                        ct[(b * nc + i, b2 * nc + jj)] += 2.0 * nb * m[(i, jj)];
+                    }
+                }
+            }
+        }
+    }
+    for (e, a) in afts.iter().enumerate() {
+        if !full.elements()[e].law.velocity_dependent() {
+            continue;
+        }
+        for &(i, wi) in &full.wc()[e] {
+            for &(jj, wj) in &full.wc()[e] {
+                for rb in 0..nco {
+                    for cb in 0..nco {
+                        ct[(rb * nc + i, cb * nc + jj)] += wi * wj * a.jac_velocity[rb * nco + cb];
+                    }
+                }
+            }
+        }
+    }
+    // Mt^-1 applied blockwise: solve M X_b = rhs_b for every harmonic block b.
+    let lu = m.partial_piv_lu();
+    let u = lu.U();
+    let maxd = (0..nc).map(|i| u[(i, i)].abs()).fold(0.0, f64::max);
+    let mind = (0..nc).map(|i| u[(i, i)].abs()).fold(f64::INFINITY, f64::min);
+    if !(mind > 1e-13 * maxd) {
+        return Err(HbmError::input("stability", "mass matrix of the free DOFs is singular (massless DOFs); Hill's method needs M invertible"));
+    }
+    let minv_apply = |a: &Mat<f64>| -> Mat<f64> {
+        let mut out = Mat::<f64>::zeros(nx, nx);
+        for b in 0..nco {
+            let mut blk = a.subrows(b * nc, nc).to_owned();
+            lu.solve_in_place(blk.as_mut());
+            out.subrows_mut(b * nc, nc).copy_from(&blk);
+        }
+        out
+    };
+    let mj = minv_apply(&j);
+    let mc = minv_apply(&ct);
+    let mut a = Mat::<f64>::zeros(2 * nx, 2 * nx);
+    for i in 0..nx {
+        a[(i, nx + i)] = 1.0;
+        for jj in 0..nx {
+            a[(nx + i, jj)] = -mj[(i, jj)];
+            a[(nx + i, nx + jj)] = -mc[(i, jj)];
+        }
+    }
+    let eig: Vec<C64> = a.eigenvalues().map_err(|e| HbmError::Linear(format!("Hill eigenvalues: {e:?}")))?;
+    let mut sel = eig.clone();
+    sel.sort_by(|x, y| x.im.abs().total_cmp(&y.im.abs()).then(y.re.total_cmp(&x.re)));
+    sel.truncate(2 * nc);
+    let critical = sel.iter().copied().max_by(|x, y| x.re.total_cmp(&y.re)).unwrap_or(C64::new(f64::NEG_INFINITY, 0.0));
+    let tol = 1e-7 * omega.max(1e-12);
+    Ok(Stability { stable: critical.re < tol, exponents: sel.iter().map(|z| (z.re, z.im)).collect(), critical: (critical.re, critical.im) })
+}
