@@ -22,7 +22,7 @@ pub use atomic::{modify_atomic, open_read, write_atomic};
 pub use error::{Result, StoreError};
 pub use h5util::AttrValue;
 pub use hbm::{BranchMarker, BranchRecord, SolutionRecord};
-pub use hydro::{HydroRecord, DOF_NAMES};
+pub use hydro::{load_hydro_database, save_hydro_database, HydroRecord, WaveRecord, DOF_NAMES};
 pub use modal::ModalRecord;
 pub use record::{kind_of, Record, CREATED_BY, SCHEMA_VERSION};
 pub use study::{ArrayResult, CaseRecord, CaseResult, CaseStatus, CaseSummary, StudyFile};

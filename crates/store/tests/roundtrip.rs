@@ -105,72 +105,44 @@ fn modal() -> ModalRecord {
 }
 
 fn hydro(nw: usize, nh: usize, full: bool) -> HydroRecord {
-    let cplx = |seed, len: usize| {
-        let v = awkward(seed, 2 * len);
-        Array3::from_shape_fn((nh, nw, 6), |(i, j, k)| {
-            let p = (i * nw + j) * 6 + k;
-            Complex64::new(v[2 * p], v[2 * p + 1])
-        })
+    let cplx = |seed| {
+        let v = awkward(seed, 2 * nh * nw * 6);
+        WaveRecord {
+            values: Array3::from_shape_fn((nh, nw, 6), |(i, j, k)| {
+                let p = (i * nw + j) * 6 + k;
+                Complex64::new(v[2 * p], v[2 * p + 1])
+            }),
+            dof_present: [true, false, true, false, true, seed % 2 == 0],
+        }
     };
-    let mut am = Array3::from_shape_vec((nw, 6, 6), awkward(20, nw * 36)).unwrap();
-    am[[0, 1, 1]] = f64::NAN; // absent sway
     let m66 = |s| Array2::from_shape_vec((6, 6), awkward(s, 36)).unwrap();
     HydroRecord {
         omega: Array1::linspace(0.1, 2.0, nw),
         heading: Array1::from_iter((0..nh).map(|i| std::f64::consts::PI * i as f64)),
-        added_mass: am,
+        dof_present: [true, false, true, false, true, false],
+        added_mass: Array3::from_shape_vec((nw, 6, 6), awkward(20, nw * 36)).unwrap(),
         damping: Array3::from_shape_vec((nw, 6, 6), awkward(21, nw * 36)).unwrap(),
-        hydrostatic: m66(22),
-        excitation: cplx(23, nh * nw * 6),
+        hydrostatic: Some(m66(22)),
+        excitation: Some(cplx(23)),
         added_mass_zero: full.then(|| m66(24)),
         added_mass_infinite: full.then(|| m66(25)),
-        froude_krylov: full.then(|| cplx(26, nh * nw * 6)),
-        diffraction: full.then(|| cplx(27, nh * nw * 6)),
-        rao: full.then(|| cplx(28, nh * nw * 6)),
+        froude_krylov: full.then(|| cplx(26)),
+        diffraction: full.then(|| cplx(27)),
+        rao: full.then(|| cplx(28)),
         mass_matrix: full.then(|| m66(29)),
-        dof_present: [true, false, true, false, true, false],
         reference_point: [85.5, 0.0, -1.0 / 3.0],
         rho: 1025.0,
         gravity: 9.80665,
-        water_depth: if full { f64::INFINITY } else { 30.0 },
-        source: "reference-vessel.1 (WAMIT format, Capytaine 2.x)".into(),
+        water_depth: if full { None } else { Some(30.0) },
+        source_format: "wamit".into(),
+        source_files: vec!["mc_like.1".into(), "mc_like.3".into()],
+        source_notes: if full {
+            vec!["ρ from --rho".into()]
+        } else {
+            vec![]
+        },
         metadata: BTreeMap::from([("panels".to_string(), AttrValue::Int(1964))]),
     }
-}
-
-/// NaN != NaN, so compare hydro records through their bit patterns.
-fn hydro_bits_eq(a: &HydroRecord, b: &HydroRecord) -> bool {
-    let f = |x: &Array3<f64>| x.iter().copied().collect::<Vec<_>>();
-    let c = |x: &Array3<Complex64>| x.iter().flat_map(|z| [z.re, z.im]).collect::<Vec<_>>();
-    let oc = |x: &Option<Array3<Complex64>>| x.as_ref().map(c);
-    let om = |x: &Option<Array2<f64>>| x.as_ref().map(|m| m.iter().copied().collect::<Vec<_>>());
-    let opt_eq = |x: Option<Vec<f64>>, y: Option<Vec<f64>>| match (x, y) {
-        (None, None) => true,
-        (Some(x), Some(y)) => bits_eq(&x, &y),
-        _ => false,
-    };
-    bits_eq(a.omega.as_slice().unwrap(), b.omega.as_slice().unwrap())
-        && bits_eq(a.heading.as_slice().unwrap(), b.heading.as_slice().unwrap())
-        && bits_eq(&f(&a.added_mass), &f(&b.added_mass))
-        && bits_eq(&f(&a.damping), &f(&b.damping))
-        && bits_eq(
-            a.hydrostatic.as_slice().unwrap(),
-            b.hydrostatic.as_slice().unwrap(),
-        )
-        && bits_eq(&c(&a.excitation), &c(&b.excitation))
-        && opt_eq(om(&a.added_mass_zero), om(&b.added_mass_zero))
-        && opt_eq(om(&a.added_mass_infinite), om(&b.added_mass_infinite))
-        && opt_eq(om(&a.mass_matrix), om(&b.mass_matrix))
-        && opt_eq(oc(&a.froude_krylov), oc(&b.froude_krylov))
-        && opt_eq(oc(&a.diffraction), oc(&b.diffraction))
-        && opt_eq(oc(&a.rao), oc(&b.rao))
-        && a.dof_present == b.dof_present
-        && bits_eq(&a.reference_point, &b.reference_point)
-        && a.rho.to_bits() == b.rho.to_bits()
-        && a.gravity.to_bits() == b.gravity.to_bits()
-        && a.water_depth.to_bits() == b.water_depth.to_bits()
-        && a.source == b.source
-        && a.metadata == b.metadata
 }
 
 #[test]
@@ -242,17 +214,13 @@ fn modal_round_trip() {
 }
 
 #[test]
-fn hydro_round_trip_with_nan_and_infinite_depth() {
+fn hydro_record_round_trip_with_optional_parts_and_infinite_depth() {
     let dir = tempfile::tempdir().unwrap();
     for full in [false, true] {
         let p = dir.path().join(format!("h{full}.h5"));
         let h = hydro(20, 2, full);
         h.save(&p).unwrap();
-        let r = HydroRecord::load(&p).unwrap();
-        assert!(
-            hydro_bits_eq(&h, &r),
-            "hydro round trip differs (full = {full})"
-        );
+        assert_eq!(HydroRecord::load(&p).unwrap(), h, "full = {full}");
     }
 }
 
@@ -417,4 +385,23 @@ fn concurrent_appends_from_threads_lose_no_case() {
         }
     });
     assert_eq!(study.cases().unwrap().len(), 20);
+}
+
+/// The real reference-vessel database (WAMIT files read by the hydro crate) survives HDF5 unchanged.
+#[test]
+fn reference_vessel_database_round_trip() {
+    let prefix = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../data/reference-vessel/mc_like");
+    let db = shipcargo_hydro::load(
+        &[prefix],
+        shipcargo_hydro::Format::Wamit,
+        &shipcargo_hydro::LoadOptions::default(),
+    )
+    .unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("mc_like.h5");
+    save_hydro_database(&p, &db).unwrap();
+    let back = load_hydro_database(&p).unwrap();
+    assert_eq!(back, db);
+    assert!(db.excitation.is_some() && db.hydrostatic.is_some());
 }
