@@ -147,7 +147,11 @@ pub fn solve_dispersion(
     }
     if alpha >= 20.0 {
         // y >= alpha >= 20 makes tanh y = 1 in f64 (1 - tanh 20 = 8e-18 < eps/2): the deep-water value
-        return Ok(DispersionSolution { k: omega * omega / g, iterations: 0, residual: 0.0 });
+        return Ok(DispersionSolution {
+            k: omega * omega / g,
+            iterations: 0,
+            residual: 0.0,
+        });
     }
     let f = |y: f64| y * y.tanh() - alpha;
     let mut lo = alpha.max(alpha.sqrt());
@@ -177,7 +181,7 @@ pub fn solve_dispersion(
         // d/dy (y tanh y) = tanh y + y sech^2 y = tanh y + y (1 - tanh^2 y)
         let dfy = t + y * (1.0 - t * t);
         let mut y_new = y - fy / dfy;
-        if !(y_new >= lo && y_new <= hi) || !y_new.is_finite() {
+        if !(lo..=hi).contains(&y_new) {
             y_new = 0.5 * (lo + hi);
         }
         let step = (y_new - y).abs();
