@@ -1,9 +1,33 @@
 //! `shipcargo._core`: the pyo3 extension module behind the `shipcargo` Python package.
+//!
+//! Thin bindings: inputs arrive as the JSON form of the CLI's schemas (built by the pure-Python layer),
+//! results leave as numpy arrays. Library errors become the exceptions of `shipcargo.errors`
+//! (`InputError` is a `ValueError` naming the argument/field, `ConvergenceError` carries Newton's
+//! diagnostics); pyo3 turns any remaining Rust panic into a `PanicException` instead of aborting.
+
+mod beam;
+mod errors;
+mod hbm;
+mod hydro;
 
 use pyo3::prelude::*;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_function(wrap_pyfunction!(hbm::hbm_validate, m)?)?;
+    m.add_function(wrap_pyfunction!(hbm::hbm_solve, m)?)?;
+    m.add_function(wrap_pyfunction!(hbm::hbm_continue, m)?)?;
+    m.add_class::<hbm::PySolution>()?;
+    m.add_class::<hbm::PyBranch>()?;
+    m.add_function(wrap_pyfunction!(hydro::hydro_read_wamit, m)?)?;
+    m.add_function(wrap_pyfunction!(hydro::hydro_read_table, m)?)?;
+    m.add_function(wrap_pyfunction!(hydro::hydro_load, m)?)?;
+    m.add_function(wrap_pyfunction!(hydro::hydro_from_arrays, m)?)?;
+    m.add_class::<hydro::PyHydro>()?;
+    m.add_function(wrap_pyfunction!(beam::beam_model_from_toml, m)?)?;
+    m.add_function(wrap_pyfunction!(beam::beam_model_from_json, m)?)?;
+    m.add_class::<beam::PyBeamModel>()?;
+    m.add_class::<beam::PyModal>()?;
     Ok(())
 }

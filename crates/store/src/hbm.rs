@@ -30,6 +30,8 @@ pub struct BranchMarker {
     pub amplitude: Vec<f64>,
     /// `"fold"`, `"period_doubling"`, `"neimark_sacker"`, ...
     pub kind: String,
+    /// For stability changes: whether the branch becomes stable there; `None` for folds.
+    pub becomes_stable: Option<bool>,
 }
 
 /// A continuation branch as stored. `n` points, `n_dof` DOFs, `H` harmonics.
@@ -147,11 +149,12 @@ fn read_markers(parent: &Group, name: &str) -> Result<Vec<BranchMarker>> {
     let om = read_ds::<f64, Ix1>(&g, "omega")?;
     let amp = read_ds::<f64, Ix2>(&g, "amplitude")?;
     let kind = read_ds::<VarLenUnicode, Ix1>(&g, "kind")?;
+    let bs = read_ds::<i8, Ix1>(&g, "becomes_stable")?;
     let n = idx.len();
-    if om.len() != n || amp.nrows() != n || kind.len() != n {
+    if om.len() != n || amp.nrows() != n || kind.len() != n || bs.len() != n {
         return Err(crate::error::schema(
             g.name(),
-            "point_index, omega, amplitude and kind differ in length",
+            "point_index, omega, amplitude, kind and becomes_stable differ in length",
         ));
     }
     Ok((0..n)
@@ -160,6 +163,11 @@ fn read_markers(parent: &Group, name: &str) -> Result<Vec<BranchMarker>> {
             omega: om[i],
             amplitude: amp.row(i).to_vec(),
             kind: kind[i].as_str().to_owned(),
+            becomes_stable: match bs[i] {
+                1 => Some(true),
+                0 => Some(false),
+                _ => None,
+            },
         })
         .collect())
 }
@@ -477,5 +485,186 @@ impl Record for SolutionRecord {
         rec.validate()
             .map_err(|e| crate::error::schema(g.name(), e.to_string()))?;
         Ok(rec)
+    }
+}
+
+// ---- conversions from the hbm crate's results ------------------------------------------------------------
+
+use shipcargo_hbm::{Bifurcation, Branch, Parameter, Termination};
+
+/// Flattens a serde-serialisable settings struct into attribute values, `prefix_field_subfield`; `null`s
+/// are skipped. Generic so that new solver settings are stored without touching the store.
+pub fn flatten_settings(
+    prefix: &str,
+    value: &serde_json::Value,
+    out: &mut BTreeMap<String, AttrValue>,
+) {
+    use serde_json::Value;
+    match value {
+        Value::Null => {}
+        Value::Bool(b) => {
+            out.insert(prefix.to_owned(), AttrValue::Bool(*b));
+        }
+        Value::Number(n) => {
+            let v = match (n.as_i64(), n.as_f64()) {
+                (Some(i), _) => AttrValue::Int(i),
+                (None, Some(f)) => AttrValue::Float(f),
+                _ => AttrValue::Text(n.to_string()),
+            };
+            out.insert(prefix.to_owned(), v);
+        }
+        Value::String(s) => {
+            out.insert(prefix.to_owned(), AttrValue::Text(s.clone()));
+        }
+        Value::Array(_) => {
+            out.insert(prefix.to_owned(), AttrValue::Text(value.to_string()));
+        }
+        Value::Object(m) => {
+            for (k, v) in m {
+                let key = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}_{k}")
+                };
+                flatten_settings(&key, v, out);
+            }
+        }
+    }
+}
+
+fn bifurcation_name(b: &Bifurcation) -> &'static str {
+    match b {
+        Bifurcation::Fold => "fold",
+        Bifurcation::PeriodDoubling => "period_doubling",
+        Bifurcation::NeimarkSacker => "neimark_sacker",
+    }
+}
+
+/// Short name of why a branch ended (`reached_end`, `step_too_small`, ...); details go to the settings.
+pub fn termination_name(t: &Termination) -> &'static str {
+    match t {
+        Termination::ReachedEnd => "reached_end",
+        Termination::MaxPoints => "max_points",
+        Termination::LeftRange { .. } => "left_range",
+        Termination::StepTooSmall { .. } => "step_too_small",
+        Termination::LinearFailure { .. } => "linear_failure",
+        Termination::Cancelled => "cancelled",
+    }
+}
+
+/// Reorders harmonic-major coefficients `[b * n_dof + i]` (the hbm crate's layout) into (n_dof, 2H+1).
+pub fn coefficients_per_dof(harmonic_major: &[f64], n_dof: usize) -> Array2<f64> {
+    let nc = harmonic_major.len() / n_dof.max(1);
+    Array2::from_shape_fn((n_dof, nc), |(i, b)| harmonic_major[b * n_dof + i])
+}
+
+impl From<&Branch> for BranchRecord {
+    fn from(b: &Branch) -> Self {
+        let n = b.points.len();
+        let n_dof = b.n_dof;
+        let h = b.hbm.harmonics;
+        let nc = 2 * h + 1;
+        let mut coefficients = Array3::<f64>::zeros((n, n_dof, nc));
+        for (p, pt) in b.points.iter().enumerate() {
+            for i in 0..n_dof {
+                for c in 0..nc {
+                    coefficients[[p, i, c]] = pt.coefficients[c * n_dof + i];
+                }
+            }
+        }
+        let per_dof = |f: &dyn Fn(&shipcargo_hbm::BranchPoint) -> &Vec<f64>| {
+            Array2::from_shape_fn((n, n_dof), |(p, i)| f(&b.points[p])[i])
+        };
+        let stable = b
+            .points
+            .iter()
+            .map(|p| p.stable)
+            .collect::<Option<Vec<bool>>>()
+            .filter(|_| n > 0)
+            .map(Array1::from);
+        let floquet = b
+            .points
+            .iter()
+            .map(|p| p.floquet_exponents.clone())
+            .collect::<Option<Vec<_>>>()
+            .filter(|v| n > 0 && v.iter().all(|e| e.len() == v[0].len()))
+            .map(|v| {
+                let m = v[0].len();
+                Array2::from_shape_fn((n, m), |(p, j)| Complex64::new(v[p][j].0, v[p][j].1))
+            });
+        let mut settings = BTreeMap::new();
+        if let Ok(v) = serde_json::to_value(&b.hbm) {
+            flatten_settings("hbm", &v, &mut settings);
+        }
+        if let Ok(v) = serde_json::to_value(&b.continuation) {
+            flatten_settings("continuation", &v, &mut settings);
+        }
+        settings.remove("hbm_harmonics");
+        settings.remove("hbm_samples");
+        if let Ok(v) = serde_json::to_value(&b.termination) {
+            if v.as_object().is_some_and(|o| o.len() > 1) {
+                settings.insert("termination_detail".into(), AttrValue::Text(v.to_string()));
+            }
+        }
+        if let Some(note) = &b.stability_note {
+            settings.insert("stability_note".into(), AttrValue::Text(note.clone()));
+        }
+        settings.insert("wall_time_s".into(), AttrValue::Float(b.wall_time_s));
+        settings.insert(
+            "total_newton_iterations".into(),
+            AttrValue::Int(b.total_newton_iterations as i64),
+        );
+        BranchRecord {
+            omega: Array1::from_iter(b.points.iter().map(|p| p.omega)),
+            excitation_scale: (b.continuation.parameter == Parameter::Amplitude)
+                .then(|| Array1::from_iter(b.points.iter().map(|p| p.lambda))),
+            coefficients,
+            amplitude: per_dof(&|p| &p.amplitude),
+            peak: per_dof(&|p| &p.peak),
+            stable,
+            floquet_exponents: floquet,
+            newton_iterations: Array1::from_iter(
+                b.points
+                    .iter()
+                    .map(|p| p.newton_iterations.min(u32::MAX as usize) as u32),
+            ),
+            residual_norm: Array1::from_iter(b.points.iter().map(|p| p.residual_norm)),
+            step_size: Some(Array1::from_iter(b.points.iter().map(|p| p.step))),
+            folds: b
+                .folds
+                .iter()
+                .map(|f| BranchMarker {
+                    point_index: f.index as u64,
+                    omega: f.omega,
+                    amplitude: f.amplitude.clone(),
+                    kind: "fold".into(),
+                    becomes_stable: None,
+                })
+                .collect(),
+            stability_changes: b
+                .stability_changes
+                .iter()
+                .map(|s| {
+                    // Interpolated amplitude between the two points that bracket the change.
+                    let i = s.index.min(n.saturating_sub(1));
+                    let j = i.saturating_sub(1);
+                    let amp = (0..n_dof)
+                        .map(|d| 0.5 * (b.points[i].amplitude[d] + b.points[j].amplitude[d]))
+                        .collect();
+                    BranchMarker {
+                        point_index: s.index as u64,
+                        omega: s.omega,
+                        amplitude: amp,
+                        kind: bifurcation_name(&s.kind).into(),
+                        becomes_stable: Some(s.becomes_stable),
+                    }
+                })
+                .collect(),
+            harmonics: h as u32,
+            samples: b.hbm.samples as u32,
+            termination: termination_name(&b.termination).into(),
+            dof_names: None,
+            settings,
+        }
     }
 }

@@ -21,7 +21,10 @@ mod study;
 pub use atomic::{modify_atomic, open_read, write_atomic};
 pub use error::{Result, StoreError};
 pub use h5util::AttrValue;
-pub use hbm::{BranchMarker, BranchRecord, SolutionRecord};
+pub use hbm::{
+    coefficients_per_dof, flatten_settings, termination_name, BranchMarker, BranchRecord,
+    SolutionRecord,
+};
 pub use hydro::{load_hydro_database, save_hydro_database, HydroRecord, WaveRecord, DOF_NAMES};
 pub use modal::ModalRecord;
 pub use record::{kind_of, Record, CREATED_BY, SCHEMA_VERSION};

@@ -66,12 +66,14 @@ fn branch(n: usize, n_dof: usize, h: u32) -> BranchRecord {
                 omega: 1.0 / 3.0,
                 amplitude: awkward(8, n_dof),
                 kind: "fold".into(),
+                becomes_stable: None,
             },
             BranchMarker {
                 point_index: 7,
                 omega: 2.0f64.sqrt(),
                 amplitude: awkward(9, n_dof),
                 kind: "fold".into(),
+                becomes_stable: None,
             },
         ],
         stability_changes: vec![BranchMarker {
@@ -79,6 +81,7 @@ fn branch(n: usize, n_dof: usize, h: u32) -> BranchRecord {
             omega: std::f64::consts::PI,
             amplitude: awkward(10, n_dof),
             kind: "neimark_sacker".into(),
+            becomes_stable: Some(false),
         }],
         harmonics: h,
         samples: 1024,
