@@ -28,3 +28,7 @@ pub use error::HydroError;
 pub use load::{load, Format, LoadOptions};
 pub use rao::{rigid_body_rao, MassProperties, RaoComparison, RigidBodyRao};
 pub use wamit::{FirstColumn, WamitOptions};
+
+/// The complex type of the public API (re-exported so callers need not depend on num-complex).
+pub use num_complex;
+pub use num_complex::Complex64;

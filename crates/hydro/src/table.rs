@@ -269,48 +269,45 @@ pub fn parse_table(text: &str, file: &str) -> Result<Table> {
         Ok(from_col)
     };
     // Frequency value -> omega (finite), or the limit markers 0 / inf (added mass only).
-    let to_omega = |fc: FrequencyColumn,
-                    line: usize,
-                    text: &str,
-                    allow_limits: bool|
-     -> Result<Option<f64>> {
-        let lt = text.to_ascii_lowercase();
-        let is_inf = lt == "inf" || lt == "infinity";
-        let v = if is_inf {
-            f64::INFINITY
-        } else {
-            number(file, line, "frequency", text)?
-        };
-        let omega = match fc {
-            FrequencyColumn::Omega => v,
-            FrequencyColumn::Hertz => 2.0 * PI * v,
-            FrequencyColumn::Period => {
-                if v == 0.0 {
-                    f64::INFINITY
-                } else if is_inf {
-                    0.0
-                } else {
-                    2.0 * PI / v
+    let to_omega =
+        |fc: FrequencyColumn, line: usize, text: &str, allow_limits: bool| -> Result<Option<f64>> {
+            let lt = text.to_ascii_lowercase();
+            let is_inf = lt == "inf" || lt == "infinity";
+            let v = if is_inf {
+                f64::INFINITY
+            } else {
+                number(file, line, "frequency", text)?
+            };
+            let omega = match fc {
+                FrequencyColumn::Omega => v,
+                FrequencyColumn::Hertz => 2.0 * PI * v,
+                FrequencyColumn::Period => {
+                    if v == 0.0 {
+                        f64::INFINITY
+                    } else if is_inf {
+                        0.0
+                    } else {
+                        2.0 * PI / v
+                    }
                 }
+            };
+            if omega < 0.0 {
+                return Err(parse_err(file, line, format!("negative frequency {text}")));
             }
-        };
-        if omega < 0.0 {
-            return Err(parse_err(file, line, format!("negative frequency {text}")));
-        }
-        if omega == 0.0 || omega.is_infinite() {
-            if allow_limits {
-                return Ok(None);
-            }
-            return Err(parse_err(
-                file,
-                line,
-                format!(
+            if omega == 0.0 || omega.is_infinite() {
+                if allow_limits {
+                    return Ok(None);
+                }
+                return Err(parse_err(
+                    file,
+                    line,
+                    format!(
                     "frequency {text} is a zero/infinite limit, allowed only in added_mass tables"
                 ),
-            ));
-        }
-        Ok(Some(omega))
-    };
+                ));
+            }
+            Ok(Some(omega))
+        };
     let dof = |line: usize, text: &str, what: &str| -> Result<usize> {
         dof_index(text).ok_or_else(|| {
             parse_err(
@@ -505,15 +502,17 @@ pub fn parse_table(text: &str, file: &str) -> Result<Table> {
             // heading bits -> omega bits -> dof -> value
             let mut cells: BTreeMap<u64, BTreeMap<u64, BTreeMap<usize, Complex64>>> =
                 BTreeMap::new();
-            let mut freq_rows: Vec<(f64, usize)> = vec![];
+            // Per heading, the distinct frequencies in file order (for the monotonic check).
+            let mut runs: BTreeMap<u64, Vec<(f64, usize)>> = BTreeMap::new();
             let mut dofs = [false; 6];
             for (line, row) in &data {
                 let w = to_omega(fc, *line, row[0], false)?.expect("limits rejected");
-                if freq_rows.last().map(|f| f.0) != Some(w) {
-                    freq_rows.push((w, *line));
-                }
                 let h = number(file, *line, "heading", row[1])? * angle_unit;
                 let h = if h == 0.0 { 0.0 } else { h };
+                let run = runs.entry(h.to_bits()).or_default();
+                if run.last().map(|f| f.0) != Some(w) {
+                    run.push((w, *line));
+                }
                 let d = dof(*line, row[2], "dof")?;
                 let a = number(file, *line, cols[3].as_str(), row[3])?;
                 let b = number(file, *line, cols[4].as_str(), row[4])?;
@@ -548,8 +547,9 @@ pub fn parse_table(text: &str, file: &str) -> Result<Table> {
                 }
                 dofs[d] = true;
             }
-            // Frequencies in order of first appearance must be monotonic within each heading block; we check
-            // the whole column's distinct runs only loosely (rows may be grouped by heading).
+            for run in runs.values() {
+                check_monotonic_rows(file, run)?;
+            }
             let mut headings: Vec<f64> = cells.keys().map(|k| f64::from_bits(*k)).collect();
             headings.sort_by(|a, b| a.total_cmp(b));
             let mut omegas: Vec<f64> = cells
@@ -596,7 +596,6 @@ pub fn parse_table(text: &str, file: &str) -> Result<Table> {
                 }
                 values.push(row);
             }
-            let _ = freq_rows;
             Content::Wave {
                 omega: omegas,
                 heading: headings,
