@@ -345,7 +345,7 @@ fn run_rao(a: &RaoArgs) -> Result<(), CliError> {
     if let Some(cmp) = &r.comparison {
         outln!(out, "comparison with the database's own RAOs:");
         for c in cmp {
-            outln!(out, 
+            outln!(out,
                 "  heading {:6.1} deg {:<6} max |X - X_db| / max |X_db| = {:.3e} (at {:.3} rad/s), max phase \
                  difference {:.2} deg",
                 c.heading.to_degrees(),

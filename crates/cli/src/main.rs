@@ -7,6 +7,7 @@ mod beam_cmd;
 mod error;
 mod hbm_cmd;
 mod hydro_cmd;
+mod hydro_fit_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
