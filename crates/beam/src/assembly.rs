@@ -460,6 +460,18 @@ pub fn interpolate(stations: &[f64], values: &[f64], x: f64) -> f64 {
     values[i - 1] + (values[i] - values[i - 1]) * (x - s0) / (s1 - s0)
 }
 
+/// Calls `f(row, col, value)` for every stored entry of a sparse matrix.
+pub fn for_each_entry(a: &SparseMatrix, mut f: impl FnMut(usize, usize, f64)) {
+    let col_ptr = a.symbolic().col_ptr();
+    let rows = a.symbolic().row_idx();
+    let vals = a.val();
+    for j in 0..a.ncols() {
+        for k in col_ptr[j]..col_ptr[j + 1] {
+            f(rows[k], j, vals[k]);
+        }
+    }
+}
+
 /// y = A x for a sparse matrix.
 pub fn sparse_mul(a: &SparseMatrix, x: &[f64]) -> Vec<f64> {
     let mut y = vec![0.0; a.nrows()];

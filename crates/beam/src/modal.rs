@@ -6,7 +6,7 @@
 //! positive definite, so free-free rigid modes are found like any other mode (a block method, so their
 //! multiplicity is no problem).
 
-use crate::assembly::{sparse_mul, Assembly, SparseMatrix};
+use crate::assembly::{for_each_entry, sparse_mul, Assembly, SparseMatrix};
 use crate::error::SolveError;
 use faer::linalg::solvers::Solve;
 use faer::sparse::{SparseColMat, Triplet};
@@ -33,7 +33,12 @@ pub struct Mode {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum EigenMethod {
     Dense,
-    SubspaceIteration { iterations: usize, shift: f64 },
+    /// Subspace iteration: iterations used, shift s, and the largest final relative residual.
+    SubspaceIteration {
+        iterations: usize,
+        shift: f64,
+        residual: f64,
+    },
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -137,6 +142,7 @@ fn to_dense(a: &SparseMatrix) -> Mat<f64> {
 }
 
 type Eigenpairs = (Vec<f64>, Vec<Vec<f64>>);
+type SubspaceResult = (Vec<f64>, Vec<Vec<f64>>, EigenMethod);
 
 /// Dense inverse formulation: with A = K + s M = L L^T, the eigenpairs of B = L^-1 M L^-T are
 /// nu = 1 / (lambda + s). The lowest modes are the dominant ones of B, so the backward-stable dense
@@ -219,15 +225,11 @@ fn default_shift(k: &SparseMatrix, m: &SparseMatrix, has_rigid: bool) -> f64 {
     let n = k.nrows();
     let diag = |a: &SparseMatrix| {
         let mut d = vec![0.0; n];
-        let cp = a.symbolic().col_ptr();
-        let ri = a.symbolic().row_idx();
-        for j in 0..n {
-            for kk in cp[j]..cp[j + 1] {
-                if ri[kk] == j {
-                    d[j] += a.val()[kk];
-                }
+        for_each_entry(a, |i, j, v| {
+            if i == j {
+                d[j] += v;
             }
-        }
+        });
         d
     };
     let (kd, md) = (diag(k), diag(m));
@@ -249,7 +251,7 @@ fn subspace_iteration(
     nmodes: usize,
     has_rigid: bool,
     opt: &ModalOptions,
-) -> Result<(Vec<f64>, Vec<Vec<f64>>, EigenMethod), SolveError> {
+) -> Result<SubspaceResult, SolveError> {
     let n = k.nrows();
     let p = (2 * nmodes).max(nmodes + 8).min(n);
     let mut shift = default_shift(k, m, has_rigid);
@@ -262,13 +264,7 @@ fn subspace_iteration(
             if c == 0.0 {
                 continue;
             }
-            let cp = a.symbolic().col_ptr();
-            let ri = a.symbolic().row_idx();
-            for j in 0..n {
-                for kk in cp[j]..cp[j + 1] {
-                    t.push(Triplet::new(ri[kk], j, c * a.val()[kk]));
-                }
-            }
+            for_each_entry(a, |i, j, v| t.push(Triplet::new(i, j, c * v)));
         }
         let shifted =
             SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &t).expect("indices in range");
@@ -296,6 +292,8 @@ fn subspace_iteration(
     let mut values = vec![0.0; p];
     let mut vectors: Vec<Vec<f64>> = Vec::new();
     let mut worst = f64::INFINITY;
+    let mut best_residual = f64::INFINITY;
+    let mut stalled = 0usize;
     for it in 1..=opt.max_iterations {
         // Y = (K + s M)^-1 M X.
         let mut y = Mat::<f64>::zeros(n, p);
@@ -356,7 +354,15 @@ fn subspace_iteration(
             worst = worst.max(r / ((values[j].abs() + lam_ref) * mn));
         }
         vectors = new_vectors;
-        if worst < opt.tolerance {
+        // Round-off floor: for fine meshes ||K|| / lambda_N is huge and the residual cannot fall below
+        // ~eps ||K|| / lambda_N. Accept once the residual is small and has stopped decreasing.
+        if worst < 0.5 * best_residual {
+            best_residual = worst;
+            stalled = 0;
+        } else {
+            stalled += 1;
+        }
+        if worst < opt.tolerance || (stalled >= 3 && best_residual < 1e-7) {
             vectors.truncate(nmodes);
             values.truncate(nmodes);
             return Ok((
@@ -365,6 +371,7 @@ fn subspace_iteration(
                 EigenMethod::SubspaceIteration {
                     iterations: it,
                     shift,
+                    residual: worst,
                 },
             ));
         }

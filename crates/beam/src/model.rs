@@ -456,7 +456,7 @@ impl Model {
                 )));
             }
             for w in f.stations.windows(2) {
-                if !(w[1] > w[0]) {
+                if w[1].partial_cmp(&w[0]) != Some(std::cmp::Ordering::Greater) {
                     return Err(ModelError::new(format!(
                         "{ctx}: stations must increase strictly, got {} then {}",
                         w[0], w[1]
