@@ -4,7 +4,7 @@
 //! Hill stability per point with markers where it changes.
 
 use crate::error::{HbmError, NewtonFailure};
-use crate::newton::{dense_solve, inf_norm_scaled};
+use crate::newton::{dense_solve, inf_norm_scaled, two_norm_scaled};
 use crate::problem::{Formulation, FrequencyData, HbmProblem, HbmSettings};
 use crate::stability::{self, Bifurcation};
 use faer::Mat;
@@ -438,7 +438,11 @@ pub fn continue_branch(
         // predictor + corrector, halving the step on failure
         let (y_new, iters, res) = loop {
             let yp: Vec<f64> = y.iter().zip(t.iter()).map(|(a, b)| a + ds * b).collect();
-            match corrector(&mut c, &yp, &t, tol, settings.max_corrector_iterations) {
+            let mut out = corrector(&mut c, &yp, &t, tol, settings.max_corrector_iterations);
+            if !matches!(out, Ok(Ok(_))) {
+                out = corrector_with(&mut c, &yp, Constraint::Sphere(&y, ds), tol, settings.max_corrector_iterations);
+            }
+            match out {
                 Ok(Ok(v)) => break v,
                 Ok(Err(failure)) => {
                     if ds <= ds_min * (1.0 + 1e-12) {
@@ -457,7 +461,12 @@ pub fn continue_branch(
             }
         };
         let (_, a) = c.eval(&y_new, true)?;
-        let t_new = tangent(&a.expect("requested"), &t).unwrap_or(t.clone());
+        // Orient the new tangent by the secant from the last point: unlike the old tangent, the secant
+        // still points forward after a sharp turn of the branch.
+        let sec: Vec<f64> = y_new.iter().zip(y.iter()).map(|(a, b)| a - b).collect();
+        let sn = sec.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let orient: Vec<f64> = if sn > 0.0 { sec.iter().map(|v| v / sn).collect() } else { t.clone() };
+        let t_new = tangent(&a.expect("requested"), &orient).unwrap_or(orient.clone());
         let p_new = y_new[n] * c.ps;
         let passed_end = (p_new - settings.to) * dir >= 0.0;
         if passed_end {
@@ -509,22 +518,50 @@ pub fn continue_branch(
     Ok(branch)
 }
 
+/// The watchdog of the fixed-parameter Newton is not used in the corrector: there a merit increase can
+/// mean a jump to another part of the branch.
+const WATCHDOG_IN_CORRECTOR: bool = false;
+
 type CorrectorOutcome = Result<(Vec<f64>, usize, f64), NewtonFailure>;
 
 /// Newton on [R(y) = 0; t . (y - y_p) = 0] with backtracking.
+/// Arc-length constraint of the corrector.
+#[derive(Clone, Copy)]
+enum Constraint<'a> {
+    /// t . (y - y_p) = 0: the hyperplane through the predictor orthogonal to the tangent.
+    Plane(&'a [f64]),
+    /// (|y - center|^2 - r^2) / (2 r) = 0: the sphere around the last point (NLvib's parametrisation). It
+    /// still cuts the branch where the branch turns by more than 90 degrees within one step (grazing).
+    Sphere(&'a [f64], f64),
+}
+
 fn corrector(c: &mut Continuer, yp: &[f64], t: &[f64], tol: f64, max_it: usize) -> Result<CorrectorOutcome, HbmError> {
+    corrector_with(c, yp, Constraint::Plane(t), tol, max_it)
+}
+
+fn corrector_with(c: &mut Continuer, yp: &[f64], con: Constraint, tol: f64, max_it: usize) -> Result<CorrectorOutcome, HbmError> {
     let n = yp.len() - 1;
     let mut y = yp.to_vec();
     let aug = |r: &[f64], y: &[f64]| -> Vec<f64> {
         let mut v = r.to_vec();
-        v.push(t.iter().zip(y.iter().zip(yp.iter())).map(|(ti, (a, b))| ti * (a - b)).sum());
+        v.push(match con {
+            Constraint::Plane(t) => t.iter().zip(y.iter().zip(yp.iter())).map(|(ti, (a, b))| ti * (a - b)).sum(),
+            Constraint::Sphere(ctr, r) => (y.iter().zip(ctr.iter()).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() - r * r) / (2.0 * r),
+        });
         v
+    };
+    let grad = |y: &[f64]| -> Vec<f64> {
+        match con {
+            Constraint::Plane(t) => t.to_vec(),
+            Constraint::Sphere(ctr, r) => y.iter().zip(ctr.iter()).map(|(a, b)| (a - b) / r).collect(),
+        }
     };
     let (r, _) = c.eval(&y, false)?;
     let mut ra = aug(&r, &y);
     let mut rn = inf_norm_scaled(&ra, 1.0);
     let mut last_step = 0.0;
     let mut last_damping = 1.0;
+    let mut watchdog_used = false;
     for it in 0..=max_it {
         if rn <= tol {
             return Ok(Ok((y, it, rn)));
@@ -540,8 +577,9 @@ fn corrector(c: &mut Continuer, yp: &[f64], t: &[f64], tol: f64, max_it: usize) 
                 b[(i, k)] = a[(i, k)];
             }
         }
+        let gr = grad(&y);
         for k in 0..=n {
-            b[(n, k)] = t[k];
+            b[(n, k)] = gr[k];
         }
         let neg: Vec<f64> = ra.iter().map(|v| -v).collect();
         let Some(dy) = dense_solve(&b, &neg) else {
@@ -549,22 +587,36 @@ fn corrector(c: &mut Continuer, yp: &[f64], t: &[f64], tol: f64, max_it: usize) 
         };
         let mut alpha = 1.0;
         let mut best: Option<(f64, f64, Vec<f64>, Vec<f64>)> = None;
+        let m0 = two_norm_scaled(&ra, 1.0);
         loop {
             let yt: Vec<f64> = y.iter().zip(dy.iter()).map(|(a, d)| a + alpha * d).collect();
             let rt = match c.eval(&yt, false) {
                 Ok((r, _)) => aug(&r, &yt),
                 Err(_) => vec![f64::INFINITY],
             };
-            let rtn = inf_norm_scaled(&rt, 1.0);
-            if best.as_ref().is_none_or(|b| rtn < b.1) {
-                best = Some((alpha, rtn, yt, rt));
+            let mt = two_norm_scaled(&rt, 1.0);
+            let mt = if mt.is_finite() { mt } else { f64::INFINITY };
+            if best.as_ref().is_none_or(|b| mt < b.1) {
+                best = Some((alpha, mt, yt, rt));
             }
-            if rtn <= (1.0 - 1e-4 * alpha) * rn || alpha * 0.5 < 1.0 / 32.0 {
+            // Watchdog: accept a full step that increases the merit at most every other iteration.
+            // Next to a kink of a piecewise-linear contact law the full step lands on the other side,
+            // where the next (exact) linearisation reaches the solution; damping would stall there.
+            if WATCHDOG_IN_CORRECTOR && alpha == 1.0 && mt < 10.0 * m0 && !watchdog_used && mt > (1.0 - 1e-4) * m0 {
+                watchdog_used = true;
+                break;
+            }
+            if mt <= (1.0 - 1e-4 * alpha) * m0 {
+                watchdog_used = false;
+                break;
+            }
+            if alpha * 0.5 < 1.0 / 1024.0 {
                 break;
             }
             alpha *= 0.5;
         }
-        let (al, bn, yb, rb) = best.expect("one trial");
+        let (al, bm, yb, rb) = best.expect("one trial");
+        let bn = if bm.is_finite() { inf_norm_scaled(&rb, 1.0) } else { f64::INFINITY };
         if !bn.is_finite() {
             return Ok(Err(NewtonFailure { iterations: it + 1, residual_norm: rn, last_step_norm: last_step, last_damping, reason: "non-finite residual".into() }));
         }
@@ -578,4 +630,98 @@ fn corrector(c: &mut Continuer, yp: &[f64], t: &[f64], tol: f64, max_it: usize) 
         }
     }
     Ok(Err(NewtonFailure { iterations: max_it, residual_norm: rn, last_step_norm: last_step, last_damping, reason: "max iterations".into() }))
+}
+
+/// A maximum of a response measure refined between branch points.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RefinedPeak {
+    pub omega: f64,
+    pub lambda: f64,
+    pub value: f64,
+    pub coefficients: Vec<f64>,
+}
+
+/// Refine the maximum of `measure(coefficients)` along the branch: golden-section search over the chord
+/// between the neighbours of the largest point, each trial projected onto the branch by Newton on the
+/// hyperplane orthogonal to the chord (the same corrector as the continuation).
+pub fn refine_maximum(problem: &HbmProblem, branch: &Branch, measure: &dyn Fn(&[f64]) -> f64) -> Result<RefinedPeak, HbmError> {
+    let np = branch.points.len();
+    if np < 3 {
+        return Err(HbmError::input("branch", "needs at least three points to refine a maximum"));
+    }
+    let imax = (0..np)
+        .max_by(|&a, &b| measure(&branch.points[a].coefficients).total_cmp(&measure(&branch.points[b].coefficients)))
+        .expect("non-empty");
+    let (ia, ib) = (imax.saturating_sub(1), (imax + 1).min(np - 1));
+    let settings = &branch.continuation;
+    let par = settings.parameter;
+    let mut c = Continuer {
+        problem,
+        par,
+        fixed_omega: settings.omega.unwrap_or(0.0),
+        fixed_lambda: settings.lambda,
+        xs: 1.0,
+        ps: settings.from.abs().max(settings.to.abs()).max(1e-300),
+        rs: 1.0,
+        fd: None,
+    };
+    let pval = |p: &BranchPoint| match par {
+        Parameter::Frequency => p.omega,
+        Parameter::Amplitude => p.lambda,
+    };
+    let pm = &branch.points[imax];
+    let xm = problem.unknowns_from_coefficients(&pm.coefficients);
+    let fdm = problem.frequency_data(pm.omega)?;
+    let (xs0, rs0) = problem.scales(&fdm, pm.lambda);
+    c.xs = xm.iter().fold(xs0, |m, v| m.max(v.abs()));
+    c.rs = rs0;
+    let to_y = |p: &BranchPoint, c: &Continuer| -> Vec<f64> {
+        problem.unknowns_from_coefficients(&p.coefficients).iter().map(|v| v / c.xs).chain(std::iter::once(pval(p) / c.ps)).collect()
+    };
+    let ya = to_y(&branch.points[ia], &c);
+    let yb = to_y(&branch.points[ib], &c);
+    let chord: Vec<f64> = ya.iter().zip(yb.iter()).map(|(a, b)| b - a).collect();
+    let norm = chord.iter().map(|v| v * v).sum::<f64>().sqrt().max(1e-300);
+    let dir: Vec<f64> = chord.iter().map(|v| v / norm).collect();
+    let n = ya.len() - 1;
+    let eval_at = |theta: f64, c: &mut Continuer| -> Result<(f64, Vec<f64>, f64, f64), HbmError> {
+        let yt: Vec<f64> = ya.iter().zip(chord.iter()).map(|(a, d)| a + theta * d).collect();
+        match corrector(c, &yt, &dir, settings.tolerance.max(1e-12), 40)? {
+            Ok((y, _, _)) => {
+                let p = y[n] * c.ps;
+                let (omega, lambda) = c.omega_lambda(p);
+                let x: Vec<f64> = y[..n].iter().map(|v| v * c.xs).collect();
+                let fd = c.fd(omega)?;
+                let coef = problem.recover(fd, &x, lambda);
+                Ok((measure(&coef), coef, omega, lambda))
+            }
+            Err(failure) => Err(HbmError::NotConverged { omega: yt[n] * c.ps, failure }),
+        }
+    };
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut lo, mut hi) = (0.0, 1.0);
+    let mut t1 = hi - g * (hi - lo);
+    let mut t2 = lo + g * (hi - lo);
+    let mut f1 = eval_at(t1, &mut c)?;
+    let mut f2 = eval_at(t2, &mut c)?;
+    for _ in 0..60 {
+        if hi - lo < 1e-9 {
+            break;
+        }
+        if f1.0 > f2.0 {
+            hi = t2;
+            t2 = t1;
+            f2 = f1;
+            t1 = hi - g * (hi - lo);
+            f1 = eval_at(t1, &mut c)?;
+        } else {
+            lo = t1;
+            t1 = t2;
+            f1 = f2;
+            t2 = lo + g * (hi - lo);
+            f2 = eval_at(t2, &mut c)?;
+        }
+    }
+    let best = if f1.0 > f2.0 { f1 } else { f2 };
+    Ok(RefinedPeak { omega: best.2, lambda: best.3, value: best.0, coefficients: best.1 })
 }

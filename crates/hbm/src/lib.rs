@@ -19,7 +19,7 @@ pub mod spec;
 pub mod stability;
 pub mod time;
 
-pub use continuation::{continue_branch, Branch, BranchPoint, ContinuationSettings, Fold, Parameter, Progress, StabilityChange, Termination};
+pub use continuation::{continue_branch, refine_maximum, Branch, BranchPoint, ContinuationSettings, Fold, Parameter, Progress, RefinedPeak, StabilityChange, Termination};
 pub use elements::{Law, NonlinearElement, Regularization};
 pub use error::{HbmError, NewtonFailure};
 pub use fourier::FourierBasis;

@@ -17,7 +17,7 @@ pub struct NewtonSettings {
 
 impl Default for NewtonSettings {
     fn default() -> Self {
-        Self { tolerance: 1e-10, max_iterations: 40, min_damping: 1.0 / 64.0 }
+        Self { tolerance: 1e-10, max_iterations: 40, min_damping: 1.0 / 4096.0 }
     }
 }
 
@@ -48,6 +48,12 @@ pub(crate) fn inf_norm_scaled(r: &[f64], scale: f64) -> f64 {
 }
 
 /// Solve A x = b (dense, partial pivoting); `None` if A is numerically singular or the result non-finite.
+/// Euclidean norm of the scaled residual: the merit function of the line search. (Within a piece of a
+/// piecewise-linear contact law the Newton direction is a descent direction for it, unlike for the max norm.)
+pub(crate) fn two_norm_scaled(r: &[f64], scale: f64) -> f64 {
+    r.iter().map(|v| v * v).sum::<f64>().sqrt() / scale
+}
+
 pub(crate) fn dense_solve(a: &Mat<f64>, b: &[f64]) -> Option<Vec<f64>> {
     let n = b.len();
     // Column equilibration keeps the pivot test meaningful when unknowns have different units.
@@ -90,6 +96,7 @@ pub fn solve(
     let mut rn = inf_norm_scaled(&r, r_scale);
     let mut last_step = 0.0;
     let mut last_damping = 1.0;
+    let mut watchdog_used = false;
     for it in 0..=s.max_iterations {
         if rn <= s.tolerance {
             return Ok(Ok((x, NewtonReport { iterations: it, residual_norm: rn, last_step_norm: last_step })));
@@ -110,20 +117,34 @@ pub fn solve(
         // piecewise-linear contact law can make every short step look bad while the full step is fine).
         let mut alpha = 1.0;
         let mut best: Option<(f64, f64, Vec<f64>, Vec<f64>)> = None;
+        let m0 = two_norm_scaled(&r, r_scale);
         loop {
             let xt: Vec<f64> = x.iter().zip(dx.iter()).map(|(a, d)| a + alpha * d).collect();
             let (rt, _) = f.eval(&xt, false)?;
-            let rtn = inf_norm_scaled(&rt, r_scale);
-            let better = best.as_ref().is_none_or(|b| rtn < b.1);
+            let mt = two_norm_scaled(&rt, r_scale);
+            let mt = if mt.is_finite() { mt } else { f64::INFINITY };
+            let better = best.as_ref().is_none_or(|b| mt < b.1);
             if better {
-                best = Some((alpha, rtn, xt, rt));
+                best = Some((alpha, mt, xt, rt));
             }
-            if rtn <= (1.0 - 1e-4 * alpha) * rn || alpha * 0.5 < s.min_damping {
+            // Watchdog: accept a full step that increases the merit at most every other iteration.
+            // Next to a kink of a piecewise-linear contact law the full step lands on the other side,
+            // where the next (exact) linearisation reaches the solution; damping would stall there.
+            if alpha == 1.0 && mt < 10.0 * m0 && !watchdog_used && mt > (1.0 - 1e-4) * m0 {
+                watchdog_used = true;
+                break;
+            }
+            if mt <= (1.0 - 1e-4 * alpha) * m0 {
+                watchdog_used = false;
+                break;
+            }
+            if alpha * 0.5 < s.min_damping {
                 break;
             }
             alpha *= 0.5;
         }
-        let (a, bn, xb, rb) = best.expect("at least one trial");
+        let (a, bm, xb, rb) = best.expect("at least one trial");
+        let bn = if bm.is_finite() { inf_norm_scaled(&rb, r_scale) } else { f64::INFINITY };
         if !bn.is_finite() {
             return Ok(Err((
                 x,

@@ -792,9 +792,33 @@ impl HbmProblem {
     }
 
     /// Solve at fixed `omega` and amplitude scale `lambda` from `initial` (or the linear response).
+    /// Without `initial`, a failed Newton from the linear response falls back to a continuation in the
+    /// excitation amplitude from lambda/1000 to lambda at fixed omega (a homotopy from the nearly linear
+    /// response), which passes contact closure where a plain Newton step cannot.
     pub fn solve(&self, omega: f64, lambda: f64, initial: Option<&[f64]>) -> Result<Solution, HbmError> {
         let mut fd = self.frequency_data(omega)?;
-        self.solve_with(&mut fd, lambda, initial)
+        match self.solve_with(&mut fd, lambda, initial) {
+            Err(HbmError::NotConverged { failure, .. }) if initial.is_none() && lambda != 0.0 => {
+                let settings = crate::continuation::ContinuationSettings {
+                    parameter: crate::continuation::Parameter::Amplitude,
+                    from: lambda * 1e-3,
+                    to: lambda,
+                    step: lambda.abs() / 50.0,
+                    omega: Some(omega),
+                    stability: false,
+                    ..Default::default()
+                };
+                let branch = crate::continuation::continue_branch(self, &settings, &mut |_| true)?;
+                match (branch.complete(), branch.points.last()) {
+                    (true, Some(p)) => {
+                        let x0 = self.unknowns_from_coefficients(&p.coefficients);
+                        self.solve_with(&mut fd, lambda, Some(&x0))
+                    }
+                    _ => Err(HbmError::NotConverged { omega, failure }),
+                }
+            }
+            other => other,
+        }
     }
 
     /// As [`Self::solve`] with precomputed frequency data.
@@ -834,6 +858,34 @@ impl HbmProblem {
                 for b in 0..self.basis.n_coef() {
                     for (l, &i) in self.solver.free().iter().enumerate() {
                         q[b * nc + l] = all[b * n + i];
+                    }
+                }
+                q
+            }
+        }
+    }
+
+    /// Unknowns of the configured formulation from harmonic-major coefficients of all DOFs (the inverse of
+    /// [`Self::recover`] on converged points): g_e = W_e^T q (condensed) or the free DOFs (full).
+    pub fn unknowns_from_coefficients(&self, coefficients: &[f64]) -> Vec<f64> {
+        let (n, nco) = (self.n_dof(), self.basis.n_coef());
+        match self.settings.formulation {
+            Formulation::Condensed => {
+                let ne = self.elements.len();
+                let mut x = vec![0.0; ne * nco];
+                for (e, el) in self.elements.iter().enumerate() {
+                    for b in 0..nco {
+                        x[b * ne + e] = (0..n).map(|i| el.direction[i] * coefficients[b * n + i]).sum();
+                    }
+                }
+                x
+            }
+            Formulation::Full => {
+                let nc = self.n_free();
+                let mut q = vec![0.0; nc * nco];
+                for b in 0..nco {
+                    for (l, &i) in self.solver.free().iter().enumerate() {
+                        q[b * nc + l] = coefficients[b * n + i];
                     }
                 }
                 q

@@ -1,0 +1,184 @@
+//! Two-DOF chain with a unilateral spring behind a gap (data/examples/hbm-2dof-unilateral-contact.toml):
+//! HBM steady states on both sides of the folds against Newmark time integration run to steady state
+//! (peak displacement within 1 %), and convergence of the HBM peak in H.
+use shipcargo_hbm::newmark::{HarmonicLoad, NewmarkSystem};
+use shipcargo_hbm::*;
+
+const SPEC: &str = include_str!("../../../data/examples/hbm-2dof-unilateral-contact.toml");
+
+fn spec_with(h: usize) -> SystemSpec {
+    let mut s = SystemSpec::from_toml_str(SPEC).unwrap();
+    s.hbm.harmonics = h as i64;
+    s.hbm.samples = Some((32 * h).next_power_of_two() as i64);
+    s
+}
+
+fn newmark_system(spec: &SystemSpec) -> NewmarkSystem {
+    let m = |a: &Vec<Vec<f64>>| faer::Mat::<f64>::from_fn(a.len(), a.len(), |i, j| a[i][j]);
+    NewmarkSystem {
+        mass: m(&spec.system.mass),
+        damping: m(spec.system.damping.as_ref().unwrap()),
+        stiffness: m(&spec.system.stiffness),
+        elements: spec.elements(),
+    }
+}
+
+fn load(spec: &SystemSpec, omega: f64) -> HarmonicLoad {
+    let n = spec.n_dof();
+    HarmonicLoad {
+        omega,
+        mean: vec![0.0; n],
+        harmonics: vec![(1, spec.excitation.cos.clone().unwrap(), spec.excitation.sin.clone().unwrap())],
+    }
+}
+
+/// The branch points nearest to `omega` on every stretch of the branch that crosses it (converged
+/// continuation points, so no extra fixed-frequency solve is needed), with their stability.
+fn solutions_at(branch: &Branch, omega: f64) -> Vec<(f64, Vec<f64>, bool)> {
+    let mut out = Vec::new();
+    for w in branch.points.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        if (a.omega - omega) * (b.omega - omega) <= 0.0 && a.omega != b.omega {
+            let p = if (a.omega - omega).abs() < (b.omega - omega).abs() { a } else { b };
+            out.push((p.omega, p.coefficients.clone(), p.stable.unwrap()));
+        }
+    }
+    out
+}
+
+fn peaks(problem: &HbmProblem, omega: f64, coef: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let ts = time::reconstruct(problem, omega, coef, 4096).unwrap();
+    let pk = ts.q.iter().map(|q| q.iter().fold(0.0f64, |m, v| m.max(v.abs()))).collect();
+    let q0 = ts.q.iter().map(|q| q[0]).collect();
+    let v0 = ts.qdot.iter().map(|q| q[0]).collect();
+    (pk, q0, v0)
+}
+
+#[test]
+fn hbm_matches_newmark_on_both_sides_of_the_folds() {
+    let spec = spec_with(21);
+    let problem = spec.build().unwrap();
+    let branch = continue_branch(&problem, spec.continuation.as_ref().unwrap(), &mut |_| true).unwrap();
+    assert!(branch.complete(), "{:?}", branch.termination);
+    assert!(!branch.folds.is_empty());
+    let (f_lo, f_hi) = branch.folds.iter().fold((f64::INFINITY, 0.0f64), |(l, h), f| (l.min(f.omega), h.max(f.omega)));
+    println!("folds between {f_lo} and {f_hi}");
+    let nm = newmark_system(&spec);
+    let mut compared = 0;
+    // below the lower fold, inside the hysteresis band (both stable branches), above the upper fold
+    for omega in [0.90, 1.04, 0.5 * (f_lo + f_hi), 1.22, 1.32] {
+        let sols = solutions_at(&branch, omega);
+        assert!(!sols.is_empty(), "no HBM solution at {omega}");
+        for (omega, coef, stable) in sols.iter().filter(|s| s.2) {
+            let omega = *omega;
+            let (pk, q0, v0) = peaks(&problem, omega, coef);
+            // start on the HBM orbit, perturbed by 2 %: a stable orbit attracts the integration back
+            let q0p: Vec<f64> = q0.iter().map(|v| v * 1.02).collect();
+            let n = nm.mass.nrows();
+            let period = 2.0 * std::f64::consts::PI / omega;
+            let steps = 2048;
+            let mut qs = q0p.clone();
+            let mut vs = v0.clone();
+            let mut tail: Vec<Vec<f64>> = Vec::new();
+            let periods = 250;
+            let total = periods * steps;
+            let mut k = 0usize;
+            let (qe, ve) = nm
+                .integrate(&load(&spec, omega), &qs, &vs, period / steps as f64, total, &mut |_, q| {
+                    if k >= total - steps {
+                        tail.push(q.to_vec());
+                    }
+                    k += 1;
+                })
+                .unwrap();
+            qs = qe;
+            vs = ve;
+            let _ = (&qs, &vs);
+            for i in 0..n {
+                let nm_peak = tail.iter().fold(0.0f64, |m, q| m.max(q[i].abs()));
+                let r = (nm_peak - pk[i]).abs() / pk[i];
+                println!("omega {omega:.4} stable={stable} dof {}: HBM peak {:.6} Newmark {:.6} ({:.2e})", i + 1, pk[i], nm_peak, r);
+                assert!(r < 0.01, "omega {omega} dof {}: HBM {} vs Newmark {}", i + 1, pk[i], nm_peak);
+            }
+            compared += 1;
+        }
+    }
+    assert!(compared >= 5, "compared only {compared} stable solutions");
+}
+
+#[test]
+fn hbm_from_rest_newmark_reaches_the_hbm_orbit() {
+    // Outside the hysteresis band the steady state is unique: Newmark from rest must find the HBM orbit.
+    let spec = spec_with(21);
+    let problem = spec.build().unwrap();
+    let omega = 1.04;
+    let sol = problem.solve(omega, 1.0, None).unwrap();
+    let (pk, _, _) = peaks(&problem, omega, &sol.coefficients);
+    assert!(pk[0] > spec.elements()[0].gap, "the contact must close at this frequency");
+    let ss = newmark_system(&spec).steady_state(&load(&spec, omega), &[0.0, 0.0], 600, 2048).unwrap();
+    assert!(ss.periodicity_error < 1e-4, "not periodic yet: {}", ss.periodicity_error);
+    for i in 0..2 {
+        let nm_peak = ss.q[i].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        println!("from rest, dof {}: HBM {} Newmark {}", i + 1, pk[i], nm_peak);
+        assert!((nm_peak - pk[i]).abs() / pk[i] < 0.01);
+    }
+}
+
+#[test]
+fn peak_converges_in_harmonics() {
+    let omega = 1.04;
+    let hs = [5usize, 9, 15, 21, 41];
+    // H = 21 from the linear response (with the built-in amplitude homotopy), the others started from it
+    // (coefficients truncated or padded with zeros): the contact makes a cold start at small H hard.
+    let base = spec_with(21).build().unwrap().solve(omega, 1.0, None).unwrap();
+    let ne = 1;
+    let mut p = Vec::new();
+    for &h in &hs {
+        let problem = spec_with(h).build().unwrap();
+        let nx = ne * (2 * h + 1);
+        let x0: Vec<f64> = (0..nx).map(|i| base.unknowns.get(i).copied().unwrap_or(0.0)).collect();
+        let sol = problem.solve(omega, 1.0, Some(&x0)).unwrap_or_else(|e| panic!("H = {h}: {e}"));
+        p.push(peaks(&problem, omega, &sol.coefficients).0);
+    }
+    let reference = p.last().unwrap().clone();
+    let errs: Vec<f64> = p.iter().map(|x| (0..2).map(|i| (x[i] - reference[i]).abs() / reference[i]).fold(0.0, f64::max)).collect();
+    println!("H {hs:?}: relative peak change vs H = 41: {errs:?}");
+    for w in errs[..errs.len() - 1].windows(2) {
+        assert!(w[1] < w[0], "not converging: {errs:?}");
+    }
+    assert!(errs[3] < 1e-3, "H = 21 is {} from H = 41", errs[3]);
+}
+
+#[test]
+fn orbit_that_hill_calls_unstable_is_left_by_newmark() {
+    // Between the contact closure near 0.953 and about 1.026 Hill's method finds a complex pair of Floquet
+    // exponents with Re > 0 (Neimark-Sacker). Newmark started on that HBM orbit must drift away from it.
+    let spec = spec_with(21);
+    let problem = spec.build().unwrap();
+    let omega = 0.98;
+    let sol = problem.solve(omega, 1.0, None).unwrap();
+    let full = problem.with_formulation(Formulation::Full).unwrap();
+    let mut fd = problem.frequency_data(omega).unwrap();
+    let q = problem.to_full_unknowns(&fd, &sol.unknowns, 1.0);
+    let st = stability::hill(&full, &mut fd, &q, 1.0).unwrap();
+    assert!(!st.stable, "expected an unstable orbit, critical exponent {:?}", st.critical);
+    assert_eq!(st.classify(omega), Bifurcation::NeimarkSacker);
+    let (pk, q0, v0) = peaks(&problem, omega, &sol.coefficients);
+    let q0p: Vec<f64> = q0.iter().map(|v| v * 1.001).collect();
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let steps = 2048;
+    let total = 300 * steps;
+    let mut tail: Vec<Vec<f64>> = Vec::new();
+    let mut k = 0usize;
+    newmark_system(&spec)
+        .integrate(&load(&spec, omega), &q0p, &v0, period / steps as f64, total, &mut |_, q| {
+            if k + 20 * steps >= total {
+                tail.push(q.to_vec());
+            }
+            k += 1;
+        })
+        .unwrap();
+    let nm_peak = tail.iter().fold(0.0f64, |m, q| m.max(q[1].abs()));
+    println!("unstable orbit at {omega}: HBM peak dof 2 {} , Newmark over the last 20 periods {}", pk[1], nm_peak);
+    assert!((nm_peak - pk[1]).abs() / pk[1] > 0.01);
+}
