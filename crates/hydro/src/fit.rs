@@ -89,6 +89,8 @@ pub enum FitError {
         iterations: usize,
         step: f64,
     },
+    #[error("hydrodynamic database: {0}")]
+    Database(String),
     #[error("{quantity}: shape optimisation failed: {reason}")]
     Optimiser { quantity: String, reason: String },
 }
@@ -808,4 +810,63 @@ pub fn fit_heave_distributions(
         damping: fit_sectional("damping", x, damping, opts)?,
         hydrostatic: fit_sectional("hydrostatic stiffness", x, hydrostatic, opts)?,
     })
+}
+
+/// Convenience wrapper on a [`crate::HydroDatabase`]: added mass and damping interpolated at `omega`
+/// (piecewise linear, no extrapolation; within 1e-6 of a tabulated frequency that one is used), hydrostatics from its C matrix; the (3,5)/(5,3) pairs are averaged.
+/// `hydrostatic_per_metre`, when given (e.g. rho g b(x) from the station table), is matched to C instead of
+/// fitting the family ([`match_supplied`]).
+pub fn fit_from_database(
+    db: &crate::HydroDatabase,
+    x: &[f64],
+    omega: f64,
+    hydrostatic_per_metre: Option<&[f64]>,
+    opts: &FitOptions,
+) -> Result<DatabaseFits, FitError> {
+    let dberr = |e: crate::HydroError| FitError::Database(e.to_string());
+    if !(db.dofs[2] && db.dofs[4]) {
+        return Err(FitError::Database(
+            "the database has no heave and pitch radiation data".into(),
+        ));
+    }
+    let omega = snap_to_table(&db.omega, omega);
+    let interp = crate::database::Interpolation::default();
+    let a = HeaveMoments::from_matrix6(&db.added_mass_at(omega, interp).map_err(dberr)?);
+    let b = HeaveMoments::from_matrix6(&db.damping_at(omega, interp).map_err(dberr)?);
+    let c = db
+        .hydrostatic
+        .as_ref()
+        .map(HeaveMoments::from_matrix6)
+        .ok_or_else(|| FitError::Database("the database has no hydrostatic stiffness".into()))?;
+    let hydrostatic = match hydrostatic_per_metre {
+        Some(v) => match_supplied("hydrostatic stiffness", x, v, c, opts),
+        None => fit_sectional("hydrostatic stiffness", x, c, opts),
+    };
+    Ok(DatabaseFits {
+        omega,
+        added_mass: fit_sectional("added mass", x, a, opts),
+        damping: fit_sectional("damping", x, b, opts),
+        hydrostatic,
+    })
+}
+
+/// The three fits of [`fit_from_database`]; each may fail on its own (e.g. a damping whose moments no positive
+/// distribution on the stations can have at very low frequency), so each is a `Result`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DatabaseFits {
+    pub omega: f64,
+    pub added_mass: Result<SectionalFit, FitError>,
+    pub damping: Result<SectionalFit, FitError>,
+    pub hydrostatic: Result<SectionalFit, FitError>,
+}
+
+/// A frequency within 1e-6 relative of a tabulated one is taken as that one: WAMIT files carry periods with
+/// a few significant digits, so "0.1 rad/s" read back from a period column is 0.1 (1 +- 1e-8), which would
+/// otherwise fall a hair outside the table or interpolate needlessly.
+pub fn snap_to_table(table: &[f64], omega: f64) -> f64 {
+    table
+        .iter()
+        .cloned()
+        .find(|w| (w - omega).abs() <= 1e-6 * w.abs())
+        .unwrap_or(omega)
 }

@@ -57,6 +57,8 @@ pub enum PressureError {
     },
     #[error("stations: {0}")]
     Stations(String),
+    #[error("hydrodynamic database: {0}")]
+    Database(String),
     #[error("wave number k = {0} 1/m must be finite and >= 0")]
     WaveNumber(f64),
     #[error("heading {0} rad must be finite")]
@@ -498,4 +500,57 @@ impl Mismatch {
             pitch_phase: r5.arg(),
         }
     }
+}
+
+/// A distribution built from a [`crate::HydroDatabase`] and its comparison with the database's excitation.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct DatabasePressure {
+    pub omega: f64,
+    pub distribution: PressureDistribution,
+    /// The panel code's heave force X3 and pitch moment X5 at omega (N and N m per metre of wave amplitude).
+    pub heave_target: Complex64,
+    pub pitch_target: Complex64,
+    pub mismatch: Mismatch,
+}
+
+/// Convenience wrapper on a [`crate::HydroDatabase`]: k from its depth and g, X3 and X5 interpolated at
+/// `omega` (amplitude and unwrapped phase, no extrapolation; within 1e-6 of a tabulated frequency that one is
+/// used, [`crate::fit::snap_to_table`]) for a tabulated `heading` (rad).
+pub fn pressure_from_database(
+    db: &crate::HydroDatabase,
+    stations: &StationTable,
+    omega: f64,
+    heading: f64,
+    variant: PressureVariant,
+) -> Result<DatabasePressure, PressureError> {
+    let dberr = |e: crate::HydroError| PressureError::Database(e.to_string());
+    let omega = crate::fit::snap_to_table(&db.omega, omega);
+    let x = db
+        .excitation_at(omega, heading, crate::database::Interpolation::default())
+        .map_err(dberr)?;
+    let exc = db.excitation.as_ref().map(|e| e.dofs).unwrap_or([false; 6]);
+    if !(exc[2] && exc[4]) {
+        return Err(PressureError::Database(
+            "the database has no heave and pitch excitation".into(),
+        ));
+    }
+    let depth = db
+        .depth
+        .map(WaterDepth::Finite)
+        .unwrap_or(WaterDepth::Infinite);
+    let k = crate::waves::wave_number(omega, depth, db.g)
+        .map_err(|e| PressureError::Database(e.to_string()))?;
+    let target = match variant {
+        PressureVariant::Heave => x[2],
+        PressureVariant::Pitch => x[4],
+    };
+    let distribution = pressure_distribution(stations, k, heading, depth, variant, target)?;
+    let mismatch = Mismatch::of(&distribution, x[2], x[4]);
+    Ok(DatabasePressure {
+        omega,
+        distribution,
+        heave_target: x[2],
+        pitch_target: x[4],
+        mismatch,
+    })
 }
