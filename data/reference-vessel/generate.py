@@ -194,14 +194,14 @@ def main():
             for a, di in enumerate(DOFS):
                 for b, dj in enumerate(DOFS):
                     v = float(da.sel(influenced_dof=di, radiating_dof=dj)) / (RHO * ulen ** k_exp(wi[a], wi[b]))
-                    fh.write(f"{per:14.6E} {wi[a]:5d} {wi[b]:5d} {v:14.6E}\n")
+                    fh.write(f"{per:17.9E} {wi[a]:5d} {wi[b]:5d} {v:17.9E}\n")
         for omega in OMEGAS[::-1]:  # WAMIT lists periods; ascending period here
             A, Bm = mat("added_mass", omega), mat("radiation_damping", omega)
             per = 2 * np.pi / omega
             for a in range(3):
                 for b in range(3):
                     s = RHO * ulen ** k_exp(wi[a], wi[b])
-                    fh.write(f"{per:14.6E} {wi[a]:5d} {wi[b]:5d} {A[a, b] / s:14.6E} {Bm[a, b] / (s * omega):14.6E}\n")
+                    fh.write(f"{per:17.9E} {wi[a]:5d} {wi[b]:5d} {A[a, b] / s:17.9E} {Bm[a, b] / (s * omega):17.9E}\n")
     with open(f"{PREFIX}.3", "w") as fh:
         for omega in OMEGAS[::-1]:
             per = 2 * np.pi / omega
@@ -210,13 +210,13 @@ def main():
                 for a in range(3):
                     s = RHO * G * ulen ** (2 + (wi[a] > 3))
                     x = X[a] / s
-                    fh.write(f"{per:14.6E} {np.degrees(beta):10.4f} {wi[a]:5d} {abs(x):14.6E} "
-                             f"{np.degrees(np.angle(x)):12.5f} {x.real:14.6E} {x.imag:14.6E}\n")
+                    fh.write(f"{per:17.9E} {np.degrees(beta):10.4f} {wi[a]:5d} {abs(x):17.9E} "
+                             f"{np.degrees(np.angle(x)):15.8f} {x.real:17.9E} {x.imag:17.9E}\n")
     with open(f"{PREFIX}.hst", "w") as fh:
         for a in range(3):
             for b in range(3):
                 s = RHO * G * ulen ** (k_exp(wi[a], wi[b]) - 1)
-                fh.write(f"{wi[a]:5d} {wi[b]:5d} {C[a, b] / s:14.6E}\n")
+                fh.write(f"{wi[a]:5d} {wi[b]:5d} {C[a, b] / s:17.9E}\n")
     write_gdf(f"{PREFIX}.gdf", hmesh)
 
     # --- plain JSON dump in the project convention --------------------------------------------------------------
