@@ -103,10 +103,7 @@ impl MassProperties {
             for b in 0..3 {
                 out[a][3 + b] = -m * s[a][b];
                 out[3 + a][b] = m * s[a][b];
-                let mut ss = 0.0;
-                for c in 0..3 {
-                    ss += s[a][c] * s[c][b];
-                }
+                let ss: f64 = s[a].iter().zip(s.iter()).map(|(x, row)| x * row[b]).sum();
                 out[3 + a][3 + b] = ig[a][b] - m * ss;
             }
         }
@@ -150,10 +147,7 @@ pub fn rigid_body_rao(db: &HydroDatabase, mass: &MassProperties) -> Result<Rigid
     let zero = [[0.0; 6]; 6];
     let c_ext = mass.external_stiffness.unwrap_or(zero);
     let b_ext = mass.external_damping.unwrap_or(zero);
-    let mut dofs = [false; 6];
-    for d in 0..6 {
-        dofs[d] = db.dofs[d] && exc.dofs[d];
-    }
+    let dofs: [bool; 6] = std::array::from_fn(|d| db.dofs[d] && exc.dofs[d]);
     let idx: Vec<usize> = (0..6).filter(|&d| dofs[d]).collect();
     if idx.is_empty() {
         return Err(HydroError::Missing(format!(
@@ -183,7 +177,7 @@ pub fn rigid_body_rao(db: &HydroDatabase, mass: &MassProperties) -> Result<Rigid
             .map(|r| u[(r, r)].norm())
             .fold(f64::INFINITY, f64::min);
         for (h, &beta) in db.heading.iter().enumerate() {
-            if !(min_pivot > 1e-13 * scale) {
+            if min_pivot.is_nan() || min_pivot <= 1e-13 * scale {
                 return Err(HydroError::Singular {
                     omega: w,
                     heading: beta,

@@ -97,6 +97,7 @@ pub struct Table {
 
 /// Typed content of a table.
 #[derive(Clone, Debug, PartialEq)]
+#[allow(clippy::large_enum_variant)] // a handful per load
 pub enum Content {
     /// Per-frequency 6x6 matrices (sorted omega), DOF mask, zero/infinite-frequency limits.
     Frequency {
@@ -119,6 +120,9 @@ pub enum Content {
 fn split_csv(line: &str) -> Vec<&str> {
     line.split([',', ';', '\t']).map(|s| s.trim()).collect()
 }
+
+/// omega (None = a limit), is-zero-limit, first line, matrix, (i, j) entries.
+type FrequencyBlock = (Option<f64>, bool, usize, Matrix6, BTreeSet<(usize, usize)>);
 
 /// Parses one CSV table (see the module docs). `file` names the source in messages.
 pub fn parse_table(text: &str, file: &str) -> Result<Table> {
@@ -355,8 +359,7 @@ pub fn parse_table(text: &str, file: &str) -> Result<Table> {
         Quantity::AddedMass | Quantity::Damping => {
             let fc = freq_column(&cols[0], col_line)?;
             expect_cols(&[cols[0].as_str(), "i", "j", "value"])?;
-            let mut per: Vec<(Option<f64>, bool, usize, Matrix6, BTreeSet<(usize, usize)>)> =
-                vec![];
+            let mut per: Vec<FrequencyBlock> = vec![];
             let mut dofs = [false; 6];
             for (line, row) in &data {
                 let lt = row[0].to_ascii_lowercase();

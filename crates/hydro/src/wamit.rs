@@ -255,6 +255,9 @@ pub struct RadiationTable {
     pub skipped_rows: usize,
 }
 
+/// omega, first line, A, B, (I, J) entries of one period block.
+type RegularBlock = (f64, usize, Matrix6, Matrix6, BTreeSet<(usize, usize)>);
+
 /// Parses a WAMIT `.1` file (`PER I J Abar [Bbar]`).
 pub fn parse_radiation(
     text: &str,
@@ -267,7 +270,7 @@ pub fn parse_radiation(
         return Err(inconsistent(file, "no data rows".into()));
     }
     let limits = limit_values(opt);
-    let mut regular: Vec<(f64, usize, Matrix6, Matrix6, BTreeSet<(usize, usize)>)> = vec![];
+    let mut regular: Vec<RegularBlock> = vec![];
     let mut zero: Option<Matrix6> = None;
     let mut infinite: Option<Matrix6> = None;
     let mut dofs = [false; 6];
@@ -874,13 +877,13 @@ pub fn load_wamit(paths: &[PathBuf], opt: &WamitOptions) -> Result<HydroDatabase
                     }
                 }
             }
-            for d in 0..6 {
+            for (d, dof_name) in DOF_NAMES.iter().enumerate() {
                 if t.response.dofs[d] && !rad.dofs[d] && kind == WaveKind::Excitation {
                     return Err(inconsistent(
                         &name,
                         format!(
                             "{label} has DOF {} that the radiation file {rad_name} lacks",
-                            DOF_NAMES[d]
+                            dof_name
                         ),
                     ));
                 }
