@@ -100,3 +100,56 @@ fn reproduces_targets_and_reports_the_mismatch_per_frequency() {
         );
     }
 }
+
+/// With p_a = rho g and eps = 0 the model pressure is the undisturbed (Froude-Krylov) pressure on the flat
+/// bottom of the wall-sided sections, so rho g I3 must equal Capytaine's Froude-Krylov heave force of the
+/// panel mesh (an independent integration over 2 500 panels). The pitch moment also carries the horizontal
+/// pressure on the sloped run, forefoot and end caps (lever z), which the waterplane model leaves out; it is
+/// small (measured 9e-5 of rho g A_wp (50 m)^2, heave 3.3e-4 of rho g A_wp).
+#[test]
+fn unit_pressure_shape_is_the_froude_krylov_force_of_the_panel_mesh() {
+    use shipcargo_hydro::pressure::wave_shape;
+    let d: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(data_dir().join("mc_like.json")).unwrap())
+            .unwrap();
+    let st = StationTable::from_csv_str(
+        &std::fs::read_to_string(data_dir().join("stations.csv")).unwrap(),
+        "stations.csv",
+    )
+    .unwrap();
+    let (rho, g) = (d["rho"].as_f64().unwrap(), d["g"].as_f64().unwrap());
+    let omega: Vec<f64> = d["omega"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let headings: Vec<f64> = d["heading"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let (mut worst3, mut worst5) = (0.0f64, 0.0f64);
+    for (h, &beta) in headings.iter().enumerate() {
+        for (i, &w) in omega.iter().enumerate() {
+            let fk = |dof: usize| {
+                Complex64::new(
+                    d["froude_krylov"]["re"][h][i][dof].as_f64().unwrap(),
+                    d["froude_krylov"]["im"][h][i][dof].as_f64().unwrap(),
+                )
+            };
+            let k = wave_number(w, WaterDepth::Infinite, g).unwrap();
+            let s = wave_shape(&st, k, beta, WaterDepth::Infinite).unwrap();
+            let (f3, f5) = (s.heave * (rho * g), s.pitch * (rho * g));
+            // errors relative to the long-wave scales C33 and C55-like rho g int x^2 b dx
+            let e3 = (f3 - fk(1)).norm() / (rho * g * s.area);
+            let e5 = (f5 - fk(2)).norm() / (rho * g * s.area * 50.0 * 50.0);
+            worst3 = worst3.max(e3);
+            worst5 = worst5.max(e5);
+        }
+    }
+    println!("max |rho g I3 - FK3| / (rho g A_wp) = {worst3:.2e}, max |rho g I5 - FK5| / (rho g A_wp 50^2) = {worst5:.2e}");
+    assert!(worst3 < 1e-3, "{worst3}");
+    assert!(worst5 < 1e-3, "{worst5}");
+}
