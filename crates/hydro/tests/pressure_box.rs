@@ -78,6 +78,19 @@ fn box_in_waves_heave_variant_implies_the_froude_krylov_pitch_moment() {
             assert!((mom - f5).norm() < tol * scale);
             let hsum: Complex64 = d.hermite_force.iter().sum();
             assert!((hsum - f3).norm() < tol * f3.norm());
+            // Hermite loads do the virtual work of f on the rigid pitch field w = x (w_i = x_i, theta_i = 1):
+            // sum F_i x_i + M_i = int x f dx = -F5
+            let hwork: Complex64 = d
+                .hermite_force
+                .iter()
+                .zip(&d.hermite_moment)
+                .zip(&d.x)
+                .map(|((f, m), x)| f * *x + m)
+                .sum();
+            assert!(
+                (hwork + f5).norm() < tol * scale,
+                "w {omega} beta {beta}: Hermite work"
+            );
             // and the pitch variant aimed at this F5 gives back the same distribution and F3
             if f5.norm() > 1e-3 * scale {
                 let p = pressure_distribution(
