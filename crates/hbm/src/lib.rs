@@ -26,6 +26,8 @@ pub use fourier::FourierBasis;
 pub use linear::{ConstantMdk, LinearPart};
 pub use newton::{NewtonReport, NewtonSettings};
 pub use num_complex::Complex64;
+/// Re-exported so that users build sparse matrices with the same faer version.
+pub use faer;
 pub use problem::{Excitation, Formulation, HbmProblem, HbmSettings, Solution};
 pub use spec::SystemSpec;
 pub use stability::{Bifurcation, Stability};
