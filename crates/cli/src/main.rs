@@ -34,7 +34,18 @@ enum Command {
     Hydro(hydro_cmd::HydroArgs),
 }
 
+/// Piped into `head` or `less`, a command-line tool should end quietly when the reader goes away, as Unix
+/// tools do; Rust ignores SIGPIPE by default, which turns every later `println!` into a panic.
+fn restore_default_sigpipe() {
+    #[cfg(unix)]
+    // SAFETY: called once at start-up before any thread exists; SIG_DFL is always a valid disposition.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 fn main() -> ExitCode {
+    restore_default_sigpipe();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
