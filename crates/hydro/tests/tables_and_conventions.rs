@@ -73,10 +73,10 @@ fn one_excitation_three_notations() {
             "i = force (heave), j = motion (pitch)"
         );
         let e = db.excitation.as_ref().unwrap();
-        for k in 0..3 {
-            // omega increasing = period decreasing: index k holds periods[k].
+        // omega increasing = period decreasing: index k holds periods[k].
+        for (k, xk) in x.iter().enumerate() {
             assert!(
-                (e.values[0][k][2] - x[k]).norm() < 1e-9 * x[k].norm(),
+                (e.values[0][k][2] - xk).norm() < 1e-9 * xk.norm(),
                 "{:?}",
                 e.values[0][k][2]
             );
