@@ -1,1 +1,126 @@
-fn main() {}
+//! Benchmarks that print their figures (run: cargo bench -p shipcargo-hbm). Single thread (faer Par::Seq).
+//! 1. the 2-DOF unilateral sweep of the schema example (H 21, N 1024, w 0.8 -> 0.5) and its contact
+//!    variant (gap 0.5, w 1.5 -> 0.7), with and without Hill stability;
+//! 2. a 101-node Euler-Bernoulli beam (202 DOFs, banded) with three unilateral supports: one frequency with
+//!    H = 5, and a 200-point frequency sweep with H = 20.
+use shipcargo_hbm::linear::sparse_from_triplets;
+use shipcargo_hbm::*;
+use std::sync::Arc;
+use std::time::Instant;
+
+fn sweep(name: &str, path: &str, stability: bool) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut spec = SystemSpec::from_toml_str(&text).unwrap();
+    spec.continuation.as_mut().unwrap().stability = stability;
+    let t = Instant::now();
+    let b = spec.run(&mut |_| true).unwrap();
+    println!(
+        "{name:<38} stability={stability:<5}: {:>8.3} s wall, {:>4} points, {:>5} Newton iterations, {} folds, end {:?}",
+        t.elapsed().as_secs_f64(),
+        b.points.len(),
+        b.total_newton_iterations,
+        b.folds.len(),
+        b.termination
+    );
+}
+
+/// Pinned-pinned EB beam, L = 10 m, EI = 1e6 N m^2, rho A = 100 kg/m, 100 elements; Rayleigh damping
+/// (2 % at the first mode, 9.87 rad/s, stiffness proportional); unilateral supports (k = 1e5 N/m, gap 5 mm)
+/// below x = 2.5, 5 and 7.5 m; harmonic load 1 kN at x = 3 m.
+fn beam(h: usize, samples: usize) -> HbmProblem {
+    let (ne, l, ei, rho_a) = (100usize, 10.0f64, 1e6f64, 100.0f64);
+    let le = l / ne as f64;
+    let nn = ne + 1;
+    // DOFs w_i = 2i, theta_i = 2i+1; the end w are removed (pinned), so map to reduced indices
+    let full = 2 * nn;
+    let removed = [0usize, 2 * ne];
+    let map: Vec<Option<usize>> = {
+        let mut m = vec![None; full];
+        let mut c = 0;
+        for (i, slot) in m.iter_mut().enumerate() {
+            if !removed.contains(&i) {
+                *slot = Some(c);
+                c += 1;
+            }
+        }
+        m
+    };
+    let n = full - removed.len();
+    let ke = [[12.0, 6.0 * le, -12.0, 6.0 * le], [6.0 * le, 4.0 * le * le, -6.0 * le, 2.0 * le * le], [-12.0, -6.0 * le, 12.0, -6.0 * le], [6.0 * le, 2.0 * le * le, -6.0 * le, 4.0 * le * le]];
+    let me = [[156.0, 22.0 * le, 54.0, -13.0 * le], [22.0 * le, 4.0 * le * le, 13.0 * le, -3.0 * le * le], [54.0, 13.0 * le, 156.0, -22.0 * le], [-13.0 * le, -3.0 * le * le, -22.0 * le, 4.0 * le * le]];
+    let beta = 2.0 * 0.02 / 9.87;
+    let (mut tk, mut tm, mut td) = (Vec::new(), Vec::new(), Vec::new());
+    for e in 0..ne {
+        let dofs = [2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3];
+        for a in 0..4 {
+            for b in 0..4 {
+                if let (Some(i), Some(j)) = (map[dofs[a]], map[dofs[b]]) {
+                    let kv = ei / le.powi(3) * ke[a][b];
+                    tk.push((i, j, kv));
+                    tm.push((i, j, rho_a * le / 420.0 * me[a][b]));
+                    td.push((i, j, beta * kv));
+                }
+            }
+        }
+    }
+    let lin = ConstantMdk::from_sparse(&sparse_from_triplets(n, &tm).unwrap(), &sparse_from_triplets(n, &td).unwrap(), &sparse_from_triplets(n, &tk).unwrap()).unwrap();
+    let node_w = |x: f64| map[2 * (x / le).round() as usize].unwrap();
+    let elements = [2.5, 5.0, 7.5]
+        .iter()
+        .map(|&x| {
+            let mut w = vec![0.0; n];
+            w[node_w(x)] = -1.0; // g = -w: the beam pressing down onto the support
+            NonlinearElement { law: Law::Unilateral { stiffness: 1e5 }, direction: w, gap: 0.005 }
+        })
+        .collect();
+    let mut f = vec![Complex64::new(0.0, 0.0); n];
+    f[node_w(3.0)] = Complex64::new(1e3, 0.0);
+    let mut s = HbmSettings::new(h);
+    s.samples = samples;
+    HbmProblem::new(Arc::new(lin), elements, &Excitation { force: vec![(1, f)], ..Default::default() }, s).unwrap()
+}
+
+fn main() {
+    faer::set_global_parallelism(faer::Par::Seq);
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/examples/");
+    for stab in [false, true] {
+        sweep("2-DOF unilateral (schema, H21 N1024)", &format!("{root}hbm-2dof-unilateral.toml"), stab);
+        sweep("2-DOF unilateral contact variant", &format!("{root}hbm-2dof-unilateral-contact.toml"), stab);
+    }
+
+    // 101-node beam, one frequency, H = 5
+    let p5 = beam(5, 256);
+    let omega = 9.0;
+    let mut times = Vec::new();
+    let mut sol = None;
+    for _ in 0..20 {
+        let t = Instant::now();
+        sol = Some(p5.solve(omega, 1.0, None).unwrap());
+        times.push(t.elapsed().as_secs_f64());
+    }
+    times.sort_by(f64::total_cmp);
+    let s = sol.unwrap();
+    let contact: Vec<f64> = p5.element_coordinates(&s.unknowns, 1.0).iter().map(|g| g[0].abs() + g[1].hypot(g[2])).collect();
+    println!(
+        "101-node beam, 202 DOFs, 3 supports, H 5, N 256, one frequency: median {:.2} ms (min {:.2} ms), {} Newton iterations, support |g| ~ {:.4?} m (gap 0.005)",
+        1e3 * times[times.len() / 2],
+        1e3 * times[0],
+        s.newton.iterations,
+        contact
+    );
+
+    // 200-point sweep, H = 20
+    let p20 = beam(20, 512);
+    let settings = ContinuationSettings { from: 6.0, to: 14.0, step: 0.05, max_points: 200, stability: false, ..Default::default() };
+    let t = Instant::now();
+    let b = continue_branch(&p20, &settings, &mut |_| true).unwrap();
+    println!(
+        "101-node beam, H 20, N 512, sweep 6 -> 14 rad/s: {:.3} s wall for {} points ({:.2} ms/point), {} Newton iterations, {} folds, end {:?}",
+        t.elapsed().as_secs_f64(),
+        b.points.len(),
+        1e3 * t.elapsed().as_secs_f64() / b.points.len() as f64,
+        b.total_newton_iterations,
+        b.folds.len(),
+        b.termination
+    );
+}

@@ -625,7 +625,7 @@ fn corrector_with(c: &mut Continuer, yp: &[f64], con: Constraint, tol: f64, max_
         y = yb;
         ra = rb;
         rn = bn;
-        if last_step < 1e-15 && rn <= tol.sqrt() {
+        if last_step < 1e-10 && rn <= tol.sqrt() {
             return Ok(Ok((y, it + 1, rn)));
         }
     }

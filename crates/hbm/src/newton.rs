@@ -157,7 +157,7 @@ pub fn solve(
         r = rb;
         rn = bn;
         // Stagnation at round-off: the step no longer changes x.
-        if last_step < 1e-15 && rn <= s.tolerance.sqrt() {
+        if last_step < 1e-10 && rn <= s.tolerance.sqrt() {
             return Ok(Ok((x, NewtonReport { iterations: it + 1, residual_norm: rn, last_step_norm: last_step })));
         }
     }
