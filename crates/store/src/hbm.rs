@@ -140,6 +140,18 @@ fn write_markers(parent: &Group, name: &str, markers: &[BranchMarker], n_dof: us
         "",
         "fold | period_doubling | neimark_sacker",
     )?;
+    let bs = Array1::from_iter(markers.iter().map(|m| match m.becomes_stable {
+        Some(true) => 1i8,
+        Some(false) => 0,
+        None => -1,
+    }));
+    write_ds(
+        &g,
+        "becomes_stable",
+        &bs,
+        "",
+        "1: the branch becomes stable here, 0: it becomes unstable, -1: not applicable (folds)",
+    )?;
     Ok(())
 }
 

@@ -1,0 +1,177 @@
+"""matplotlib helpers: frequency response with stable/unstable branches, hydrodynamic coefficients vs
+frequency, sectional distributions along the hull. Every function draws into ``ax`` (a new figure when
+omitted) and returns the axes; axes are labelled with SI units."""
+
+from __future__ import annotations
+
+from typing import Any, Optional, Sequence
+
+import numpy as np
+
+from .hydro import DOF_NAMES
+
+_UNITS_A = {(True, True): "kg", (False, False): "kg m²", (True, False): "kg m", (False, True): "kg m"}
+_UNITS_B = {(True, True): "N s/m", (False, False): "N m s", (True, False): "N s", (False, True): "N s"}
+
+
+def _axes(ax: Any) -> Any:
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        _, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
+    return ax
+
+
+def _segments(stable: np.ndarray):
+    """Index ranges [a, b] of runs of equal stability, overlapping by one point so the curve is
+    continuous across a change."""
+    runs = []
+    a = 0
+    for i in range(1, len(stable) + 1):
+        if i == len(stable) or stable[i] != stable[a]:
+            runs.append((a, min(i, len(stable) - 1), bool(stable[a])))
+            a = i
+    return runs
+
+
+def frequency_response(
+    branch: Any,
+    dof: int = 0,
+    measure: str = "amplitude",
+    ax: Any = None,
+    label: Optional[str] = None,
+    color: Optional[str] = None,
+    frequency_unit: str = "rad/s",
+    amplitude_unit: str = "m",
+    show_folds: bool = True,
+) -> Any:
+    """Plots ``measure`` (``"amplitude"``: fundamental amplitude, or ``"peak"``: max |q(t)|) of DOF
+    ``dof`` (0-based) against frequency; stable parts solid, unstable dashed, folds marked."""
+    ax = _axes(ax)
+    w = np.asarray(branch.omega)
+    scale = 1.0 / (2 * np.pi) if frequency_unit == "Hz" else 1.0
+    y = np.asarray(getattr(branch, measure))[:, dof]
+    stable = branch.stable
+    label = label or f"DOF {dof + 1}"
+    line = None
+    if stable is None:
+        (line,) = ax.plot(w * scale, y, "-", color=color, label=label)
+    else:
+        stable = np.asarray(stable)
+        for a, b, s in _segments(stable):
+            (l,) = ax.plot(
+                w[a : b + 1] * scale,
+                y[a : b + 1],
+                "-" if s else "--",
+                color=color if line is None else line.get_color(),
+                label=(f"{label} stable" if s else f"{label} unstable"),
+            )
+            line = line or l
+        # one legend entry per style
+        handles, labels = ax.get_legend_handles_labels()
+        seen = {}
+        for h, lab in zip(handles, labels):
+            seen.setdefault(lab, h)
+        ax.legend(seen.values(), seen.keys())
+    if show_folds and branch.folds:
+        fw = [f["omega"] * scale for f in branch.folds]
+        fa = [f["amplitude"][dof] for f in branch.folds] if measure == "amplitude" else None
+        if fa is not None:
+            ax.plot(fw, fa, "o", mfc="none", color=line.get_color() if line else "k", label="fold")
+            ax.legend()
+    meas = "fundamental amplitude" if measure == "amplitude" else "peak |q(t)|"
+    ax.set_xlabel(f"excitation frequency ω [{frequency_unit}]" if frequency_unit == "rad/s" else "excitation frequency f [Hz]")
+    ax.set_ylabel(f"{meas} of DOF {dof + 1} [{amplitude_unit}]")
+    ax.grid(True, alpha=0.3)
+    if stable is None:
+        ax.legend()
+    return ax
+
+
+def hydro_coefficient(
+    db: Any,
+    i: int,
+    j: int,
+    quantity: str = "added_mass",
+    ax: Any = None,
+    label: Optional[str] = None,
+    **plot_kw: Any,
+) -> Any:
+    """Plots A_ij(omega) (``quantity="added_mass"``) or B_ij(omega) (``"damping"``), 0-based DOF indices
+    (surge 0 ... yaw 5), against frequency in rad/s, with the infinite-frequency added mass as a dotted
+    line when the database has it."""
+    ax = _axes(ax)
+    data = np.asarray(getattr(db, quantity))[:, i, j]
+    sym = "A" if quantity == "added_mass" else "B"
+    units = (_UNITS_A if quantity == "added_mass" else _UNITS_B)[(i < 3, j < 3)]
+    ax.plot(db.omega, data, label=label or f"{sym}{i + 1}{j + 1}", **plot_kw)
+    if quantity == "added_mass" and db.added_mass_infinite is not None:
+        ax.axhline(db.added_mass_infinite[i, j], ls=":", color="0.4", label=f"{sym}{i + 1}{j + 1}(∞)")
+    ax.set_xlabel("wave frequency ω [rad/s]")
+    name = "added mass" if quantity == "added_mass" else "radiation damping"
+    ax.set_ylabel(f"{name} {sym}{i + 1}{j + 1} ({DOF_NAMES[i]}-{DOF_NAMES[j]}) [{units}]")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    return ax
+
+
+def rao(
+    result: Any,
+    dof: int,
+    heading_index: int = 0,
+    ax: Any = None,
+    label: Optional[str] = None,
+    per_degree: bool = False,
+    **plot_kw: Any,
+) -> Any:
+    """Plots the RAO amplitude of ``dof`` (0-based) for one heading; rotations in rad/m or deg/m."""
+    ax = _axes(ax)
+    v = np.abs(np.asarray(result.values)[heading_index, :, dof])
+    rot = dof >= 3
+    if rot and per_degree:
+        v = np.degrees(v)
+    unit = ("deg/m" if per_degree else "rad/m") if rot else "m/m"
+    beta = np.degrees(result.heading[heading_index])
+    ax.plot(result.omega, v, label=label or f"{DOF_NAMES[dof]}, heading {beta:.0f}°", **plot_kw)
+    ax.set_xlabel("wave frequency ω [rad/s]")
+    ax.set_ylabel(f"RAO amplitude [{unit}]")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    return ax
+
+
+def sectional_distribution(
+    fit: Any,
+    ax: Any = None,
+    label: Optional[str] = None,
+    units: str = "kg/m",
+    quantity: str = "a33",
+    lumped: bool = False,
+    **plot_kw: Any,
+) -> Any:
+    """Plots a fitted (or supplied) sectional distribution along the hull: per-metre values at the
+    stations (linear in between); ``lumped=True`` adds the nodal values as markers on a twin axis."""
+    ax = _axes(ax)
+    ax.plot(fit.x, fit.per_metre, label=label or quantity, **plot_kw)
+    ax.set_xlabel("position along the hull x [m]")
+    ax.set_ylabel(f"{quantity}(x) [{units}]")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    if lumped:
+        ax2 = ax.twinx()
+        ax2.plot(fit.x, fit.lumped, "o", ms=3, color="0.5")
+        ax2.set_ylabel(f"lumped nodal value [{units.split('/')[0]}]")
+    return ax
+
+
+def stations_profile(x: Sequence[float], values: Sequence[float], ax: Any = None, ylabel: str = "", **kw: Any) -> Any:
+    """Plots any station quantity along the hull (breadth, draught, EI ...)."""
+    ax = _axes(ax)
+    ax.plot(x, values, **kw)
+    ax.set_xlabel("position along the hull x [m]")
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.3)
+    return ax
+
+
+__all__ = ["frequency_response", "hydro_coefficient", "rao", "sectional_distribution", "stations_profile"]
