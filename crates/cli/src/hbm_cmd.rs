@@ -45,9 +45,18 @@ pub fn branch_csv(branch: &Branch) -> String {
         };
         let _ = write!(s, "{:.17e},{stable},{}", p.omega, p.newton_iterations);
         for i in 0..n {
-            let _ = write!(s, ",{:.17e},{:.17e},{:.17e}", p.amplitude[i], p.peak[i], p.coefficients[i]);
+            let _ = write!(
+                s,
+                ",{:.17e},{:.17e},{:.17e}",
+                p.amplitude[i], p.peak[i], p.coefficients[i]
+            );
             for k in 1..=h {
-                let _ = write!(s, ",{:.17e},{:.17e}", p.coefficients[(2 * k - 1) * n + i], p.coefficients[2 * k * n + i]);
+                let _ = write!(
+                    s,
+                    ",{:.17e},{:.17e}",
+                    p.coefficients[(2 * k - 1) * n + i],
+                    p.coefficients[2 * k * n + i]
+                );
             }
         }
         s.push('\n');
@@ -73,7 +82,9 @@ pub fn run(args: &HbmArgs) -> Result<(), CliError> {
         .map_err(|e| CliError::input(format!("hbm: cannot read {}: {e}", args.system.display())))?;
     let spec = SystemSpec::from_toml_str(&text).map_err(to_cli)?;
     if spec.continuation.is_none() {
-        return Err(CliError::input("hbm: continuation: missing [continuation] table (from, to, step)"));
+        return Err(CliError::input(
+            "hbm: continuation: missing [continuation] table (from, to, step)",
+        ));
     }
     let branch = spec.run(&mut |_| true).map_err(to_cli)?;
     std::fs::write(&args.out, branch_csv(&branch))
@@ -91,7 +102,10 @@ pub fn run(args: &HbmArgs) -> Result<(), CliError> {
             "termination": branch.termination,
             "complete": note.is_none(),
         });
-        println!("{}", serde_json::to_string_pretty(&summary).unwrap_or_default());
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&summary).unwrap_or_default()
+        );
     }
     match note {
         None => Ok(()),

@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)]
 //! Benchmarks that print their figures (run: cargo bench -p shipcargo-hbm). Single thread (faer Par::Seq).
 //! 1. the 2-DOF unilateral sweep of the schema example (H 21, N 1024, w 0.8 -> 0.5) and its contact
 //!    variant (gap 0.5, w 1.5 -> 0.7), with and without Hill stability;
@@ -46,8 +47,18 @@ fn beam(h: usize, samples: usize) -> HbmProblem {
         m
     };
     let n = full - removed.len();
-    let ke = [[12.0, 6.0 * le, -12.0, 6.0 * le], [6.0 * le, 4.0 * le * le, -6.0 * le, 2.0 * le * le], [-12.0, -6.0 * le, 12.0, -6.0 * le], [6.0 * le, 2.0 * le * le, -6.0 * le, 4.0 * le * le]];
-    let me = [[156.0, 22.0 * le, 54.0, -13.0 * le], [22.0 * le, 4.0 * le * le, 13.0 * le, -3.0 * le * le], [54.0, 13.0 * le, 156.0, -22.0 * le], [-13.0 * le, -3.0 * le * le, -22.0 * le, 4.0 * le * le]];
+    let ke = [
+        [12.0, 6.0 * le, -12.0, 6.0 * le],
+        [6.0 * le, 4.0 * le * le, -6.0 * le, 2.0 * le * le],
+        [-12.0, -6.0 * le, 12.0, -6.0 * le],
+        [6.0 * le, 2.0 * le * le, -6.0 * le, 4.0 * le * le],
+    ];
+    let me = [
+        [156.0, 22.0 * le, 54.0, -13.0 * le],
+        [22.0 * le, 4.0 * le * le, 13.0 * le, -3.0 * le * le],
+        [54.0, 13.0 * le, 156.0, -22.0 * le],
+        [-13.0 * le, -3.0 * le * le, -22.0 * le, 4.0 * le * le],
+    ];
     let beta = 2.0 * 0.02 / 9.87;
     let (mut tk, mut tm, mut td) = (Vec::new(), Vec::new(), Vec::new());
     for e in 0..ne {
@@ -63,29 +74,55 @@ fn beam(h: usize, samples: usize) -> HbmProblem {
             }
         }
     }
-    let lin = ConstantMdk::from_sparse(&sparse_from_triplets(n, &tm).unwrap(), &sparse_from_triplets(n, &td).unwrap(), &sparse_from_triplets(n, &tk).unwrap()).unwrap();
+    let lin = ConstantMdk::from_sparse(
+        &sparse_from_triplets(n, &tm).unwrap(),
+        &sparse_from_triplets(n, &td).unwrap(),
+        &sparse_from_triplets(n, &tk).unwrap(),
+    )
+    .unwrap();
     let node_w = |x: f64| map[2 * (x / le).round() as usize].unwrap();
     let elements = [2.5, 5.0, 7.5]
         .iter()
         .map(|&x| {
             let mut w = vec![0.0; n];
             w[node_w(x)] = -1.0; // g = -w: the beam pressing down onto the support
-            NonlinearElement { law: Law::Unilateral { stiffness: 1e5 }, direction: w, gap: 0.005 }
+            NonlinearElement {
+                law: Law::Unilateral { stiffness: 1e5 },
+                direction: w,
+                gap: 0.005,
+            }
         })
         .collect();
     let mut f = vec![Complex64::new(0.0, 0.0); n];
     f[node_w(3.0)] = Complex64::new(1e3, 0.0);
     let mut s = HbmSettings::new(h);
     s.samples = samples;
-    HbmProblem::new(Arc::new(lin), elements, &Excitation { force: vec![(1, f)], ..Default::default() }, s).unwrap()
+    HbmProblem::new(
+        Arc::new(lin),
+        elements,
+        &Excitation {
+            force: vec![(1, f)],
+            ..Default::default()
+        },
+        s,
+    )
+    .unwrap()
 }
 
 fn main() {
     faer::set_global_parallelism(faer::Par::Seq);
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/examples/");
     for stab in [false, true] {
-        sweep("2-DOF unilateral (schema, H21 N1024)", &format!("{root}hbm-2dof-unilateral.toml"), stab);
-        sweep("2-DOF unilateral contact variant", &format!("{root}hbm-2dof-unilateral-contact.toml"), stab);
+        sweep(
+            "2-DOF unilateral (schema, H21 N1024)",
+            &format!("{root}hbm-2dof-unilateral.toml"),
+            stab,
+        );
+        sweep(
+            "2-DOF unilateral contact variant",
+            &format!("{root}hbm-2dof-unilateral-contact.toml"),
+            stab,
+        );
     }
 
     // 101-node beam, one frequency, H = 5
@@ -100,7 +137,11 @@ fn main() {
     }
     times.sort_by(f64::total_cmp);
     let s = sol.unwrap();
-    let contact: Vec<f64> = p5.element_coordinates(&s.unknowns, 1.0).iter().map(|g| g[0].abs() + g[1].hypot(g[2])).collect();
+    let contact: Vec<f64> = p5
+        .element_coordinates(&s.unknowns, 1.0)
+        .iter()
+        .map(|g| g[0].abs() + g[1].hypot(g[2]))
+        .collect();
     println!(
         "101-node beam, 202 DOFs, 3 supports, H 5, N 256, one frequency: median {:.2} ms (min {:.2} ms), {} Newton iterations, support |g| ~ {:.4?} m (gap 0.005)",
         1e3 * times[times.len() / 2],
@@ -111,7 +152,14 @@ fn main() {
 
     // 200-point sweep, H = 20
     let p20 = beam(20, 512);
-    let settings = ContinuationSettings { from: 6.0, to: 14.0, step: 0.05, max_points: 200, stability: false, ..Default::default() };
+    let settings = ContinuationSettings {
+        from: 6.0,
+        to: 14.0,
+        step: 0.05,
+        max_points: 200,
+        stability: false,
+        ..Default::default()
+    };
     let t = Instant::now();
     let b = continue_branch(&p20, &settings, &mut |_| true).unwrap();
     println!(

@@ -1,12 +1,22 @@
+#![allow(clippy::needless_range_loop)]
 use shipcargo_hbm::*;
 fn main() {
     let toml = std::fs::read_to_string(std::env::args().nth(1).unwrap()).unwrap();
     let spec = SystemSpec::from_toml_str(&toml).unwrap();
     let t = std::time::Instant::now();
     let b = spec.run(&mut |_p| true).unwrap();
-    println!("points {} time {:?} term {:?} newton {}", b.points.len(), t.elapsed(), b.termination, b.total_newton_iterations);
+    println!(
+        "points {} time {:?} term {:?} newton {}",
+        b.points.len(),
+        t.elapsed(),
+        b.termination,
+        b.total_newton_iterations
+    );
     for p in b.points.iter().step_by(1) {
-        println!("{:.5} a {:?} peak {:?} it {} st {:?} tp {:.3}", p.omega, p.amplitude, p.peak, p.newton_iterations, p.stable, p.tangent_parameter);
+        println!(
+            "{:.5} a {:?} peak {:?} it {} st {:?} tp {:.3}",
+            p.omega, p.amplitude, p.peak, p.newton_iterations, p.stable, p.tangent_parameter
+        );
     }
     println!("folds {:?}", b.folds);
     println!("changes {:?}", b.stability_changes);

@@ -72,20 +72,40 @@ impl ContinuationSettings {
     pub fn validate(&self) -> Result<(), HbmError> {
         let bad = |f: &str, m: String| Err(HbmError::input(format!("continuation.{f}"), m));
         if !self.from.is_finite() || !self.to.is_finite() || self.from == self.to {
-            return bad("to", format!("from = {} and to = {} must be finite and different", self.from, self.to));
+            return bad(
+                "to",
+                format!(
+                    "from = {} and to = {} must be finite and different",
+                    self.from, self.to
+                ),
+            );
         }
         if !(self.step > 0.0 && self.step.is_finite()) {
             return bad("step", format!("must be positive, got {}", self.step));
         }
         if self.parameter == Parameter::Frequency && (self.from <= 0.0 || self.to <= 0.0) {
-            return bad("from", format!("frequencies must be positive (from = {}, to = {})", self.from, self.to));
+            return bad(
+                "from",
+                format!(
+                    "frequencies must be positive (from = {}, to = {})",
+                    self.from, self.to
+                ),
+            );
         }
-        if self.parameter == Parameter::Amplitude && !matches!(self.omega, Some(w) if w > 0.0 && w.is_finite()) {
-            return bad("omega", "amplitude continuation needs a positive fixed omega".into());
+        if self.parameter == Parameter::Amplitude
+            && !matches!(self.omega, Some(w) if w > 0.0 && w.is_finite())
+        {
+            return bad(
+                "omega",
+                "amplitude continuation needs a positive fixed omega".into(),
+            );
         }
         if let (Some(a), Some(b)) = (self.step_min, self.step_max) {
             if !(a > 0.0 && a <= b) {
-                return bad("step_min", format!("need 0 < step_min <= step_max (got {a}, {b})"));
+                return bad(
+                    "step_min",
+                    format!("need 0 < step_min <= step_max (got {a}, {b})"),
+                );
             }
         }
         if self.max_points < 1 {
@@ -145,11 +165,20 @@ pub enum Termination {
     ReachedEnd,
     MaxPoints,
     /// The parameter left [min - 10 %, max + 10 %] of the range (the branch turned back).
-    LeftRange { parameter: f64 },
+    LeftRange {
+        parameter: f64,
+    },
     /// The corrector failed with the smallest step: the branch cannot be continued here.
-    StepTooSmall { parameter: f64, step: f64, failure: NewtonFailure },
+    StepTooSmall {
+        parameter: f64,
+        step: f64,
+        failure: NewtonFailure,
+    },
     /// A linear solve failed (e.g. undamped resonance).
-    LinearFailure { parameter: f64, message: String },
+    LinearFailure {
+        parameter: f64,
+        message: String,
+    },
     /// The progress callback asked to stop.
     Cancelled,
 }
@@ -180,7 +209,10 @@ impl Branch {
     }
     /// Largest fundamental amplitude of `dof` over the points, with its frequency.
     pub fn max_amplitude(&self, dof: usize) -> Option<(f64, f64)> {
-        self.points.iter().map(|p| (p.amplitude[dof], p.omega)).max_by(|a, b| a.0.total_cmp(&b.0))
+        self.points
+            .iter()
+            .map(|p| (p.amplitude[dof], p.omega))
+            .max_by(|a, b| a.0.total_cmp(&b.0))
     }
 }
 
@@ -300,7 +332,16 @@ pub fn continue_branch(
     let t0 = Instant::now();
     let par = settings.parameter;
     let fixed_omega = settings.omega.unwrap_or(0.0);
-    let mut c = Continuer { problem, par, fixed_omega, fixed_lambda: settings.lambda, xs: 1.0, ps: 1.0, rs: 1.0, fd: None };
+    let mut c = Continuer {
+        problem,
+        par,
+        fixed_omega,
+        fixed_lambda: settings.lambda,
+        xs: 1.0,
+        ps: 1.0,
+        rs: 1.0,
+        fd: None,
+    };
     let (omega0, lambda0) = c.omega_lambda(settings.from);
     // First point: fixed-parameter Newton from the linear response.
     let first = {
@@ -316,14 +357,26 @@ pub fn continue_branch(
     let ds0 = settings.step / c.ps;
     let ds_min = settings.step_min.unwrap_or(settings.step / 1000.0) / c.ps;
     let ds_max = settings.step_max.unwrap_or(settings.step * 5.0) / c.ps;
-    let (lo, hi) = (settings.from.min(settings.to), settings.from.max(settings.to));
+    let (lo, hi) = (
+        settings.from.min(settings.to),
+        settings.from.max(settings.to),
+    );
     let span = hi - lo;
 
-    let full = if settings.stability { Some(problem.with_formulation(Formulation::Full)?) } else { None };
+    let full = if settings.stability {
+        Some(problem.with_formulation(Formulation::Full)?)
+    } else {
+        None
+    };
     let mut stability_note: Option<String> = None;
 
     let n = problem.n_unknowns();
-    let mut y: Vec<f64> = first.unknowns.iter().map(|v| v / c.xs).chain(std::iter::once(settings.from / c.ps)).collect();
+    let mut y: Vec<f64> = first
+        .unknowns
+        .iter()
+        .map(|v| v / c.xs)
+        .chain(std::iter::once(settings.from / c.ps))
+        .collect();
     let mut t_prev = vec![0.0; n + 1];
     t_prev[n] = dir;
     let (_, a0) = c.eval(&y, true)?;
@@ -396,16 +449,33 @@ pub fn continue_branch(
                     index: idx,
                     omega: lerp(prev.omega, omega),
                     lambda: lerp(prev.lambda, lambda),
-                    amplitude: prev.amplitude.iter().zip(point.amplitude.iter()).map(|(a, b)| lerp(*a, *b)).collect(),
+                    amplitude: prev
+                        .amplitude
+                        .iter()
+                        .zip(point.amplitude.iter())
+                        .map(|(a, b)| lerp(*a, *b))
+                        .collect(),
                 });
             }
             if let (Some(s0), Some(s1)) = (prev.stable, stable) {
                 if s0 != s1 {
                     // classify by the critical exponent of the unstable side
                     let kind = if s1 {
-                        let fl = prev.floquet_exponents.as_ref().expect("stable implies exponents");
-                        let crit = fl.iter().copied().max_by(|a, b| a.0.total_cmp(&b.0)).unwrap_or((0.0, 0.0));
-                        stability::Stability { stable: false, exponents: vec![], critical: crit }.classify(prev.omega)
+                        let fl = prev
+                            .floquet_exponents
+                            .as_ref()
+                            .expect("stable implies exponents");
+                        let crit = fl
+                            .iter()
+                            .copied()
+                            .max_by(|a, b| a.0.total_cmp(&b.0))
+                            .unwrap_or((0.0, 0.0));
+                        stability::Stability {
+                            stable: false,
+                            exponents: vec![],
+                            critical: crit,
+                        }
+                        .classify(prev.omega)
                     } else {
                         stab_obj.as_ref().expect("computed").classify(omega)
                     };
@@ -422,10 +492,23 @@ pub fn continue_branch(
         branch.total_newton_iterations += iters;
         branch.points.push(point);
         let fraction = ((p - settings.from) / (settings.to - settings.from)).clamp(0.0, 1.0);
-        Ok(progress(&Progress { index: idx, point: branch.points.last().expect("pushed"), fraction }))
+        Ok(progress(&Progress {
+            index: idx,
+            point: branch.points.last().expect("pushed"),
+            fraction,
+        }))
     };
 
-    if !record(&mut c, &mut branch, &y, first.newton.iterations, first.newton.residual_norm, 0.0, t[n], &mut stability_note)? {
+    if !record(
+        &mut c,
+        &mut branch,
+        &y,
+        first.newton.iterations,
+        first.newton.residual_norm,
+        0.0,
+        t[n],
+        &mut stability_note,
+    )? {
         branch.termination = Termination::Cancelled;
         branch.wall_time_s = t0.elapsed().as_secs_f64();
         branch.stability_note = stability_note;
@@ -440,20 +523,33 @@ pub fn continue_branch(
             let yp: Vec<f64> = y.iter().zip(t.iter()).map(|(a, b)| a + ds * b).collect();
             let mut out = corrector(&mut c, &yp, &t, tol, settings.max_corrector_iterations);
             if !matches!(out, Ok(Ok(_))) {
-                out = corrector_with(&mut c, &yp, Constraint::Sphere(&y, ds), tol, settings.max_corrector_iterations);
+                out = corrector_with(
+                    &mut c,
+                    &yp,
+                    Constraint::Sphere(&y, ds),
+                    tol,
+                    settings.max_corrector_iterations,
+                );
             }
             match out {
                 Ok(Ok(v)) => break v,
                 Ok(Err(failure)) => {
                     if ds <= ds_min * (1.0 + 1e-12) {
-                        branch.termination = Termination::StepTooSmall { parameter: yp[n] * c.ps, step: ds * c.ps, failure };
+                        branch.termination = Termination::StepTooSmall {
+                            parameter: yp[n] * c.ps,
+                            step: ds * c.ps,
+                            failure,
+                        };
                         break 'outer;
                     }
                     ds = (ds * 0.5).max(ds_min);
                 }
                 Err(e) => {
                     if ds <= ds_min * (1.0 + 1e-12) {
-                        branch.termination = Termination::LinearFailure { parameter: yp[n] * c.ps, message: e.to_string() };
+                        branch.termination = Termination::LinearFailure {
+                            parameter: yp[n] * c.ps,
+                            message: e.to_string(),
+                        };
                         break 'outer;
                     }
                     ds = (ds * 0.5).max(ds_min);
@@ -465,7 +561,11 @@ pub fn continue_branch(
         // still points forward after a sharp turn of the branch.
         let sec: Vec<f64> = y_new.iter().zip(y.iter()).map(|(a, b)| a - b).collect();
         let sn = sec.iter().map(|v| v * v).sum::<f64>().sqrt();
-        let orient: Vec<f64> = if sn > 0.0 { sec.iter().map(|v| v / sn).collect() } else { t.clone() };
+        let orient: Vec<f64> = if sn > 0.0 {
+            sec.iter().map(|v| v / sn).collect()
+        } else {
+            t.clone()
+        };
         let t_new = tangent(&a.expect("requested"), &orient).unwrap_or(orient.clone());
         let p_new = y_new[n] * c.ps;
         let passed_end = (p_new - settings.to) * dir >= 0.0;
@@ -473,20 +573,45 @@ pub fn continue_branch(
             // land exactly on the end value: fixed-parameter Newton from the interpolated state
             let p_old = y[n] * c.ps;
             let w = ((settings.to - p_old) / (p_new - p_old)).clamp(0.0, 1.0);
-            let x_int: Vec<f64> = (0..n).map(|i| (y[i] + w * (y_new[i] - y[i])) * c.xs).collect();
+            let x_int: Vec<f64> = (0..n)
+                .map(|i| (y[i] + w * (y_new[i] - y[i])) * c.xs)
+                .collect();
             let (omega, lambda) = c.omega_lambda(settings.to);
             let fd = c.fd(omega)?;
             match problem.solve_with(fd, lambda, Some(&x_int)) {
                 Ok(sol) => {
-                    let ye: Vec<f64> = sol.unknowns.iter().map(|v| v / c.xs).chain(std::iter::once(settings.to / c.ps)).collect();
+                    let ye: Vec<f64> = sol
+                        .unknowns
+                        .iter()
+                        .map(|v| v / c.xs)
+                        .chain(std::iter::once(settings.to / c.ps))
+                        .collect();
                     let tpar = t_new[n];
-                    if !record(&mut c, &mut branch, &ye, sol.newton.iterations, sol.newton.residual_norm, ds, tpar, &mut stability_note)? {
+                    if !record(
+                        &mut c,
+                        &mut branch,
+                        &ye,
+                        sol.newton.iterations,
+                        sol.newton.residual_norm,
+                        ds,
+                        tpar,
+                        &mut stability_note,
+                    )? {
                         branch.termination = Termination::Cancelled;
                         break 'outer;
                     }
                 }
                 Err(_) => {
-                    if !record(&mut c, &mut branch, &y_new, iters, res, ds, t_new[n], &mut stability_note)? {
+                    if !record(
+                        &mut c,
+                        &mut branch,
+                        &y_new,
+                        iters,
+                        res,
+                        ds,
+                        t_new[n],
+                        &mut stability_note,
+                    )? {
                         branch.termination = Termination::Cancelled;
                         break 'outer;
                     }
@@ -495,7 +620,16 @@ pub fn continue_branch(
             branch.termination = Termination::ReachedEnd;
             break;
         }
-        if !record(&mut c, &mut branch, &y_new, iters, res, ds, t_new[n], &mut stability_note)? {
+        if !record(
+            &mut c,
+            &mut branch,
+            &y_new,
+            iters,
+            res,
+            ds,
+            t_new[n],
+            &mut stability_note,
+        )? {
             branch.termination = Termination::Cancelled;
             break;
         }
@@ -535,25 +669,50 @@ enum Constraint<'a> {
     Sphere(&'a [f64], f64),
 }
 
-fn corrector(c: &mut Continuer, yp: &[f64], t: &[f64], tol: f64, max_it: usize) -> Result<CorrectorOutcome, HbmError> {
+fn corrector(
+    c: &mut Continuer,
+    yp: &[f64],
+    t: &[f64],
+    tol: f64,
+    max_it: usize,
+) -> Result<CorrectorOutcome, HbmError> {
     corrector_with(c, yp, Constraint::Plane(t), tol, max_it)
 }
 
-fn corrector_with(c: &mut Continuer, yp: &[f64], con: Constraint, tol: f64, max_it: usize) -> Result<CorrectorOutcome, HbmError> {
+fn corrector_with(
+    c: &mut Continuer,
+    yp: &[f64],
+    con: Constraint,
+    tol: f64,
+    max_it: usize,
+) -> Result<CorrectorOutcome, HbmError> {
     let n = yp.len() - 1;
     let mut y = yp.to_vec();
     let aug = |r: &[f64], y: &[f64]| -> Vec<f64> {
         let mut v = r.to_vec();
         v.push(match con {
-            Constraint::Plane(t) => t.iter().zip(y.iter().zip(yp.iter())).map(|(ti, (a, b))| ti * (a - b)).sum(),
-            Constraint::Sphere(ctr, r) => (y.iter().zip(ctr.iter()).map(|(a, b)| (a - b) * (a - b)).sum::<f64>() - r * r) / (2.0 * r),
+            Constraint::Plane(t) => t
+                .iter()
+                .zip(y.iter().zip(yp.iter()))
+                .map(|(ti, (a, b))| ti * (a - b))
+                .sum(),
+            Constraint::Sphere(ctr, r) => {
+                (y.iter()
+                    .zip(ctr.iter())
+                    .map(|(a, b)| (a - b) * (a - b))
+                    .sum::<f64>()
+                    - r * r)
+                    / (2.0 * r)
+            }
         });
         v
     };
     let grad = |y: &[f64]| -> Vec<f64> {
         match con {
             Constraint::Plane(t) => t.to_vec(),
-            Constraint::Sphere(ctr, r) => y.iter().zip(ctr.iter()).map(|(a, b)| (a - b) / r).collect(),
+            Constraint::Sphere(ctr, r) => {
+                y.iter().zip(ctr.iter()).map(|(a, b)| (a - b) / r).collect()
+            }
         }
     };
     let (r, _) = c.eval(&y, false)?;
@@ -583,13 +742,23 @@ fn corrector_with(c: &mut Continuer, yp: &[f64], con: Constraint, tol: f64, max_
         }
         let neg: Vec<f64> = ra.iter().map(|v| -v).collect();
         let Some(dy) = dense_solve(&b, &neg) else {
-            return Ok(Err(NewtonFailure { iterations: it, residual_norm: rn, last_step_norm: last_step, last_damping, reason: "singular extended Jacobian".into() }));
+            return Ok(Err(NewtonFailure {
+                iterations: it,
+                residual_norm: rn,
+                last_step_norm: last_step,
+                last_damping,
+                reason: "singular extended Jacobian".into(),
+            }));
         };
         let mut alpha = 1.0;
         let mut best: Option<(f64, f64, Vec<f64>, Vec<f64>)> = None;
         let m0 = two_norm_scaled(&ra, 1.0);
         loop {
-            let yt: Vec<f64> = y.iter().zip(dy.iter()).map(|(a, d)| a + alpha * d).collect();
+            let yt: Vec<f64> = y
+                .iter()
+                .zip(dy.iter())
+                .map(|(a, d)| a + alpha * d)
+                .collect();
             let rt = match c.eval(&yt, false) {
                 Ok((r, _)) => aug(&r, &yt),
                 Err(_) => vec![f64::INFINITY],
@@ -602,7 +771,12 @@ fn corrector_with(c: &mut Continuer, yp: &[f64], con: Constraint, tol: f64, max_
             // Watchdog: accept a full step that increases the merit at most every other iteration.
             // Next to a kink of a piecewise-linear contact law the full step lands on the other side,
             // where the next (exact) linearisation reaches the solution; damping would stall there.
-            if WATCHDOG_IN_CORRECTOR && alpha == 1.0 && mt < 10.0 * m0 && !watchdog_used && mt > (1.0 - 1e-4) * m0 {
+            if WATCHDOG_IN_CORRECTOR
+                && alpha == 1.0
+                && mt < 10.0 * m0
+                && !watchdog_used
+                && mt > (1.0 - 1e-4) * m0
+            {
                 watchdog_used = true;
                 break;
             }
@@ -616,9 +790,19 @@ fn corrector_with(c: &mut Continuer, yp: &[f64], con: Constraint, tol: f64, max_
             alpha *= 0.5;
         }
         let (al, bm, yb, rb) = best.expect("one trial");
-        let bn = if bm.is_finite() { inf_norm_scaled(&rb, 1.0) } else { f64::INFINITY };
+        let bn = if bm.is_finite() {
+            inf_norm_scaled(&rb, 1.0)
+        } else {
+            f64::INFINITY
+        };
         if !bn.is_finite() {
-            return Ok(Err(NewtonFailure { iterations: it + 1, residual_norm: rn, last_step_norm: last_step, last_damping, reason: "non-finite residual".into() }));
+            return Ok(Err(NewtonFailure {
+                iterations: it + 1,
+                residual_norm: rn,
+                last_step_norm: last_step,
+                last_damping,
+                reason: "non-finite residual".into(),
+            }));
         }
         last_step = dy.iter().fold(0.0f64, |m, d| m.max((al * d).abs()));
         last_damping = al;
@@ -629,7 +813,13 @@ fn corrector_with(c: &mut Continuer, yp: &[f64], con: Constraint, tol: f64, max_
             return Ok(Ok((y, it + 1, rn)));
         }
     }
-    Ok(Err(NewtonFailure { iterations: max_it, residual_norm: rn, last_step_norm: last_step, last_damping, reason: "max iterations".into() }))
+    Ok(Err(NewtonFailure {
+        iterations: max_it,
+        residual_norm: rn,
+        last_step_norm: last_step,
+        last_damping,
+        reason: "max iterations".into(),
+    }))
 }
 
 /// A maximum of a response measure refined between branch points.
@@ -644,13 +834,23 @@ pub struct RefinedPeak {
 /// Refine the maximum of `measure(coefficients)` along the branch: golden-section search over the chord
 /// between the neighbours of the largest point, each trial projected onto the branch by Newton on the
 /// hyperplane orthogonal to the chord (the same corrector as the continuation).
-pub fn refine_maximum(problem: &HbmProblem, branch: &Branch, measure: &dyn Fn(&[f64]) -> f64) -> Result<RefinedPeak, HbmError> {
+pub fn refine_maximum(
+    problem: &HbmProblem,
+    branch: &Branch,
+    measure: &dyn Fn(&[f64]) -> f64,
+) -> Result<RefinedPeak, HbmError> {
     let np = branch.points.len();
     if np < 3 {
-        return Err(HbmError::input("branch", "needs at least three points to refine a maximum"));
+        return Err(HbmError::input(
+            "branch",
+            "needs at least three points to refine a maximum",
+        ));
     }
     let imax = (0..np)
-        .max_by(|&a, &b| measure(&branch.points[a].coefficients).total_cmp(&measure(&branch.points[b].coefficients)))
+        .max_by(|&a, &b| {
+            measure(&branch.points[a].coefficients)
+                .total_cmp(&measure(&branch.points[b].coefficients))
+        })
         .expect("non-empty");
     let (ia, ib) = (imax.saturating_sub(1), (imax + 1).min(np - 1));
     let settings = &branch.continuation;
@@ -676,7 +876,12 @@ pub fn refine_maximum(problem: &HbmProblem, branch: &Branch, measure: &dyn Fn(&[
     c.xs = xm.iter().fold(xs0, |m, v| m.max(v.abs()));
     c.rs = rs0;
     let to_y = |p: &BranchPoint, c: &Continuer| -> Vec<f64> {
-        problem.unknowns_from_coefficients(&p.coefficients).iter().map(|v| v / c.xs).chain(std::iter::once(pval(p) / c.ps)).collect()
+        problem
+            .unknowns_from_coefficients(&p.coefficients)
+            .iter()
+            .map(|v| v / c.xs)
+            .chain(std::iter::once(pval(p) / c.ps))
+            .collect()
     };
     let ya = to_y(&branch.points[ia], &c);
     let yb = to_y(&branch.points[ib], &c);
@@ -685,7 +890,11 @@ pub fn refine_maximum(problem: &HbmProblem, branch: &Branch, measure: &dyn Fn(&[
     let dir: Vec<f64> = chord.iter().map(|v| v / norm).collect();
     let n = ya.len() - 1;
     let eval_at = |theta: f64, c: &mut Continuer| -> Result<(f64, Vec<f64>, f64, f64), HbmError> {
-        let yt: Vec<f64> = ya.iter().zip(chord.iter()).map(|(a, d)| a + theta * d).collect();
+        let yt: Vec<f64> = ya
+            .iter()
+            .zip(chord.iter())
+            .map(|(a, d)| a + theta * d)
+            .collect();
         match corrector(c, &yt, &dir, settings.tolerance.max(1e-12), 40)? {
             Ok((y, _, _)) => {
                 let p = y[n] * c.ps;
@@ -695,7 +904,10 @@ pub fn refine_maximum(problem: &HbmProblem, branch: &Branch, measure: &dyn Fn(&[
                 let coef = problem.recover(fd, &x, lambda);
                 Ok((measure(&coef), coef, omega, lambda))
             }
-            Err(failure) => Err(HbmError::NotConverged { omega: yt[n] * c.ps, failure }),
+            Err(failure) => Err(HbmError::NotConverged {
+                omega: yt[n] * c.ps,
+                failure,
+            }),
         }
     };
     let g = 0.5 * (5f64.sqrt() - 1.0);
@@ -723,5 +935,10 @@ pub fn refine_maximum(problem: &HbmProblem, branch: &Branch, measure: &dyn Fn(&[
         }
     }
     let best = if f1.0 > f2.0 { f1 } else { f2 };
-    Ok(RefinedPeak { omega: best.2, lambda: best.3, value: best.0, coefficients: best.1 })
+    Ok(RefinedPeak {
+        omega: best.2,
+        lambda: best.3,
+        value: best.0,
+        coefficients: best.1,
+    })
 }

@@ -30,13 +30,20 @@ pub enum Law {
     /// Exact piecewise-linear penalty f = k max(u, 0) (derivative k H(u), H(0) = 0).
     Unilateral { stiffness: f64 },
     /// Smooth unilateral spring, see [`Regularization`].
-    RegularizedUnilateral { stiffness: f64, form: Regularization, parameter: f64 },
+    RegularizedUnilateral {
+        stiffness: f64,
+        form: Regularization,
+        parameter: f64,
+    },
     /// f = k u^3 (NLvib `cubicSpring` with u = w^T q).
     Cubic { stiffness: f64 },
     /// f = sum_j c_j u^(j+1): `coefficients[0]` is the linear stiffness, `[1]` quadratic, ...
     Polynomial { coefficients: Vec<f64> },
     /// Regularised Coulomb friction f = F tanh(v / v_s) (velocity dependent).
-    TanhFriction { friction_force: f64, velocity_scale: f64 },
+    TanhFriction {
+        friction_force: f64,
+        velocity_scale: f64,
+    },
 }
 
 /// Value and partial derivatives of an element force.
@@ -53,22 +60,41 @@ impl Law {
         match self {
             Law::Unilateral { stiffness } => {
                 if u > 0.0 {
-                    ForceEval { force: stiffness * u, dfdg: *stiffness, dfdgdot: 0.0 }
+                    ForceEval {
+                        force: stiffness * u,
+                        dfdg: *stiffness,
+                        dfdgdot: 0.0,
+                    }
                 } else {
-                    ForceEval { force: 0.0, dfdg: 0.0, dfdgdot: 0.0 }
+                    ForceEval {
+                        force: 0.0,
+                        dfdg: 0.0,
+                        dfdgdot: 0.0,
+                    }
                 }
             }
-            Law::RegularizedUnilateral { stiffness: k, form, parameter: p } => {
+            Law::RegularizedUnilateral {
+                stiffness: k,
+                form,
+                parameter: p,
+            } => {
                 let (f, df) = match form {
                     Regularization::Tanh => {
                         let t = (p * u).tanh();
-                        (0.5 * k * u * (1.0 + t), 0.5 * k * ((1.0 + t) + u * p * (1.0 - t * t)))
+                        (
+                            0.5 * k * u * (1.0 + t),
+                            0.5 * k * ((1.0 + t) + u * p * (1.0 - t * t)),
+                        )
                     }
                     Regularization::Softplus => {
                         let x = p * u;
                         // ln(1+e^x) = max(x,0) + ln(1+e^{-|x|}) avoids overflow.
                         let sp = x.max(0.0) + (-x.abs()).exp().ln_1p();
-                        let sig = if x >= 0.0 { 1.0 / (1.0 + (-x).exp()) } else { x.exp() / (1.0 + x.exp()) };
+                        let sig = if x >= 0.0 {
+                            1.0 / (1.0 + (-x).exp())
+                        } else {
+                            x.exp() / (1.0 + x.exp())
+                        };
                         (k / p * sp, k * sig)
                     }
                     Regularization::Hyperbolic => {
@@ -76,11 +102,17 @@ impl Law {
                         (0.5 * k * (u + r), 0.5 * k * (1.0 + u / r))
                     }
                 };
-                ForceEval { force: f, dfdg: df, dfdgdot: 0.0 }
+                ForceEval {
+                    force: f,
+                    dfdg: df,
+                    dfdgdot: 0.0,
+                }
             }
-            Law::Cubic { stiffness } => {
-                ForceEval { force: stiffness * u * u * u, dfdg: 3.0 * stiffness * u * u, dfdgdot: 0.0 }
-            }
+            Law::Cubic { stiffness } => ForceEval {
+                force: stiffness * u * u * u,
+                dfdg: 3.0 * stiffness * u * u,
+                dfdgdot: 0.0,
+            },
             Law::Polynomial { coefficients } => {
                 // Horner for f = u * (c0 + u (c1 + u c2 ...)) and its derivative.
                 let mut p = 0.0;
@@ -89,11 +121,22 @@ impl Law {
                     dp = dp * u + p;
                     p = p * u + c;
                 }
-                ForceEval { force: u * p, dfdg: p + u * dp, dfdgdot: 0.0 }
+                ForceEval {
+                    force: u * p,
+                    dfdg: p + u * dp,
+                    dfdgdot: 0.0,
+                }
             }
-            Law::TanhFriction { friction_force, velocity_scale } => {
+            Law::TanhFriction {
+                friction_force,
+                velocity_scale,
+            } => {
                 let t = (v / velocity_scale).tanh();
-                ForceEval { force: friction_force * t, dfdg: 0.0, dfdgdot: friction_force * (1.0 - t * t) / velocity_scale }
+                ForceEval {
+                    force: friction_force * t,
+                    dfdg: 0.0,
+                    dfdgdot: friction_force * (1.0 - t * t) / velocity_scale,
+                }
             }
         }
     }
@@ -106,7 +149,9 @@ impl Law {
     /// Tangent stiffness used to linearise the element around u = 0 for a first guess.
     pub fn reference_stiffness(&self) -> f64 {
         match self {
-            Law::Unilateral { stiffness } | Law::RegularizedUnilateral { stiffness, .. } => *stiffness,
+            Law::Unilateral { stiffness } | Law::RegularizedUnilateral { stiffness, .. } => {
+                *stiffness
+            }
             Law::Cubic { .. } | Law::TanhFriction { .. } => 0.0,
             Law::Polynomial { coefficients } => coefficients.first().copied().unwrap_or(0.0),
         }
@@ -137,12 +182,29 @@ mod tests {
     fn derivatives_match_finite_differences() {
         let laws = [
             Law::Unilateral { stiffness: 3.0 },
-            Law::RegularizedUnilateral { stiffness: 2.0, form: Regularization::Tanh, parameter: 7.0 },
-            Law::RegularizedUnilateral { stiffness: 2.0, form: Regularization::Softplus, parameter: 7.0 },
-            Law::RegularizedUnilateral { stiffness: 2.0, form: Regularization::Hyperbolic, parameter: 7.0 },
+            Law::RegularizedUnilateral {
+                stiffness: 2.0,
+                form: Regularization::Tanh,
+                parameter: 7.0,
+            },
+            Law::RegularizedUnilateral {
+                stiffness: 2.0,
+                form: Regularization::Softplus,
+                parameter: 7.0,
+            },
+            Law::RegularizedUnilateral {
+                stiffness: 2.0,
+                form: Regularization::Hyperbolic,
+                parameter: 7.0,
+            },
             Law::Cubic { stiffness: 0.4 },
-            Law::Polynomial { coefficients: vec![1.0, -0.5, 0.25, 0.1] },
-            Law::TanhFriction { friction_force: 0.8, velocity_scale: 0.05 },
+            Law::Polynomial {
+                coefficients: vec![1.0, -0.5, 0.25, 0.1],
+            },
+            Law::TanhFriction {
+                friction_force: 0.8,
+                velocity_scale: 0.05,
+            },
         ];
         for law in &laws {
             for &(u, v) in &[(0.31, 0.02), (-0.17, -0.03), (0.9, 0.2)] {
@@ -150,8 +212,16 @@ mod tests {
                 let h = 1e-6;
                 let fg = (law.eval(u + h, v).force - law.eval(u - h, v).force) / (2.0 * h);
                 let fv = (law.eval(u, v + h).force - law.eval(u, v - h).force) / (2.0 * h);
-                assert!((fg - e.dfdg).abs() < 1e-6 * (1.0 + fg.abs()), "{law:?} dfdg {fg} vs {}", e.dfdg);
-                assert!((fv - e.dfdgdot).abs() < 1e-6 * (1.0 + fv.abs()), "{law:?} dfdv {fv} vs {}", e.dfdgdot);
+                assert!(
+                    (fg - e.dfdg).abs() < 1e-6 * (1.0 + fg.abs()),
+                    "{law:?} dfdg {fg} vs {}",
+                    e.dfdg
+                );
+                assert!(
+                    (fv - e.dfdgdot).abs() < 1e-6 * (1.0 + fv.abs()),
+                    "{law:?} dfdv {fv} vs {}",
+                    e.dfdgdot
+                );
             }
         }
     }
@@ -159,16 +229,31 @@ mod tests {
     #[test]
     fn regularised_forms_approach_the_exact_penalty() {
         let exact = Law::Unilateral { stiffness: 1e6 };
-        for form in [Regularization::Tanh, Regularization::Softplus, Regularization::Hyperbolic] {
-            let reg = Law::RegularizedUnilateral { stiffness: 1e6, form, parameter: 1000.0 };
+        for form in [
+            Regularization::Tanh,
+            Regularization::Softplus,
+            Regularization::Hyperbolic,
+        ] {
+            let reg = Law::RegularizedUnilateral {
+                stiffness: 1e6,
+                form,
+                parameter: 1000.0,
+            };
             // 5 mm from the kink the thesis' parameter 1000 should be accurate (fig. 5.2) to < 1 %.
             for u in [0.005, -0.005] {
                 let (fe, fr) = (exact.eval(u, 0.0).force, reg.eval(u, 0.0).force);
-                assert!((fe - fr).abs() < 0.01 * 1e6 * 0.005, "{form:?} at {u}: {fr} vs {fe}");
+                assert!(
+                    (fe - fr).abs() < 0.01 * 1e6 * 0.005,
+                    "{form:?} at {u}: {fr} vs {fe}"
+                );
             }
         }
         // the tanh form is slightly tensile (f < 0) just below contact, as in thesis fig. 6.14
-        let tanh = Law::RegularizedUnilateral { stiffness: 1e6, form: Regularization::Tanh, parameter: 1000.0 };
+        let tanh = Law::RegularizedUnilateral {
+            stiffness: 1e6,
+            form: Regularization::Tanh,
+            parameter: 1000.0,
+        };
         assert!(tanh.eval(-0.001, 0.0).force < 0.0);
     }
 }

@@ -22,7 +22,11 @@ impl std::fmt::Display for NewtonFailure {
         write!(
             f,
             "{} after {} iterations (scaled residual {:.3e}, last step {:.3e}, damping {:.3})",
-            self.reason, self.iterations, self.residual_norm, self.last_step_norm, self.last_damping
+            self.reason,
+            self.iterations,
+            self.residual_norm,
+            self.last_step_norm,
+            self.last_damping
         )
     }
 }
@@ -35,7 +39,11 @@ pub enum HbmError {
     /// The dynamic stiffness Z_k(omega) could not be factorised (resonance of an undamped system, rigid
     /// body mode at k = 0, ...).
     #[error("dynamic stiffness of harmonic {harmonic} at omega = {omega} is singular: {detail}")]
-    Singular { harmonic: usize, omega: f64, detail: String },
+    Singular {
+        harmonic: usize,
+        omega: f64,
+        detail: String,
+    },
     /// Newton did not converge at a fixed parameter.
     #[error("Newton did not converge at omega = {omega}: {failure}")]
     NotConverged { omega: f64, failure: NewtonFailure },
@@ -46,6 +54,9 @@ pub enum HbmError {
 
 impl HbmError {
     pub fn input(field: impl Into<String>, message: impl Into<String>) -> Self {
-        HbmError::Input { field: field.into(), message: message.into() }
+        HbmError::Input {
+            field: field.into(),
+            message: message.into(),
+        }
     }
 }

@@ -177,7 +177,8 @@ mod tests {
             let t = b.tau(j);
             let mut direct = coef[0];
             for k in 1..=4 {
-                direct += coef[2 * k - 1] * (k as f64 * t).cos() + coef[2 * k] * (k as f64 * t).sin();
+                direct +=
+                    coef[2 * k - 1] * (k as f64 * t).cos() + coef[2 * k] * (k as f64 * t).sin();
             }
             assert!((xj - direct).abs() < 1e-13);
         }
@@ -192,7 +193,9 @@ mod tests {
     fn product_matrix_equals_explicit_projection() {
         let (h, n) = (3, 11);
         let b = FourierBasis::new(h, n).unwrap();
-        let d: Vec<f64> = (0..n).map(|j| 1.0 + (j as f64 * 0.7).sin() + 0.3 * (j as f64).cos().powi(3)).collect();
+        let d: Vec<f64> = (0..n)
+            .map(|j| 1.0 + (j as f64 * 0.7).sin() + 0.3 * (j as f64).cos().powi(3))
+            .collect();
         let mut a = vec![0.0; 49];
         b.product_matrix(&b.spectrum(&d), &mut a);
         for col in 0..7 {
@@ -204,7 +207,10 @@ mod tests {
             let mut p = vec![0.0; 7];
             b.analyze(&prod, &mut p);
             for row in 0..7 {
-                assert!((a[row * 7 + col] - p[row]).abs() < 1e-12, "row {row} col {col}");
+                assert!(
+                    (a[row * 7 + col] - p[row]).abs() < 1e-12,
+                    "row {row} col {col}"
+                );
             }
         }
     }

@@ -7,6 +7,10 @@
 //! harmonic-major `[Q0; Qc1; Qs1; ...; QcH; QsH]` with one block of n values each (NLvib's ordering);
 //! complex amplitude Q_k = Qc_k - i Qs_k; element forces are positive in compression.
 
+// Dense and block-sparse matrix code indexes several arrays with the same loop variable; iterator chains
+// would hide the equations.
+#![allow(clippy::needless_range_loop)]
+
 pub mod continuation;
 pub mod elements;
 pub mod error;
@@ -19,15 +23,18 @@ pub mod spec;
 pub mod stability;
 pub mod time;
 
-pub use continuation::{continue_branch, refine_maximum, Branch, BranchPoint, ContinuationSettings, Fold, Parameter, Progress, RefinedPeak, StabilityChange, Termination};
+pub use continuation::{
+    continue_branch, refine_maximum, Branch, BranchPoint, ContinuationSettings, Fold, Parameter,
+    Progress, RefinedPeak, StabilityChange, Termination,
+};
 pub use elements::{Law, NonlinearElement, Regularization};
 pub use error::{HbmError, NewtonFailure};
+/// Re-exported so that users build sparse matrices with the same faer version.
+pub use faer;
 pub use fourier::FourierBasis;
 pub use linear::{ConstantMdk, LinearPart};
 pub use newton::{NewtonReport, NewtonSettings};
 pub use num_complex::Complex64;
-/// Re-exported so that users build sparse matrices with the same faer version.
-pub use faer;
 pub use problem::{Excitation, Formulation, HbmProblem, HbmSettings, Solution};
 pub use spec::SystemSpec;
 pub use stability::{Bifurcation, Stability};

@@ -6,6 +6,7 @@
 //! Frequency-dependent terms (added mass A(k w), damping B(k w)) are evaluated by the implementor at k*omega.
 
 use crate::error::HbmError;
+use crate::newton::is_well_conditioned;
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Lu as SparseLu, SymbolicLu};
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, Triplet};
@@ -51,7 +52,10 @@ impl ConstantMdk {
         let n = k.nrows();
         for (name, a) in [("mass", m), ("damping", d), ("stiffness", k)] {
             if a.nrows() != n || a.ncols() != n {
-                return Err(HbmError::input(name, format!("is {}x{}, expected {n}x{n}", a.nrows(), a.ncols())));
+                return Err(HbmError::input(
+                    name,
+                    format!("is {}x{}, expected {n}x{n}", a.nrows(), a.ncols()),
+                ));
             }
         }
         let mut entries = std::collections::BTreeMap::<(usize, usize), [f64; 3]>::new();
@@ -66,7 +70,10 @@ impl ConstantMdk {
                     let v = val[p];
                     if !v.is_finite() {
                         let name = ["mass", "damping", "stiffness"][which];
-                        return Err(HbmError::input(format!("{name}[{i}][{j}]"), format!("non-finite value {v}")));
+                        return Err(HbmError::input(
+                            format!("{name}[{i}][{j}]"),
+                            format!("non-finite value {v}"),
+                        ));
                     }
                     entries.entry((j, i)).or_insert([0.0; 3])[which] += v;
                 }
@@ -79,17 +86,29 @@ impl ConstantMdk {
     pub fn from_dense(m: &[Vec<f64>], d: &[Vec<f64>], k: &[Vec<f64>]) -> Result<Self, HbmError> {
         let n = k.len();
         let mut entries = std::collections::BTreeMap::<(usize, usize), [f64; 3]>::new();
-        for (which, (name, a)) in [("mass", m), ("damping", d), ("stiffness", k)].iter().enumerate() {
+        for (which, (name, a)) in [("mass", m), ("damping", d), ("stiffness", k)]
+            .iter()
+            .enumerate()
+        {
             if a.len() != n {
-                return Err(HbmError::input(*name, format!("has {} rows, expected {n}", a.len())));
+                return Err(HbmError::input(
+                    *name,
+                    format!("has {} rows, expected {n}", a.len()),
+                ));
             }
             for (i, row) in a.iter().enumerate() {
                 if row.len() != n {
-                    return Err(HbmError::input(format!("{name}[{i}]"), format!("has {} entries, expected {n}", row.len())));
+                    return Err(HbmError::input(
+                        format!("{name}[{i}]"),
+                        format!("has {} entries, expected {n}", row.len()),
+                    ));
                 }
                 for (j, &v) in row.iter().enumerate() {
                     if !v.is_finite() {
-                        return Err(HbmError::input(format!("{name}[{i}][{j}]"), format!("non-finite value {v}")));
+                        return Err(HbmError::input(
+                            format!("{name}[{i}][{j}]"),
+                            format!("non-finite value {v}"),
+                        ));
                     }
                     if v != 0.0 || i == j {
                         entries.entry((j, i)).or_insert([0.0; 3])[which] += v;
@@ -100,7 +119,10 @@ impl ConstantMdk {
         Self::from_entries(n, entries)
     }
 
-    fn from_entries(n: usize, entries: std::collections::BTreeMap<(usize, usize), [f64; 3]>) -> Result<Self, HbmError> {
+    fn from_entries(
+        n: usize,
+        entries: std::collections::BTreeMap<(usize, usize), [f64; 3]>,
+    ) -> Result<Self, HbmError> {
         // Make sure the diagonal is in the pattern (partitioning and LU pivoting rely on it).
         let mut entries = entries;
         for i in 0..n {
@@ -197,10 +219,16 @@ impl LinearSolver {
         let mut is_imposed = vec![false; n];
         for &i in imposed {
             if i >= n {
-                return Err(HbmError::input("excitation.imposed.dof", format!("DOF {} out of range 1..{n}", i + 1)));
+                return Err(HbmError::input(
+                    "excitation.imposed.dof",
+                    format!("DOF {} out of range 1..{n}", i + 1),
+                ));
             }
             if is_imposed[i] {
-                return Err(HbmError::input("excitation.imposed.dof", format!("DOF {} imposed twice", i + 1)));
+                return Err(HbmError::input(
+                    "excitation.imposed.dof",
+                    format!("DOF {} imposed twice", i + 1),
+                ));
             }
             is_imposed[i] = true;
         }
@@ -238,11 +266,24 @@ impl LinearSolver {
         // Rows within each column are sorted because the free DOFs keep their order.
         let cc_pattern = SymbolicSparseColMat::new_checked(nc, nc, col_ptr, None, row_idx);
         let symbolic = if nc > DENSE_LIMIT {
-            Some(SymbolicLu::try_new(cc_pattern.as_ref()).map_err(|e| HbmError::Linear(format!("symbolic LU: {e:?}")))?)
+            Some(
+                SymbolicLu::try_new(cc_pattern.as_ref())
+                    .map_err(|e| HbmError::Linear(format!("symbolic LU: {e:?}")))?,
+            )
         } else {
             None
         };
-        Ok(Self { n, free, imposed: imposed_sorted, cc_pattern, cc_map, co, oc, oo, symbolic })
+        Ok(Self {
+            n,
+            free,
+            imposed: imposed_sorted,
+            cc_pattern,
+            cc_map,
+            co,
+            oc,
+            oo,
+            symbolic,
+        })
     }
 
     pub fn n_dof(&self) -> usize {
@@ -256,16 +297,28 @@ impl LinearSolver {
     }
 
     /// Factorise Z_k^cc(omega).
-    pub fn factor(&self, linear: &dyn LinearPart, k: usize, omega: f64) -> Result<HarmonicFactor, HbmError> {
+    pub fn factor(
+        &self,
+        linear: &dyn LinearPart,
+        k: usize,
+        omega: f64,
+    ) -> Result<HarmonicFactor, HbmError> {
         let nnz = linear.pattern().row_idx().len();
         let mut values = vec![C64::new(0.0, 0.0); nnz];
         let mut dvalues = vec![C64::new(0.0, 0.0); nnz];
         linear.values(k, omega, &mut values);
         linear.values_domega(k, omega, &mut dvalues);
         let nc = self.free.len();
-        let singular = |detail: String| HbmError::Singular { harmonic: k, omega, detail };
+        let singular = |detail: String| HbmError::Singular {
+            harmonic: k,
+            omega,
+            detail,
+        };
         let cc_vals: Vec<C64> = self.cc_map.iter().map(|&p| values[p]).collect();
-        if cc_vals.iter().any(|v| !v.re.is_finite() || !v.im.is_finite()) {
+        if cc_vals
+            .iter()
+            .any(|v| !v.re.is_finite() || !v.im.is_finite())
+        {
             return Err(singular("non-finite entries".into()));
         }
         let factor = match &self.symbolic {
@@ -281,19 +334,28 @@ impl LinearSolver {
                 // Partial pivoting does not fail on singular matrices; check the pivots of U.
                 let u = lu.U();
                 let maxd = (0..nc).map(|i| u[(i, i)].norm()).fold(0.0, f64::max);
-                let mind = (0..nc).map(|i| u[(i, i)].norm()).fold(f64::INFINITY, f64::min);
-                if nc > 0 && !(mind > 1e-14 * maxd) {
+                let mind = (0..nc)
+                    .map(|i| u[(i, i)].norm())
+                    .fold(f64::INFINITY, f64::min);
+                if nc > 0 && !is_well_conditioned(mind, 1e-14 * maxd) {
                     return Err(singular(format!("pivot ratio {:.2e}", mind / maxd)));
                 }
                 Factor::Dense(lu)
             }
             Some(sym) => {
                 let mat = SparseColMatRef::new(self.cc_pattern.as_ref(), &cc_vals);
-                let lu = SparseLu::try_new_with_symbolic(sym.clone(), mat).map_err(|e| singular(format!("{e:?}")))?;
+                let lu = SparseLu::try_new_with_symbolic(sym.clone(), mat)
+                    .map_err(|e| singular(format!("{e:?}")))?;
                 Factor::Sparse(lu)
             }
         };
-        Ok(HarmonicFactor { harmonic: k, omega, values, dvalues, factor })
+        Ok(HarmonicFactor {
+            harmonic: k,
+            omega,
+            values,
+            dvalues,
+            factor,
+        })
     }
 
     /// rhs <- (Z^cc)^{-1} rhs (columns of an nc x m matrix). Fails on non-finite results (singular Z).
@@ -306,7 +368,11 @@ impl LinearSolver {
             for i in 0..rhs.nrows() {
                 let v = rhs[(i, j)];
                 if !v.re.is_finite() || !v.im.is_finite() {
-                    return Err(HbmError::Singular { harmonic: f.harmonic, omega: f.omega, detail: "non-finite solution".into() });
+                    return Err(HbmError::Singular {
+                        harmonic: f.harmonic,
+                        omega: f.omega,
+                        detail: "non-finite solution".into(),
+                    });
                 }
             }
         }
@@ -331,7 +397,12 @@ impl LinearSolver {
     }
     /// y_c += Z^co x_o.
     pub fn apply_co(&self, f: &HarmonicFactor, derivative: bool, x: &[C64], y: &mut [C64]) {
-        Self::apply_block(&self.co, if derivative { &f.dvalues } else { &f.values }, x, y)
+        Self::apply_block(
+            &self.co,
+            if derivative { &f.dvalues } else { &f.values },
+            x,
+            y,
+        )
     }
     /// y_o += Z^oc x_c.
     pub fn apply_oc(&self, f: &HarmonicFactor, x: &[C64], y: &mut [C64]) {
@@ -371,7 +442,13 @@ impl LinearSolver {
 }
 
 /// Build a real sparse matrix from triplets (convenience for users of [`ConstantMdk::from_sparse`]).
-pub fn sparse_from_triplets(n: usize, triplets: &[(usize, usize, f64)]) -> Result<SparseColMat<usize, f64>, HbmError> {
-    let t: Vec<Triplet<usize, usize, f64>> = triplets.iter().map(|&(i, j, v)| Triplet::new(i, j, v)).collect();
+pub fn sparse_from_triplets(
+    n: usize,
+    triplets: &[(usize, usize, f64)],
+) -> Result<SparseColMat<usize, f64>, HbmError> {
+    let t: Vec<Triplet<usize, usize, f64>> = triplets
+        .iter()
+        .map(|&(i, j, v)| Triplet::new(i, j, v))
+        .collect();
     SparseColMat::try_new_from_triplets(n, n, &t).map_err(|e| HbmError::Linear(format!("{e:?}")))
 }

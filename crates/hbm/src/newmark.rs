@@ -91,7 +91,10 @@ impl NewmarkSystem {
         let n = self.n();
         for (name, a) in [("damping", &self.damping), ("stiffness", &self.stiffness)] {
             if a.nrows() != n || a.ncols() != n {
-                return Err(HbmError::input(name, format!("is {}x{}, expected {n}x{n}", a.nrows(), a.ncols())));
+                return Err(HbmError::input(
+                    name,
+                    format!("is {}x{}, expected {n}x{n}", a.nrows(), a.ncols()),
+                ));
             }
         }
         let (gamma, beta) = (0.5, 0.25);
@@ -105,9 +108,16 @@ impl NewmarkSystem {
         load.eval(0.0, &mut fex);
         self.nonlinear(&q, &v, &mut kt, &mut ct, &mut fnl);
         let rhs: Vec<f64> = (0..n)
-            .map(|i| fex[i] - fnl[i] - (0..n).map(|j| self.damping[(i, j)] * v[j] + self.stiffness[(i, j)] * q[j]).sum::<f64>())
+            .map(|i| {
+                fex[i]
+                    - fnl[i]
+                    - (0..n)
+                        .map(|j| self.damping[(i, j)] * v[j] + self.stiffness[(i, j)] * q[j])
+                        .sum::<f64>()
+            })
             .collect();
-        let mut a = dense_solve(&self.mass, &rhs).ok_or_else(|| HbmError::input("mass", "singular mass matrix"))?;
+        let mut a = dense_solve(&self.mass, &rhs)
+            .ok_or_else(|| HbmError::input("mass", "singular mass matrix"))?;
         let mut t = 0.0;
         on_step(t, &q);
         for _ in 0..steps {
@@ -117,15 +127,25 @@ impl NewmarkSystem {
             let mut converged = false;
             let mut last = (0.0, 0);
             for it in 0..50 {
-                let an: Vec<f64> = (0..n).map(|i| (qn[i] - q[i]) / (beta * dt * dt) - v[i] / (beta * dt) - (0.5 / beta - 1.0) * a[i]).collect();
-                let vn: Vec<f64> = (0..n).map(|i| v[i] + dt * ((1.0 - gamma) * a[i] + gamma * an[i])).collect();
+                let an: Vec<f64> = (0..n)
+                    .map(|i| {
+                        (qn[i] - q[i]) / (beta * dt * dt)
+                            - v[i] / (beta * dt)
+                            - (0.5 / beta - 1.0) * a[i]
+                    })
+                    .collect();
+                let vn: Vec<f64> = (0..n)
+                    .map(|i| v[i] + dt * ((1.0 - gamma) * a[i] + gamma * an[i]))
+                    .collect();
                 self.nonlinear(&qn, &vn, &mut kt, &mut ct, &mut fnl);
                 let mut r = vec![0.0; n];
                 let mut scale = 0.0f64;
                 for i in 0..n {
                     let mut s = fnl[i] - fex[i];
                     for j in 0..n {
-                        s += self.mass[(i, j)] * an[j] + self.damping[(i, j)] * vn[j] + self.stiffness[(i, j)] * qn[j];
+                        s += self.mass[(i, j)] * an[j]
+                            + self.damping[(i, j)] * vn[j]
+                            + self.stiffness[(i, j)] * qn[j];
                     }
                     r[i] = -s;
                     scale = scale.max(fex[i].abs()).max(fnl[i].abs());
@@ -142,7 +162,9 @@ impl NewmarkSystem {
                         + gamma / (beta * dt) * (self.damping[(i, j)] + ct[(i, j)])
                         + self.mass[(i, j)] / (beta * dt * dt)
                 });
-                let dq = dense_solve(&keff, &r).ok_or_else(|| HbmError::Linear(format!("singular Newmark matrix at t = {t}")))?;
+                let dq = dense_solve(&keff, &r).ok_or_else(|| {
+                    HbmError::Linear(format!("singular Newmark matrix at t = {t}"))
+                })?;
                 let dn = dq.iter().fold(0.0f64, |m, x| m.max(x.abs()));
                 for i in 0..n {
                     qn[i] += dq[i];
@@ -156,11 +178,25 @@ impl NewmarkSystem {
             if !converged {
                 return Err(HbmError::NotConverged {
                     omega: load.omega,
-                    failure: NewtonFailure { iterations: last.1, residual_norm: last.0, last_step_norm: 0.0, last_damping: 1.0, reason: format!("Newmark step at t = {t}") },
+                    failure: NewtonFailure {
+                        iterations: last.1,
+                        residual_norm: last.0,
+                        last_step_norm: 0.0,
+                        last_damping: 1.0,
+                        reason: format!("Newmark step at t = {t}"),
+                    },
                 });
             }
-            let an: Vec<f64> = (0..n).map(|i| (qn[i] - q[i]) / (beta * dt * dt) - v[i] / (beta * dt) - (0.5 / beta - 1.0) * a[i]).collect();
-            let vn: Vec<f64> = (0..n).map(|i| v[i] + dt * ((1.0 - gamma) * a[i] + gamma * an[i])).collect();
+            let an: Vec<f64> = (0..n)
+                .map(|i| {
+                    (qn[i] - q[i]) / (beta * dt * dt)
+                        - v[i] / (beta * dt)
+                        - (0.5 / beta - 1.0) * a[i]
+                })
+                .collect();
+            let vn: Vec<f64> = (0..n)
+                .map(|i| v[i] + dt * ((1.0 - gamma) * a[i] + gamma * an[i]))
+                .collect();
             q = qn;
             v = vn;
             a = an;
@@ -171,7 +207,13 @@ impl NewmarkSystem {
 
     /// Integrate `periods` periods of the load with `steps_per_period` steps each from rest (or q0) and
     /// return the last period.
-    pub fn steady_state(&self, load: &HarmonicLoad, q0: &[f64], periods: usize, steps_per_period: usize) -> Result<SteadyState, HbmError> {
+    pub fn steady_state(
+        &self,
+        load: &HarmonicLoad,
+        q0: &[f64],
+        periods: usize,
+        steps_per_period: usize,
+    ) -> Result<SteadyState, HbmError> {
         let n = self.n();
         let period = 2.0 * std::f64::consts::PI / load.omega;
         let dt = period / steps_per_period as f64;
@@ -188,7 +230,11 @@ impl NewmarkSystem {
         let m = hist.len();
         let last: Vec<Vec<f64>> = hist[m - steps_per_period - 1..].to_vec();
         let prev: Vec<Vec<f64>> = hist[..=steps_per_period.min(m - 1)].to_vec();
-        let qmax = last.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs())).max(1e-300);
+        let qmax = last
+            .iter()
+            .flatten()
+            .fold(0.0f64, |a, x| a.max(x.abs()))
+            .max(1e-300);
         let mut err = 0.0f64;
         if prev.len() == last.len() {
             for (a, b) in last.iter().zip(prev.iter()) {
@@ -197,7 +243,13 @@ impl NewmarkSystem {
                 }
             }
         }
-        let q = (0..n).map(|i| last.iter().map(|s| s[i]).collect()).collect();
-        Ok(SteadyState { q, periodicity_error: err / qmax, periods })
+        let q = (0..n)
+            .map(|i| last.iter().map(|s| s[i]).collect())
+            .collect();
+        Ok(SteadyState {
+            q,
+            periodicity_error: err / qmax,
+            periods,
+        })
     }
 }

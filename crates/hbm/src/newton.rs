@@ -17,7 +17,11 @@ pub struct NewtonSettings {
 
 impl Default for NewtonSettings {
     fn default() -> Self {
-        Self { tolerance: 1e-10, max_iterations: 40, min_damping: 1.0 / 4096.0 }
+        Self {
+            tolerance: 1e-10,
+            max_iterations: 40,
+            min_damping: 1.0 / 4096.0,
+        }
     }
 }
 
@@ -31,20 +35,31 @@ pub struct NewtonReport {
 
 /// Residual evaluator: returns the residual and, when asked, the Jacobian (both unscaled).
 pub trait Residual {
-    fn eval(&mut self, x: &[f64], jacobian: bool) -> Result<(Vec<f64>, Option<Mat<f64>>), HbmError>;
+    fn eval(&mut self, x: &[f64], jacobian: bool)
+        -> Result<(Vec<f64>, Option<Mat<f64>>), HbmError>;
 }
 
 impl<F> Residual for F
 where
     F: FnMut(&[f64], bool) -> Result<(Vec<f64>, Option<Mat<f64>>), HbmError>,
 {
-    fn eval(&mut self, x: &[f64], jacobian: bool) -> Result<(Vec<f64>, Option<Mat<f64>>), HbmError> {
+    fn eval(
+        &mut self,
+        x: &[f64],
+        jacobian: bool,
+    ) -> Result<(Vec<f64>, Option<Mat<f64>>), HbmError> {
         self(x, jacobian)
     }
 }
 
 pub(crate) fn inf_norm_scaled(r: &[f64], scale: f64) -> f64 {
-    r.iter().fold(0.0f64, |m, v| if v.is_finite() { m.max(v.abs()) } else { f64::INFINITY }) / scale
+    r.iter().fold(0.0f64, |m, v| {
+        if v.is_finite() {
+            m.max(v.abs())
+        } else {
+            f64::INFINITY
+        }
+    }) / scale
 }
 
 /// Solve A x = b (dense, partial pivoting); `None` if A is numerically singular or the result non-finite.
@@ -52,6 +67,14 @@ pub(crate) fn inf_norm_scaled(r: &[f64], scale: f64) -> f64 {
 /// piecewise-linear contact law the Newton direction is a descent direction for it, unlike for the max norm.)
 pub(crate) fn two_norm_scaled(r: &[f64], scale: f64) -> f64 {
     r.iter().map(|v| v * v).sum::<f64>().sqrt() / scale
+}
+
+/// `pivot > threshold`, false for NaN (a singular or non-finite factorisation).
+pub(crate) fn is_well_conditioned(pivot: f64, threshold: f64) -> bool {
+    matches!(
+        pivot.partial_cmp(&threshold),
+        Some(std::cmp::Ordering::Greater)
+    )
 }
 
 pub(crate) fn dense_solve(a: &Mat<f64>, b: &[f64]) -> Option<Vec<f64>> {
@@ -68,8 +91,10 @@ pub(crate) fn dense_solve(a: &Mat<f64>, b: &[f64]) -> Option<Vec<f64>> {
     let lu = a2.partial_piv_lu();
     let u = lu.U();
     let maxd = (0..n).map(|i| u[(i, i)].abs()).fold(0.0, f64::max);
-    let mind = (0..n).map(|i| u[(i, i)].abs()).fold(f64::INFINITY, f64::min);
-    if n > 0 && !(mind > 1e-15 * maxd) {
+    let mind = (0..n)
+        .map(|i| u[(i, i)].abs())
+        .fold(f64::INFINITY, f64::min);
+    if n > 0 && !is_well_conditioned(mind, 1e-15 * maxd) {
         return None;
     }
     let mut rhs = Mat::<f64>::from_fn(n, 1, |i, _| b[i]);
@@ -82,6 +107,9 @@ pub(crate) fn dense_solve(a: &Mat<f64>, b: &[f64]) -> Option<Vec<f64>> {
     }
 }
 
+/// Converged (solution, report) or failed (last iterate, diagnostics).
+pub type NewtonOutcome = Result<(Vec<f64>, NewtonReport), (Vec<f64>, NewtonFailure)>;
+
 /// Damped Newton iteration from `x0`. `x_scale` (per unknown) measures step sizes, `r_scale` the residual.
 /// Returns the solution or a [`NewtonFailure`] with the diagnostics of the last iterate (and that iterate).
 pub fn solve(
@@ -90,7 +118,7 @@ pub fn solve(
     x_scale: &[f64],
     r_scale: f64,
     s: &NewtonSettings,
-) -> Result<Result<(Vec<f64>, NewtonReport), (Vec<f64>, NewtonFailure)>, HbmError> {
+) -> Result<NewtonOutcome, HbmError> {
     let mut x = x0.to_vec();
     let (mut r, _) = f.eval(&x, false)?;
     let mut rn = inf_norm_scaled(&r, r_scale);
@@ -99,7 +127,14 @@ pub fn solve(
     let mut watchdog_used = false;
     for it in 0..=s.max_iterations {
         if rn <= s.tolerance {
-            return Ok(Ok((x, NewtonReport { iterations: it, residual_norm: rn, last_step_norm: last_step })));
+            return Ok(Ok((
+                x,
+                NewtonReport {
+                    iterations: it,
+                    residual_norm: rn,
+                    last_step_norm: last_step,
+                },
+            )));
         }
         if it == s.max_iterations {
             break;
@@ -110,7 +145,13 @@ pub fn solve(
         let Some(dx) = dense_solve(&jac, &neg) else {
             return Ok(Err((
                 x,
-                NewtonFailure { iterations: it, residual_norm: rn, last_step_norm: last_step, last_damping, reason: "singular Jacobian".into() },
+                NewtonFailure {
+                    iterations: it,
+                    residual_norm: rn,
+                    last_step_norm: last_step,
+                    last_damping,
+                    reason: "singular Jacobian".into(),
+                },
             )));
         };
         // Backtracking on the scaled residual; if no trial decreases it, keep the best one (a kink of a
@@ -119,7 +160,11 @@ pub fn solve(
         let mut best: Option<(f64, f64, Vec<f64>, Vec<f64>)> = None;
         let m0 = two_norm_scaled(&r, r_scale);
         loop {
-            let xt: Vec<f64> = x.iter().zip(dx.iter()).map(|(a, d)| a + alpha * d).collect();
+            let xt: Vec<f64> = x
+                .iter()
+                .zip(dx.iter())
+                .map(|(a, d)| a + alpha * d)
+                .collect();
             let (rt, _) = f.eval(&xt, false)?;
             let mt = two_norm_scaled(&rt, r_scale);
             let mt = if mt.is_finite() { mt } else { f64::INFINITY };
@@ -144,21 +189,41 @@ pub fn solve(
             alpha *= 0.5;
         }
         let (a, bm, xb, rb) = best.expect("at least one trial");
-        let bn = if bm.is_finite() { inf_norm_scaled(&rb, r_scale) } else { f64::INFINITY };
+        let bn = if bm.is_finite() {
+            inf_norm_scaled(&rb, r_scale)
+        } else {
+            f64::INFINITY
+        };
         if !bn.is_finite() {
             return Ok(Err((
                 x,
-                NewtonFailure { iterations: it + 1, residual_norm: rn, last_step_norm: last_step, last_damping, reason: "non-finite residual".into() },
+                NewtonFailure {
+                    iterations: it + 1,
+                    residual_norm: rn,
+                    last_step_norm: last_step,
+                    last_damping,
+                    reason: "non-finite residual".into(),
+                },
             )));
         }
-        last_step = dx.iter().zip(x_scale.iter()).fold(0.0f64, |m, (d, sc)| m.max((a * d / sc).abs()));
+        last_step = dx
+            .iter()
+            .zip(x_scale.iter())
+            .fold(0.0f64, |m, (d, sc)| m.max((a * d / sc).abs()));
         last_damping = a;
         x = xb;
         r = rb;
         rn = bn;
         // Stagnation at round-off: the step no longer changes x.
         if last_step < 1e-10 && rn <= s.tolerance.sqrt() {
-            return Ok(Ok((x, NewtonReport { iterations: it + 1, residual_norm: rn, last_step_norm: last_step })));
+            return Ok(Ok((
+                x,
+                NewtonReport {
+                    iterations: it + 1,
+                    residual_norm: rn,
+                    last_step_norm: last_step,
+                },
+            )));
         }
     }
     Ok(Err((

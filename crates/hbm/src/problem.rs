@@ -37,7 +37,12 @@ pub struct HbmSettings {
 
 impl HbmSettings {
     pub fn new(harmonics: usize) -> Self {
-        Self { harmonics, samples: default_samples(harmonics), formulation: Formulation::Condensed, newton: NewtonSettings::default() }
+        Self {
+            harmonics,
+            samples: default_samples(harmonics),
+            formulation: Formulation::Condensed,
+            newton: NewtonSettings::default(),
+        }
     }
 }
 
@@ -51,6 +56,9 @@ pub struct Excitation {
     /// (harmonic k, displacement amplitudes over `imposed_dofs`).
     pub imposed: Vec<(usize, Vec<C64>)>,
 }
+
+/// Real block forms of Z^cc and dZ^cc/domega per harmonic.
+type RealBlocks = (Vec<Mat<f64>>, Vec<Mat<f64>>);
 
 /// Everything that depends on the frequency only: factorisations, receptances, linear responses.
 pub struct FrequencyData {
@@ -67,7 +75,7 @@ pub struct FrequencyData {
     gex: Vec<Vec<C64>>,
     dgex: Vec<Vec<C64>>,
     /// Real block form of Z^cc (and derivative) per harmonic, built on demand for the full formulation.
-    zreal: Option<(Vec<Mat<f64>>, Vec<Mat<f64>>)>,
+    zreal: Option<RealBlocks>,
 }
 
 /// AFT result for one element.
@@ -150,20 +158,34 @@ impl HbmProblem {
         let (mut wc, mut wo) = (Vec::new(), Vec::new());
         for (e, el) in elements.iter().enumerate() {
             if el.direction.len() != n {
-                return Err(HbmError::input(format!("nonlinear[{e}].direction"), format!("has {} entries, expected {n}", el.direction.len())));
+                return Err(HbmError::input(
+                    format!("nonlinear[{e}].direction"),
+                    format!("has {} entries, expected {n}", el.direction.len()),
+                ));
             }
-            if el.direction.iter().all(|&w| w == 0.0) || el.direction.iter().any(|w| !w.is_finite()) {
-                return Err(HbmError::input(format!("nonlinear[{e}].direction"), "must be finite and not all zero"));
+            if el.direction.iter().all(|&w| w == 0.0) || el.direction.iter().any(|w| !w.is_finite())
+            {
+                return Err(HbmError::input(
+                    format!("nonlinear[{e}].direction"),
+                    "must be finite and not all zero",
+                ));
             }
             let (mut c, mut o) = (Vec::new(), Vec::new());
             for (i, &w) in el.direction.iter().enumerate() {
                 if w != 0.0 {
                     let (imp, l) = local[i];
-                    if imp { o.push((l, w)) } else { c.push((l, w)) }
+                    if imp {
+                        o.push((l, w))
+                    } else {
+                        c.push((l, w))
+                    }
                 }
             }
             if c.is_empty() {
-                return Err(HbmError::input(format!("nonlinear[{e}].direction"), "acts only on imposed DOFs (its force would be a known load)"));
+                return Err(HbmError::input(
+                    format!("nonlinear[{e}].direction"),
+                    "acts only on imposed DOFs (its force would be a known load)",
+                ));
             }
             wc.push(c);
             wo.push(o);
@@ -172,29 +194,63 @@ impl HbmProblem {
         let mut fo = vec![vec![czero(); no]; h + 1];
         for (k, f) in &excitation.force {
             if *k > h {
-                return Err(HbmError::input("excitation", format!("force harmonic {k} exceeds hbm.harmonics = {h}")));
+                return Err(HbmError::input(
+                    "excitation",
+                    format!("force harmonic {k} exceeds hbm.harmonics = {h}"),
+                ));
             }
             if f.len() != n {
-                return Err(HbmError::input("excitation", format!("force of harmonic {k} has {} entries, expected {n}", f.len())));
+                return Err(HbmError::input(
+                    "excitation",
+                    format!(
+                        "force of harmonic {k} has {} entries, expected {n}",
+                        f.len()
+                    ),
+                ));
             }
             for (i, v) in f.iter().enumerate() {
                 let (imp, l) = local[i];
-                if imp { fo[*k][l] += v } else { fc[*k][l] += v }
+                if imp {
+                    fo[*k][l] += v
+                } else {
+                    fc[*k][l] += v
+                }
             }
         }
         let mut qo = vec![vec![czero(); no]; h + 1];
         for (k, q) in &excitation.imposed {
             if *k > h {
-                return Err(HbmError::input("excitation.imposed", format!("harmonic {k} exceeds hbm.harmonics = {h}")));
+                return Err(HbmError::input(
+                    "excitation.imposed",
+                    format!("harmonic {k} exceeds hbm.harmonics = {h}"),
+                ));
             }
             if q.len() != excitation.imposed_dofs.len() {
-                return Err(HbmError::input("excitation.imposed", format!("harmonic {k} has {} values for {} imposed DOFs", q.len(), no)));
+                return Err(HbmError::input(
+                    "excitation.imposed",
+                    format!(
+                        "harmonic {k} has {} values for {} imposed DOFs",
+                        q.len(),
+                        no
+                    ),
+                ));
             }
             for (v, &dof) in q.iter().zip(excitation.imposed_dofs.iter()) {
                 qo[*k][local[dof].1] += v;
             }
         }
-        Ok(Self { linear, solver, basis, elements, wc, wo, fc, fo, qo, settings })
+        Ok(Self {
+            linear,
+            solver,
+            basis,
+            elements,
+            wc,
+            wo,
+            fc,
+            fo,
+            qo,
+            settings,
+        })
     }
 
     pub fn n_dof(&self) -> usize {
@@ -237,15 +293,26 @@ impl HbmProblem {
     }
 
     fn lam_k(k: usize, lambda: f64) -> f64 {
-        if k == 0 { 1.0 } else { lambda }
+        if k == 0 {
+            1.0
+        } else {
+            lambda
+        }
     }
 
     /// Factorise every harmonic at `omega` and compute receptances and linear responses.
     pub fn frequency_data(&self, omega: f64) -> Result<FrequencyData, HbmError> {
         if !omega.is_finite() || omega <= 0.0 {
-            return Err(HbmError::input("omega", format!("must be positive and finite, got {omega}")));
+            return Err(HbmError::input(
+                "omega",
+                format!("must be positive and finite, got {omega}"),
+            ));
         }
-        let (nc, ne, no) = (self.n_free(), self.elements.len(), self.solver.imposed().len());
+        let (nc, ne, no) = (
+            self.n_free(),
+            self.elements.len(),
+            self.solver.imposed().len(),
+        );
         let h = self.settings.harmonics;
         let mut fd = FrequencyData {
             omega,
@@ -397,7 +464,12 @@ impl HbmProblem {
                 }
             }
         }
-        ElementAft { force, jac, jac_velocity, domega }
+        ElementAft {
+            force,
+            jac,
+            jac_velocity,
+            domega,
+        }
     }
 
     /// Element coordinate coefficients from full unknowns Q (free DOFs) plus imposed base motion.
@@ -426,7 +498,13 @@ impl HbmProblem {
     }
 
     /// Residual (+ derivatives) of the condensed balance G - g_ex(w, lambda) + H(w) F(G) = 0.
-    pub fn eval_condensed(&self, fd: &FrequencyData, x: &[f64], lambda: f64, derivatives: bool) -> Evaluation {
+    pub fn eval_condensed(
+        &self,
+        fd: &FrequencyData,
+        x: &[f64],
+        lambda: f64,
+        derivatives: bool,
+    ) -> Evaluation {
         let (ne, h) = (self.elements.len(), self.settings.harmonics);
         let nco = 2 * h + 1;
         let omega = fd.omega;
@@ -450,8 +528,16 @@ impl HbmProblem {
                 let mut hdf = czero();
                 for j in 0..ne {
                     let f = &afts[j];
-                    let fk = if k == 0 { C64::new(f.force[0], 0.0) } else { C64::new(f.force[2 * k - 1], -f.force[2 * k]) };
-                    let dfk = if k == 0 { C64::new(f.domega[0], 0.0) } else { C64::new(f.domega[2 * k - 1], -f.domega[2 * k]) };
+                    let fk = if k == 0 {
+                        C64::new(f.force[0], 0.0)
+                    } else {
+                        C64::new(f.force[2 * k - 1], -f.force[2 * k])
+                    };
+                    let dfk = if k == 0 {
+                        C64::new(f.domega[0], 0.0)
+                    } else {
+                        C64::new(f.domega[2 * k - 1], -f.domega[2 * k])
+                    };
                     hf += fd.h[k][(i, j)] * fk;
                     dhf += fd.dh[k][(i, j)] * fk;
                     hdf += fd.h[k][(i, j)] * dfk;
@@ -471,7 +557,12 @@ impl HbmProblem {
             }
         }
         if !derivatives {
-            return Evaluation { residual: r, jacobian: None, d_omega: None, d_lambda: None };
+            return Evaluation {
+                residual: r,
+                jacobian: None,
+                d_omega: None,
+                d_lambda: None,
+            };
         }
         // J = I + Hreal * blockdiag_e(dF_e/dG_e); Hreal per harmonic [[Hr, Hi], [-Hi, Hr]] on (c, s).
         let mut jac = Mat::<f64>::zeros(nx, nx);
@@ -479,7 +570,11 @@ impl HbmProblem {
             jac[(i, i)] = 1.0;
         }
         for k in 0..=h {
-            let rows: Vec<usize> = if k == 0 { vec![0] } else { vec![2 * k - 1, 2 * k] };
+            let rows: Vec<usize> = if k == 0 {
+                vec![0]
+            } else {
+                vec![2 * k - 1, 2 * k]
+            };
             for (ri, &rb) in rows.iter().enumerate() {
                 for (ci, &cb) in rows.iter().enumerate() {
                     for i in 0..ne {
@@ -509,11 +604,22 @@ impl HbmProblem {
                 }
             }
         }
-        Evaluation { residual: r, jacobian: Some(jac), d_omega: Some(dw), d_lambda: Some(dl) }
+        Evaluation {
+            residual: r,
+            jacobian: Some(jac),
+            d_omega: Some(dw),
+            d_lambda: Some(dl),
+        }
     }
 
     /// Residual (+ derivatives) of the full balance Z^cc Q + W_c F - b(w, lambda) = 0 on the free DOFs.
-    pub fn eval_full(&self, fd: &mut FrequencyData, q: &[f64], lambda: f64, derivatives: bool) -> Evaluation {
+    pub fn eval_full(
+        &self,
+        fd: &mut FrequencyData,
+        q: &[f64],
+        lambda: f64,
+        derivatives: bool,
+    ) -> Evaluation {
         self.ensure_zreal(fd);
         let (nc, ne, h) = (self.n_free(), self.elements.len(), self.settings.harmonics);
         let nco = 2 * h + 1;
@@ -521,13 +627,19 @@ impl HbmProblem {
         let omega = fd.omega;
         let (zs, dzs) = fd.zreal.as_ref().expect("built");
         let coords = self.element_coords_full(q, lambda);
-        let afts: Vec<ElementAft> = (0..ne).map(|e| self.element_aft(e, &coords[e], omega, derivatives)).collect();
+        let afts: Vec<ElementAft> = (0..ne)
+            .map(|e| self.element_aft(e, &coords[e], omega, derivatives))
+            .collect();
         let mut r = vec![0.0; nx];
         let mut dw = vec![0.0; nx];
         let mut dl = vec![0.0; nx];
         for k in 0..=h {
             let lk = Self::lam_k(k, lambda);
-            let (off, m) = if k == 0 { (0, nc) } else { ((2 * k - 1) * nc, 2 * nc) };
+            let (off, m) = if k == 0 {
+                (0, nc)
+            } else {
+                ((2 * k - 1) * nc, 2 * nc)
+            };
             let z = &zs[k];
             let dz = &dzs[k];
             for i in 0..m {
@@ -571,7 +683,12 @@ impl HbmProblem {
             }
         }
         if !derivatives {
-            return Evaluation { residual: r, jacobian: None, d_omega: None, d_lambda: None };
+            return Evaluation {
+                residual: r,
+                jacobian: None,
+                d_omega: None,
+                d_lambda: None,
+            };
         }
         // d(base)/dlambda for elements touching imposed DOFs
         for (e, a) in afts.iter().enumerate() {
@@ -594,7 +711,11 @@ impl HbmProblem {
         }
         let mut jac = Mat::<f64>::zeros(nx, nx);
         for k in 0..=h {
-            let (off, m) = if k == 0 { (0, nc) } else { ((2 * k - 1) * nc, 2 * nc) };
+            let (off, m) = if k == 0 {
+                (0, nc)
+            } else {
+                ((2 * k - 1) * nc, 2 * nc)
+            };
             for i in 0..m {
                 for j in 0..m {
                     jac[(off + i, off + j)] = zs[k][(i, j)];
@@ -615,11 +736,22 @@ impl HbmProblem {
                 }
             }
         }
-        Evaluation { residual: r, jacobian: Some(jac), d_omega: Some(dw), d_lambda: Some(dl) }
+        Evaluation {
+            residual: r,
+            jacobian: Some(jac),
+            d_omega: Some(dw),
+            d_lambda: Some(dl),
+        }
     }
 
     /// Evaluate the configured formulation.
-    pub fn eval(&self, fd: &mut FrequencyData, x: &[f64], lambda: f64, derivatives: bool) -> Evaluation {
+    pub fn eval(
+        &self,
+        fd: &mut FrequencyData,
+        x: &[f64],
+        lambda: f64,
+        derivatives: bool,
+    ) -> Evaluation {
         match self.settings.formulation {
             Formulation::Condensed => self.eval_condensed(fd, x, lambda, derivatives),
             Formulation::Full => self.eval_full(fd, x, lambda, derivatives),
@@ -665,7 +797,11 @@ impl HbmProblem {
             Formulation::Full => {
                 let g = self.linear_guess(fd, lambda);
                 let xs = g.iter().fold(gap, |m, v| m.max(v.abs())).max(1e-300);
-                let fs = self.fc.iter().flatten().fold(0.0f64, |m, v| m.max(v.norm()));
+                let fs = self
+                    .fc
+                    .iter()
+                    .flatten()
+                    .fold(0.0f64, |m, v| m.max(v.norm()));
                 let fs = if fs > 0.0 {
                     fs
                 } else {
@@ -673,7 +809,8 @@ impl HbmProblem {
                     let mut m = 0.0f64;
                     for f in &fd.factors {
                         let mut zq = vec![czero(); self.n_free()];
-                        self.solver.apply_co(f, false, &self.qo[f.harmonic], &mut zq);
+                        self.solver
+                            .apply_co(f, false, &self.qo[f.harmonic], &mut zq);
                         m = zq.iter().fold(m, |a, v| a.max(v.norm()));
                     }
                     m.max(1e-300)
@@ -686,14 +823,18 @@ impl HbmProblem {
     /// Element forces (coefficients, per element) at unknowns `x` of the configured formulation.
     pub fn element_forces(&self, fd: &FrequencyData, x: &[f64], lambda: f64) -> Vec<Vec<f64>> {
         let coords = self.element_coordinates(x, lambda);
-        (0..self.elements.len()).map(|e| self.element_aft(e, &coords[e], fd.omega, false).force).collect()
+        (0..self.elements.len())
+            .map(|e| self.element_aft(e, &coords[e], fd.omega, false).force)
+            .collect()
     }
 
     /// Element coordinate coefficients g_e (with base motion) at unknowns `x`.
     pub fn element_coordinates(&self, x: &[f64], lambda: f64) -> Vec<Vec<f64>> {
         let (ne, nco) = (self.elements.len(), self.basis.n_coef());
         match self.settings.formulation {
-            Formulation::Condensed => (0..ne).map(|e| (0..nco).map(|b| x[b * ne + e]).collect()).collect(),
+            Formulation::Condensed => (0..ne)
+                .map(|e| (0..nco).map(|b| x[b * ne + e]).collect())
+                .collect(),
             Formulation::Full => self.element_coords_full(x, lambda),
         }
     }
@@ -720,7 +861,11 @@ impl HbmProblem {
                     for (l, &i) in free.iter().enumerate() {
                         let mut q = fd.qex[k][l] * lk;
                         for (e, f) in forces.iter().enumerate() {
-                            let fk = if k == 0 { C64::new(f[0], 0.0) } else { C64::new(f[2 * k - 1], -f[2 * k]) };
+                            let fk = if k == 0 {
+                                C64::new(f[0], 0.0)
+                            } else {
+                                C64::new(f[2 * k - 1], -f[2 * k])
+                            };
                             q -= fd.y[k][(l, e)] * fk;
                         }
                         if k == 0 {
@@ -750,7 +895,13 @@ impl HbmProblem {
     /// Reaction forces at the imposed DOFs, R^o = Z^oc Q^c + Z^oo Q^o + W_o F_nl - F^o (the force the
     /// prescribed motion must apply; thesis eq. 5.4 with the sign correction of hbm-notes), harmonic-major
     /// coefficients over the imposed DOFs (sorted).
-    pub fn reactions(&self, fd: &FrequencyData, coefficients: &[f64], x: &[f64], lambda: f64) -> Vec<f64> {
+    pub fn reactions(
+        &self,
+        fd: &FrequencyData,
+        coefficients: &[f64],
+        x: &[f64],
+        lambda: f64,
+    ) -> Vec<f64> {
         let (n, h) = (self.n_dof(), self.settings.harmonics);
         let free = self.solver.free();
         let imp = self.solver.imposed();
@@ -763,7 +914,11 @@ impl HbmProblem {
         let forces = self.element_forces(fd, x, lambda);
         let cplx = |v: &[f64], b: usize, k: usize, i: usize| -> C64 {
             let _ = b;
-            if k == 0 { C64::new(v[i], 0.0) } else { C64::new(v[(2 * k - 1) * n + i], -v[(2 * k) * n + i]) }
+            if k == 0 {
+                C64::new(v[i], 0.0)
+            } else {
+                C64::new(v[(2 * k - 1) * n + i], -v[(2 * k) * n + i])
+            }
         };
         for k in 0..=h {
             let f = &fd.factors[k];
@@ -773,7 +928,11 @@ impl HbmProblem {
             self.solver.apply_oc(f, &qc, &mut r);
             self.solver.apply_oo(f, &qo, &mut r);
             for (e, fe) in forces.iter().enumerate() {
-                let fk = if k == 0 { C64::new(fe[0], 0.0) } else { C64::new(fe[2 * k - 1], -fe[2 * k]) };
+                let fk = if k == 0 {
+                    C64::new(fe[0], 0.0)
+                } else {
+                    C64::new(fe[2 * k - 1], -fe[2 * k])
+                };
                 for &(i, w) in &self.wo[e] {
                     r[i] += fk * w;
                 }
@@ -795,7 +954,12 @@ impl HbmProblem {
     /// Without `initial`, a failed Newton from the linear response falls back to a continuation in the
     /// excitation amplitude from lambda/1000 to lambda at fixed omega (a homotopy from the nearly linear
     /// response), which passes contact closure where a plain Newton step cannot.
-    pub fn solve(&self, omega: f64, lambda: f64, initial: Option<&[f64]>) -> Result<Solution, HbmError> {
+    pub fn solve(
+        &self,
+        omega: f64,
+        lambda: f64,
+        initial: Option<&[f64]>,
+    ) -> Result<Solution, HbmError> {
         let mut fd = self.frequency_data(omega)?;
         match self.solve_with(&mut fd, lambda, initial) {
             Err(HbmError::NotConverged { failure, .. }) if initial.is_none() && lambda != 0.0 => {
@@ -822,26 +986,43 @@ impl HbmProblem {
     }
 
     /// As [`Self::solve`] with precomputed frequency data.
-    pub fn solve_with(&self, fd: &mut FrequencyData, lambda: f64, initial: Option<&[f64]>) -> Result<Solution, HbmError> {
+    pub fn solve_with(
+        &self,
+        fd: &mut FrequencyData,
+        lambda: f64,
+        initial: Option<&[f64]>,
+    ) -> Result<Solution, HbmError> {
         let nx = self.n_unknowns();
         let x0 = match initial {
             Some(x) if x.len() == nx => x.to_vec(),
-            Some(x) => return Err(HbmError::input("initial", format!("has {} unknowns, expected {nx}", x.len()))),
+            Some(x) => {
+                return Err(HbmError::input(
+                    "initial",
+                    format!("has {} unknowns, expected {nx}", x.len()),
+                ))
+            }
             None => self.linear_guess(fd, lambda),
         };
         let (xs, rs) = self.scales(fd, lambda);
         let omega = fd.omega;
         let outcome = {
-            let mut res = |x: &[f64], jac: bool| -> Result<(Vec<f64>, Option<Mat<f64>>), HbmError> {
-                let ev = self.eval(fd, x, lambda, jac);
-                Ok((ev.residual, ev.jacobian))
-            };
+            let mut res =
+                |x: &[f64], jac: bool| -> Result<(Vec<f64>, Option<Mat<f64>>), HbmError> {
+                    let ev = self.eval(fd, x, lambda, jac);
+                    Ok((ev.residual, ev.jacobian))
+                };
             newton::solve(&mut res, &x0, &vec![xs; nx], rs, &self.settings.newton)?
         };
         match outcome {
             Ok((x, report)) => {
                 let coefficients = self.recover(fd, &x, lambda);
-                Ok(Solution { omega, lambda, coefficients, unknowns: x, newton: report })
+                Ok(Solution {
+                    omega,
+                    lambda,
+                    coefficients,
+                    unknowns: x,
+                    newton: report,
+                })
             }
             Err((_, failure)) => Err(HbmError::NotConverged { omega, failure }),
         }
@@ -875,7 +1056,9 @@ impl HbmProblem {
                 let mut x = vec![0.0; ne * nco];
                 for (e, el) in self.elements.iter().enumerate() {
                     for b in 0..nco {
-                        x[b * ne + e] = (0..n).map(|i| el.direction[i] * coefficients[b * n + i]).sum();
+                        x[b * ne + e] = (0..n)
+                            .map(|i| el.direction[i] * coefficients[b * n + i])
+                            .sum();
                     }
                 }
                 x
@@ -914,7 +1097,9 @@ impl HbmProblem {
     /// Element force velocity Jacobians (dF/dGdot) at full unknowns, for Hill's method.
     pub(crate) fn element_afts_full(&self, q: &[f64], omega: f64, lambda: f64) -> Vec<ElementAft> {
         let coords = self.element_coords_full(q, lambda);
-        (0..self.elements.len()).map(|e| self.element_aft(e, &coords[e], omega, true)).collect()
+        (0..self.elements.len())
+            .map(|e| self.element_aft(e, &coords[e], omega, true))
+            .collect()
     }
 
     pub(crate) fn wc(&self) -> &[Vec<(usize, f64)>] {

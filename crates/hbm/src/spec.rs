@@ -158,16 +158,31 @@ pub struct SystemSpec {
 
 fn check_square(name: &str, a: &[Vec<f64>], n: usize, symmetric: bool) -> Result<(), HbmError> {
     if a.len() != n {
-        return Err(HbmError::input(format!("system.{name}"), format!("has {} rows, expected {n} (the size of system.stiffness)", a.len())));
+        return Err(HbmError::input(
+            format!("system.{name}"),
+            format!(
+                "has {} rows, expected {n} (the size of system.stiffness)",
+                a.len()
+            ),
+        ));
     }
     let mut amax = 0.0f64;
     for (i, row) in a.iter().enumerate() {
         if row.len() != n {
-            return Err(HbmError::input(format!("system.{name}[{i}]"), format!("has {} entries, expected {n} (matrix must be square)", row.len())));
+            return Err(HbmError::input(
+                format!("system.{name}[{i}]"),
+                format!(
+                    "has {} entries, expected {n} (matrix must be square)",
+                    row.len()
+                ),
+            ));
         }
         for (j, v) in row.iter().enumerate() {
             if !v.is_finite() {
-                return Err(HbmError::input(format!("system.{name}[{i}][{j}]"), format!("non-finite value {v}")));
+                return Err(HbmError::input(
+                    format!("system.{name}[{i}][{j}]"),
+                    format!("non-finite value {v}"),
+                ));
             }
             amax = amax.max(v.abs());
         }
@@ -178,7 +193,10 @@ fn check_square(name: &str, a: &[Vec<f64>], n: usize, symmetric: bool) -> Result
                 if (a[i][j] - a[j][i]).abs() > 1e-9 * amax {
                     return Err(HbmError::input(
                         format!("system.{name}"),
-                        format!("must be symmetric: [{i}][{j}] = {} but [{j}][{i}] = {}", a[i][j], a[j][i]),
+                        format!(
+                            "must be symmetric: [{i}][{j}] = {} but [{j}][{i}] = {}",
+                            a[i][j], a[j][i]
+                        ),
                     ));
                 }
             }
@@ -189,23 +207,31 @@ fn check_square(name: &str, a: &[Vec<f64>], n: usize, symmetric: bool) -> Result
 
 fn check_vec(field: &str, v: &[f64], n: usize) -> Result<(), HbmError> {
     if v.len() != n {
-        return Err(HbmError::input(field, format!("has {} entries, expected {n} (one per DOF)", v.len())));
+        return Err(HbmError::input(
+            field,
+            format!("has {} entries, expected {n} (one per DOF)", v.len()),
+        ));
     }
     if let Some((i, x)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-        return Err(HbmError::input(format!("{field}[{i}]"), format!("non-finite value {x}")));
+        return Err(HbmError::input(
+            format!("{field}[{i}]"),
+            format!("non-finite value {x}"),
+        ));
     }
     Ok(())
 }
 
 impl SystemSpec {
     pub fn from_toml_str(s: &str) -> Result<Self, HbmError> {
-        let spec: SystemSpec = toml::from_str(s).map_err(|e| HbmError::input("toml", e.to_string()))?;
+        let spec: SystemSpec =
+            toml::from_str(s).map_err(|e| HbmError::input("toml", e.to_string()))?;
         spec.validate()?;
         Ok(spec)
     }
 
     pub fn from_json_str(s: &str) -> Result<Self, HbmError> {
-        let spec: SystemSpec = serde_json::from_str(s).map_err(|e| HbmError::input("json", e.to_string()))?;
+        let spec: SystemSpec =
+            serde_json::from_str(s).map_err(|e| HbmError::input("json", e.to_string()))?;
         spec.validate()?;
         Ok(spec)
     }
@@ -232,16 +258,28 @@ impl SystemSpec {
         }
         let h = self.hbm.harmonics;
         if h <= 0 {
-            return Err(HbmError::input("hbm.harmonics", format!("must be a positive integer, got {h}")));
+            return Err(HbmError::input(
+                "hbm.harmonics",
+                format!("must be a positive integer, got {h}"),
+            ));
         }
         if let Some(s) = self.hbm.samples {
             if s < 2 * h + 1 {
-                return Err(HbmError::input("hbm.samples", format!("{s} samples cannot resolve {h} harmonics (need at least 2H+1 = {})", 2 * h + 1)));
+                return Err(HbmError::input(
+                    "hbm.samples",
+                    format!(
+                        "{s} samples cannot resolve {h} harmonics (need at least 2H+1 = {})",
+                        2 * h + 1
+                    ),
+                ));
             }
         }
         for (i, fh) in ex.harmonics.iter().enumerate() {
             if fh.harmonic == 0 || fh.harmonic as i64 > h {
-                return Err(HbmError::input(format!("excitation.harmonics[{i}].harmonic"), format!("must be in 1..={h}, got {}", fh.harmonic)));
+                return Err(HbmError::input(
+                    format!("excitation.harmonics[{i}].harmonic"),
+                    format!("must be in 1..={h}, got {}", fh.harmonic),
+                ));
             }
             for (name, v) in [("cos", &fh.cos), ("sin", &fh.sin)] {
                 if let Some(v) = v {
@@ -252,42 +290,80 @@ impl SystemSpec {
         let mut seen = vec![false; n];
         for (i, im) in ex.imposed.iter().enumerate() {
             if im.dof == 0 || im.dof > n {
-                return Err(HbmError::input(format!("excitation.imposed[{i}].dof"), format!("must be in 1..={n} (1-based), got {}", im.dof)));
+                return Err(HbmError::input(
+                    format!("excitation.imposed[{i}].dof"),
+                    format!("must be in 1..={n} (1-based), got {}", im.dof),
+                ));
             }
             if seen[im.dof - 1] {
-                return Err(HbmError::input(format!("excitation.imposed[{i}].dof"), format!("DOF {} is imposed twice", im.dof)));
+                return Err(HbmError::input(
+                    format!("excitation.imposed[{i}].dof"),
+                    format!("DOF {} is imposed twice", im.dof),
+                ));
             }
             seen[im.dof - 1] = true;
             if ![im.static_, im.cos, im.sin].iter().all(|v| v.is_finite()) {
-                return Err(HbmError::input(format!("excitation.imposed[{i}]"), "non-finite value"));
+                return Err(HbmError::input(
+                    format!("excitation.imposed[{i}]"),
+                    "non-finite value",
+                ));
             }
         }
         for (e, el) in self.nonlinear.iter().enumerate() {
             let f = |name: &str| format!("nonlinear[{e}].{name}");
             let pos = |name: &str, v: f64| -> Result<(), HbmError> {
-                if v > 0.0 && v.is_finite() { Ok(()) } else { Err(HbmError::input(f(name), format!("must be positive, got {v}"))) }
+                if v > 0.0 && v.is_finite() {
+                    Ok(())
+                } else {
+                    Err(HbmError::input(
+                        f(name),
+                        format!("must be positive, got {v}"),
+                    ))
+                }
             };
             let fin = |name: &str, v: f64| -> Result<(), HbmError> {
-                if v.is_finite() { Ok(()) } else { Err(HbmError::input(f(name), format!("must be finite, got {v}"))) }
+                if v.is_finite() {
+                    Ok(())
+                } else {
+                    Err(HbmError::input(f(name), format!("must be finite, got {v}")))
+                }
             };
             let dir = match el {
-                NonlinearSpec::UnilateralSpring { direction, stiffness, gap } => {
+                NonlinearSpec::UnilateralSpring {
+                    direction,
+                    stiffness,
+                    gap,
+                } => {
                     pos("stiffness", *stiffness)?;
                     fin("gap", *gap)?;
                     direction
                 }
-                NonlinearSpec::RegularizedUnilateral { direction, stiffness, gap, parameter, .. } => {
+                NonlinearSpec::RegularizedUnilateral {
+                    direction,
+                    stiffness,
+                    gap,
+                    parameter,
+                    ..
+                } => {
                     pos("stiffness", *stiffness)?;
                     fin("gap", *gap)?;
                     pos("parameter", *parameter)?;
                     direction
                 }
-                NonlinearSpec::CubicSpring { direction, stiffness, gap } => {
+                NonlinearSpec::CubicSpring {
+                    direction,
+                    stiffness,
+                    gap,
+                } => {
                     fin("stiffness", *stiffness)?;
                     fin("gap", *gap)?;
                     direction
                 }
-                NonlinearSpec::Polynomial { direction, coefficients, gap } => {
+                NonlinearSpec::Polynomial {
+                    direction,
+                    coefficients,
+                    gap,
+                } => {
                     if coefficients.is_empty() {
                         return Err(HbmError::input(f("coefficients"), "must not be empty"));
                     }
@@ -297,7 +373,11 @@ impl SystemSpec {
                     fin("gap", *gap)?;
                     direction
                 }
-                NonlinearSpec::TanhFriction { direction, friction_force, velocity_scale } => {
+                NonlinearSpec::TanhFriction {
+                    direction,
+                    friction_force,
+                    velocity_scale,
+                } => {
                     fin("friction_force", *friction_force)?;
                     pos("velocity_scale", *velocity_scale)?;
                     direction
@@ -321,7 +401,11 @@ impl SystemSpec {
         let h = self.hbm.harmonics.max(1) as usize;
         HbmSettings {
             harmonics: h,
-            samples: self.hbm.samples.map(|s| s as usize).unwrap_or_else(|| default_samples(h)),
+            samples: self
+                .hbm
+                .samples
+                .map(|s| s as usize)
+                .unwrap_or_else(|| default_samples(h)),
             formulation: self.hbm.formulation,
             newton: self.hbm.newton,
         }
@@ -331,22 +415,63 @@ impl SystemSpec {
         self.nonlinear
             .iter()
             .map(|el| match el {
-                NonlinearSpec::UnilateralSpring { direction, stiffness, gap } => {
-                    NonlinearElement { law: Law::Unilateral { stiffness: *stiffness }, direction: direction.clone(), gap: *gap }
-                }
-                NonlinearSpec::RegularizedUnilateral { direction, stiffness, gap, form, parameter } => NonlinearElement {
-                    law: Law::RegularizedUnilateral { stiffness: *stiffness, form: *form, parameter: *parameter },
+                NonlinearSpec::UnilateralSpring {
+                    direction,
+                    stiffness,
+                    gap,
+                } => NonlinearElement {
+                    law: Law::Unilateral {
+                        stiffness: *stiffness,
+                    },
                     direction: direction.clone(),
                     gap: *gap,
                 },
-                NonlinearSpec::CubicSpring { direction, stiffness, gap } => {
-                    NonlinearElement { law: Law::Cubic { stiffness: *stiffness }, direction: direction.clone(), gap: *gap }
-                }
-                NonlinearSpec::Polynomial { direction, coefficients, gap } => {
-                    NonlinearElement { law: Law::Polynomial { coefficients: coefficients.clone() }, direction: direction.clone(), gap: *gap }
-                }
-                NonlinearSpec::TanhFriction { direction, friction_force, velocity_scale } => NonlinearElement {
-                    law: Law::TanhFriction { friction_force: *friction_force, velocity_scale: *velocity_scale },
+                NonlinearSpec::RegularizedUnilateral {
+                    direction,
+                    stiffness,
+                    gap,
+                    form,
+                    parameter,
+                } => NonlinearElement {
+                    law: Law::RegularizedUnilateral {
+                        stiffness: *stiffness,
+                        form: *form,
+                        parameter: *parameter,
+                    },
+                    direction: direction.clone(),
+                    gap: *gap,
+                },
+                NonlinearSpec::CubicSpring {
+                    direction,
+                    stiffness,
+                    gap,
+                } => NonlinearElement {
+                    law: Law::Cubic {
+                        stiffness: *stiffness,
+                    },
+                    direction: direction.clone(),
+                    gap: *gap,
+                },
+                NonlinearSpec::Polynomial {
+                    direction,
+                    coefficients,
+                    gap,
+                } => NonlinearElement {
+                    law: Law::Polynomial {
+                        coefficients: coefficients.clone(),
+                    },
+                    direction: direction.clone(),
+                    gap: *gap,
+                },
+                NonlinearSpec::TanhFriction {
+                    direction,
+                    friction_force,
+                    velocity_scale,
+                } => NonlinearElement {
+                    law: Law::TanhFriction {
+                        friction_force: *friction_force,
+                        velocity_scale: *velocity_scale,
+                    },
                     direction: direction.clone(),
                     gap: 0.0,
                 },
@@ -364,19 +489,44 @@ impl SystemSpec {
         }
         let c = ex.cos.as_ref().unwrap_or(&z);
         let s = ex.sin.as_ref().unwrap_or(&z);
-        force.push((1, c.iter().zip(s.iter()).map(|(&c, &s)| C64::new(c, -s)).collect()));
+        force.push((
+            1,
+            c.iter()
+                .zip(s.iter())
+                .map(|(&c, &s)| C64::new(c, -s))
+                .collect(),
+        ));
         for fh in &ex.harmonics {
             let c = fh.cos.as_ref().unwrap_or(&z);
             let s = fh.sin.as_ref().unwrap_or(&z);
-            force.push((fh.harmonic, c.iter().zip(s.iter()).map(|(&c, &s)| C64::new(c, -s)).collect()));
+            force.push((
+                fh.harmonic,
+                c.iter()
+                    .zip(s.iter())
+                    .map(|(&c, &s)| C64::new(c, -s))
+                    .collect(),
+            ));
         }
         let imposed_dofs: Vec<usize> = ex.imposed.iter().map(|i| i.dof - 1).collect();
         let mut imposed = Vec::new();
         if !imposed_dofs.is_empty() {
-            imposed.push((0, ex.imposed.iter().map(|i| C64::new(i.static_, 0.0)).collect()));
-            imposed.push((1, ex.imposed.iter().map(|i| C64::new(i.cos, -i.sin)).collect()));
+            imposed.push((
+                0,
+                ex.imposed
+                    .iter()
+                    .map(|i| C64::new(i.static_, 0.0))
+                    .collect(),
+            ));
+            imposed.push((
+                1,
+                ex.imposed.iter().map(|i| C64::new(i.cos, -i.sin)).collect(),
+            ));
         }
-        Excitation { force, imposed_dofs, imposed }
+        Excitation {
+            force,
+            imposed_dofs,
+            imposed,
+        }
     }
 
     /// Validate and build the harmonic balance problem.
@@ -386,13 +536,21 @@ impl SystemSpec {
         let zero = vec![vec![0.0; n]; n];
         let d = self.system.damping.as_ref().unwrap_or(&zero);
         let lin = ConstantMdk::from_dense(&self.system.mass, d, &self.system.stiffness)?;
-        HbmProblem::new(Arc::new(lin), self.elements(), &self.excitation(), self.hbm_settings())
+        HbmProblem::new(
+            Arc::new(lin),
+            self.elements(),
+            &self.excitation(),
+            self.hbm_settings(),
+        )
     }
 
     /// Build and run the `[continuation]` of this system.
     pub fn run(&self, progress: &mut dyn FnMut(&Progress) -> bool) -> Result<Branch, HbmError> {
         let Some(c) = &self.continuation else {
-            return Err(HbmError::input("continuation", "missing [continuation] table (from, to, step)"));
+            return Err(HbmError::input(
+                "continuation",
+                "missing [continuation] table (from, to, step)",
+            ));
         };
         let problem = self.build()?;
         continue_branch(&problem, c, progress)

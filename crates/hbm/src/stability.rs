@@ -7,6 +7,7 @@
 //! are kept as the Floquet exponents; Floquet multipliers mu = exp(lambda 2 pi / omega).
 
 use crate::error::HbmError;
+use crate::newton::is_well_conditioned;
 use crate::problem::{FrequencyData, HbmProblem};
 use faer::linalg::solvers::Solve;
 use faer::Mat;
@@ -53,10 +54,18 @@ impl Stability {
 pub const HILL_MAX: usize = 3000;
 
 /// Hill stability at the full (uncondensed) unknowns `q` of `full` (a problem in the Full formulation).
-pub fn hill(full: &HbmProblem, fd: &mut FrequencyData, q: &[f64], lambda: f64) -> Result<Stability, HbmError> {
+pub fn hill(
+    full: &HbmProblem,
+    fd: &mut FrequencyData,
+    q: &[f64],
+    lambda: f64,
+) -> Result<Stability, HbmError> {
     let lin = full.linear();
     let (Some(mv), Some(dv)) = (lin.mass_values(), lin.damping_values()) else {
-        return Err(HbmError::input("stability", "the linear part provides no constant mass/damping matrices for Hill's method"));
+        return Err(HbmError::input(
+            "stability",
+            "the linear part provides no constant mass/damping matrices for Hill's method",
+        ));
     };
     let solver = full.linear_solver();
     let m = solver.dense_cc_real(&mv);
@@ -65,7 +74,13 @@ pub fn hill(full: &HbmProblem, fd: &mut FrequencyData, q: &[f64], lambda: f64) -
     let nco = full.basis().n_coef();
     let nx = nc * nco;
     if 2 * nx > HILL_MAX {
-        return Err(HbmError::input("stability", format!("Hill matrix of size {} exceeds {HILL_MAX}; reduce the model first", 2 * nx)));
+        return Err(HbmError::input(
+            "stability",
+            format!(
+                "Hill matrix of size {} exceeds {HILL_MAX}; reduce the model first",
+                2 * nx
+            ),
+        ));
     }
     let omega = fd.omega;
     let ev = full.eval_full(fd, q, lambda, true);
@@ -109,8 +124,10 @@ pub fn hill(full: &HbmProblem, fd: &mut FrequencyData, q: &[f64], lambda: f64) -
     let lu = m.partial_piv_lu();
     let u = lu.U();
     let maxd = (0..nc).map(|i| u[(i, i)].abs()).fold(0.0, f64::max);
-    let mind = (0..nc).map(|i| u[(i, i)].abs()).fold(f64::INFINITY, f64::min);
-    if !(mind > 1e-13 * maxd) {
+    let mind = (0..nc)
+        .map(|i| u[(i, i)].abs())
+        .fold(f64::INFINITY, f64::min);
+    if !is_well_conditioned(mind, 1e-13 * maxd) {
         return Err(HbmError::input("stability", "mass matrix of the free DOFs is singular (massless DOFs); Hill's method needs M invertible"));
     }
     let minv_apply = |a: &Mat<f64>| -> Mat<f64> {
@@ -132,11 +149,25 @@ pub fn hill(full: &HbmProblem, fd: &mut FrequencyData, q: &[f64], lambda: f64) -
             a[(nx + i, nx + jj)] = -mc[(i, jj)];
         }
     }
-    let eig: Vec<C64> = a.eigenvalues().map_err(|e| HbmError::Linear(format!("Hill eigenvalues: {e:?}")))?;
+    let eig: Vec<C64> = a
+        .eigenvalues()
+        .map_err(|e| HbmError::Linear(format!("Hill eigenvalues: {e:?}")))?;
     let mut sel = eig.clone();
-    sel.sort_by(|x, y| x.im.abs().total_cmp(&y.im.abs()).then(y.re.total_cmp(&x.re)));
+    sel.sort_by(|x, y| {
+        x.im.abs()
+            .total_cmp(&y.im.abs())
+            .then(y.re.total_cmp(&x.re))
+    });
     sel.truncate(2 * nc);
-    let critical = sel.iter().copied().max_by(|x, y| x.re.total_cmp(&y.re)).unwrap_or(C64::new(f64::NEG_INFINITY, 0.0));
+    let critical = sel
+        .iter()
+        .copied()
+        .max_by(|x, y| x.re.total_cmp(&y.re))
+        .unwrap_or(C64::new(f64::NEG_INFINITY, 0.0));
     let tol = 1e-7 * omega.max(1e-12);
-    Ok(Stability { stable: critical.re < tol, exponents: sel.iter().map(|z| (z.re, z.im)).collect(), critical: (critical.re, critical.im) })
+    Ok(Stability {
+        stable: critical.re < tol,
+        exponents: sel.iter().map(|z| (z.re, z.im)).collect(),
+        critical: (critical.re, critical.im),
+    })
 }

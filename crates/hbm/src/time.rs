@@ -19,13 +19,21 @@ pub struct PeriodSeries {
 }
 
 /// Reconstruct one period from harmonic-major `coefficients` of all DOFs (as in a Solution/BranchPoint).
-pub fn reconstruct(problem: &HbmProblem, omega: f64, coefficients: &[f64], samples: usize) -> Result<PeriodSeries, HbmError> {
+pub fn reconstruct(
+    problem: &HbmProblem,
+    omega: f64,
+    coefficients: &[f64],
+    samples: usize,
+) -> Result<PeriodSeries, HbmError> {
     let h = problem.harmonics();
     let n = problem.n_dof();
     let b = FourierBasis::new(h, samples)?;
     let nco = b.n_coef();
     if coefficients.len() != n * nco {
-        return Err(HbmError::input("coefficients", format!("has {} values, expected {}", coefficients.len(), n * nco)));
+        return Err(HbmError::input(
+            "coefficients",
+            format!("has {} values, expected {}", coefficients.len(), n * nco),
+        ));
     }
     let t: Vec<f64> = (0..samples).map(|j| b.tau(j) / omega).collect();
     let mut q = Vec::with_capacity(n);
@@ -48,11 +56,27 @@ pub fn reconstruct(problem: &HbmProblem, omega: f64, coefficients: &[f64], sampl
     let mut gdot = Vec::new();
     let mut force = Vec::new();
     for el in problem.elements() {
-        let gs: Vec<f64> = (0..samples).map(|j| (0..n).map(|i| el.direction[i] * q[i][j]).sum()).collect();
-        let vs: Vec<f64> = (0..samples).map(|j| (0..n).map(|i| el.direction[i] * qdot[i][j]).sum()).collect();
-        force.push(gs.iter().zip(vs.iter()).map(|(a, v)| el.eval(*a, *v).force).collect());
+        let gs: Vec<f64> = (0..samples)
+            .map(|j| (0..n).map(|i| el.direction[i] * q[i][j]).sum())
+            .collect();
+        let vs: Vec<f64> = (0..samples)
+            .map(|j| (0..n).map(|i| el.direction[i] * qdot[i][j]).sum())
+            .collect();
+        force.push(
+            gs.iter()
+                .zip(vs.iter())
+                .map(|(a, v)| el.eval(*a, *v).force)
+                .collect(),
+        );
         g.push(gs);
         gdot.push(vs);
     }
-    Ok(PeriodSeries { t, q, qdot, g, gdot, force })
+    Ok(PeriodSeries {
+        t,
+        q,
+        qdot,
+        g,
+        gdot,
+        force,
+    })
 }

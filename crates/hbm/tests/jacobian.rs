@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)]
 //! Analytic AFT Jacobians (wrt unknowns, omega and amplitude scale) against central finite differences,
 //! for every element law, in the condensed and the full formulation.
 mod common;
@@ -8,23 +9,67 @@ fn elements() -> Vec<Vec<NonlinearElement>> {
     let w1 = vec![1.0, 0.0];
     let w12 = vec![1.0, -1.0];
     vec![
-        vec![NonlinearElement { law: Law::Unilateral { stiffness: 100.0 }, direction: w1.clone(), gap: 0.3 }],
-        vec![NonlinearElement { law: Law::RegularizedUnilateral { stiffness: 50.0, form: Regularization::Tanh, parameter: 10.0 }, direction: w12.clone(), gap: 0.1 }],
-        vec![NonlinearElement { law: Law::RegularizedUnilateral { stiffness: 50.0, form: Regularization::Softplus, parameter: 10.0 }, direction: w1.clone(), gap: 0.1 }],
+        vec![NonlinearElement {
+            law: Law::Unilateral { stiffness: 100.0 },
+            direction: w1.clone(),
+            gap: 0.3,
+        }],
+        vec![NonlinearElement {
+            law: Law::RegularizedUnilateral {
+                stiffness: 50.0,
+                form: Regularization::Tanh,
+                parameter: 10.0,
+            },
+            direction: w12.clone(),
+            gap: 0.1,
+        }],
+        vec![NonlinearElement {
+            law: Law::RegularizedUnilateral {
+                stiffness: 50.0,
+                form: Regularization::Softplus,
+                parameter: 10.0,
+            },
+            direction: w1.clone(),
+            gap: 0.1,
+        }],
         vec![
-            NonlinearElement { law: Law::Cubic { stiffness: 0.7 }, direction: w1.clone(), gap: 0.0 },
-            NonlinearElement { law: Law::Polynomial { coefficients: vec![0.5, -0.2, 0.3] }, direction: w12.clone(), gap: 0.05 },
+            NonlinearElement {
+                law: Law::Cubic { stiffness: 0.7 },
+                direction: w1.clone(),
+                gap: 0.0,
+            },
+            NonlinearElement {
+                law: Law::Polynomial {
+                    coefficients: vec![0.5, -0.2, 0.3],
+                },
+                direction: w12.clone(),
+                gap: 0.05,
+            },
         ],
         vec![
-            NonlinearElement { law: Law::TanhFriction { friction_force: 0.05, velocity_scale: 0.02 }, direction: w12.clone(), gap: 0.0 },
-            NonlinearElement { law: Law::Unilateral { stiffness: 20.0 }, direction: vec![0.0, 1.0], gap: 0.2 },
+            NonlinearElement {
+                law: Law::TanhFriction {
+                    friction_force: 0.05,
+                    velocity_scale: 0.02,
+                },
+                direction: w12.clone(),
+                gap: 0.0,
+            },
+            NonlinearElement {
+                law: Law::Unilateral { stiffness: 20.0 },
+                direction: vec![0.0, 1.0],
+                gap: 0.2,
+            },
         ],
     ]
 }
 
 #[test]
 fn analytic_jacobians_match_finite_differences() {
-    let force = vec![(0, vec![c(0.02, 0.0), c(0.0, 0.0)]), (1, vec![c(0.0, 0.0), c(0.1, -0.05)])];
+    let force = vec![
+        (0, vec![c(0.02, 0.0), c(0.0, 0.0)]),
+        (1, vec![c(0.0, 0.0), c(0.1, -0.05)]),
+    ];
     for els in elements() {
         for form in [Formulation::Condensed, Formulation::Full] {
             let p = chain2(els.clone(), 5, 64, form, force.clone());
@@ -54,7 +99,11 @@ fn analytic_jacobians_match_finite_differences() {
                 }
             }
             // the exact penalty is only piecewise smooth; a sample switching state inside +-h spoils FD
-            assert!(worst < 1e-4, "{form:?} {:?}: dR/dx worst rel. error {worst}", els[0].law);
+            assert!(
+                worst < 1e-4,
+                "{form:?} {:?}: dR/dx worst rel. error {worst}",
+                els[0].law
+            );
             // omega derivative (refactorises Z_k)
             let mut fdp = p.frequency_data(omega + h).unwrap();
             let mut fdm = p.frequency_data(omega - h).unwrap();
@@ -66,9 +115,17 @@ fn analytic_jacobians_match_finite_differences() {
             let rlm = p.eval(&mut fd, &x, lambda - h, false).residual;
             for row in 0..nx {
                 let fdv = (rp[row] - rm[row]) / (2.0 * h);
-                assert!((fdv - dw[row]).abs() < 1e-5 * (1.0 + fdv.abs()), "{form:?} dR/dw row {row}: {fdv} vs {}", dw[row]);
+                assert!(
+                    (fdv - dw[row]).abs() < 1e-5 * (1.0 + fdv.abs()),
+                    "{form:?} dR/dw row {row}: {fdv} vs {}",
+                    dw[row]
+                );
                 let fdl = (rlp[row] - rlm[row]) / (2.0 * h);
-                assert!((fdl - dl[row]).abs() < 1e-5 * (1.0 + fdl.abs()), "{form:?} dR/dlambda row {row}: {fdl} vs {}", dl[row]);
+                assert!(
+                    (fdl - dl[row]).abs() < 1e-5 * (1.0 + fdl.abs()),
+                    "{form:?} dR/dlambda row {row}: {fdl} vs {}",
+                    dl[row]
+                );
             }
         }
     }

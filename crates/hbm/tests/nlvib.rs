@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)]
 //! Verification against NLvib (Krack & Gross): the Duffing oscillator (example 01) and the two-DOF chain
 //! with cubic springs (example 02), same H and N as NLvib. References in tests/nlvib/ (copied from
 //! /work/shared/reference/nlvib/): refined peaks (peaks.json) and every continuation point re-converged
@@ -12,7 +13,17 @@ fn json(name: &str) -> serde_json::Value {
 }
 
 fn mat(v: &serde_json::Value) -> Vec<Vec<f64>> {
-    v.as_array().unwrap().iter().map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()).collect()
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|r| {
+            r.as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect()
+        })
+        .collect()
 }
 
 fn problem(sys: &serde_json::Value, formulation: Formulation) -> HbmProblem {
@@ -24,22 +35,47 @@ fn problem(sys: &serde_json::Value, formulation: Formulation) -> HbmProblem {
         .map(|e| {
             assert_eq!(e["type"], "cubicSpring");
             NonlinearElement {
-                law: Law::Cubic { stiffness: e["stiffness"].as_f64().unwrap() },
-                direction: e["force_direction"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect(),
+                law: Law::Cubic {
+                    stiffness: e["stiffness"].as_f64().unwrap(),
+                },
+                direction: e["force_direction"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_f64().unwrap())
+                    .collect(),
                 gap: 0.0,
             }
         })
         .collect();
-    let fex: Vec<Complex64> = sys["Fex1"].as_array().unwrap().iter().map(|x| Complex64::new(x.as_f64().unwrap(), 0.0)).collect();
+    let fex: Vec<Complex64> = sys["Fex1"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| Complex64::new(x.as_f64().unwrap(), 0.0))
+        .collect();
     let mut s = HbmSettings::new(sys["H"].as_u64().unwrap() as usize);
     s.samples = sys["N"].as_u64().unwrap() as usize;
     s.formulation = formulation;
-    HbmProblem::new(Arc::new(lin), elements, &Excitation { force: vec![(1, fex)], ..Default::default() }, s).unwrap()
+    HbmProblem::new(
+        Arc::new(lin),
+        elements,
+        &Excitation {
+            force: vec![(1, fex)],
+            ..Default::default()
+        },
+        s,
+    )
+    .unwrap()
 }
 
 fn polished(name: &str) -> Vec<Vec<f64>> {
     let text = std::fs::read_to_string(format!("{DIR}{name}")).unwrap();
-    text.lines().skip(1).filter(|l| !l.trim().is_empty()).map(|l| l.split(',').map(|x| x.trim().parse().unwrap()).collect()).collect()
+    text.lines()
+        .skip(1)
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| l.split(',').map(|x| x.trim().parse().unwrap()).collect())
+        .collect()
 }
 
 fn settings(sys: &serde_json::Value) -> ContinuationSettings {
@@ -55,6 +91,8 @@ fn settings(sys: &serde_json::Value) -> ContinuationSettings {
 fn a1(n: usize, dof: usize) -> impl Fn(&[f64]) -> f64 {
     move |c: &[f64]| c[n + dof].hypot(c[2 * n + dof])
 }
+
+type Measure = Box<dyn Fn(&[f64]) -> f64>;
 
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
@@ -72,10 +110,17 @@ fn check_polished_points(p: &HbmProblem, rows: &[Vec<f64>]) {
         for (a, b) in sol.coefficients.iter().zip(coef.iter()) {
             worst = worst.max((a - b).abs() / amax);
         }
-        assert!(sol.newton.iterations <= 3, "Om {om}: {} iterations", sol.newton.iterations);
+        assert!(
+            sol.newton.iterations <= 3,
+            "Om {om}: {} iterations",
+            sol.newton.iterations
+        );
         assert_eq!(sol.coefficients.len(), n * (2 * p.harmonics() + 1));
     }
-    assert!(worst < 1e-9, "largest relative change of a polished NLvib point: {worst}");
+    assert!(
+        worst < 1e-9,
+        "largest relative change of a polished NLvib point: {worst}"
+    );
 }
 
 #[test]
@@ -88,14 +133,20 @@ fn duffing_peak_and_folds_match_nlvib() {
     let peak = refine_maximum(&p, &branch, &a1(1, 0)).unwrap();
     let r = &peaks["01_duffing"]["refined_peak"];
     let (ra, rw) = (r["amplitude"].as_f64().unwrap(), r["Om"].as_f64().unwrap());
-    println!("Duffing peak: {} at {} (NLvib {ra} at {rw})", peak.value, peak.omega);
+    println!(
+        "Duffing peak: {} at {} (NLvib {ra} at {rw})",
+        peak.value, peak.omega
+    );
     assert!(rel(peak.value, ra) < 1e-3 && rel(peak.omega, rw) < 1e-3);
     // hardening Duffing: two turning points, the upper one right at the peak, and stability changes there
     assert_eq!(branch.folds.len(), 2, "{:?}", branch.folds);
     assert!(rel(branch.folds[0].omega, rw) < 1e-2);
     assert!(branch.folds[1].omega < branch.folds[0].omega);
     assert_eq!(branch.stability_changes.len(), 2);
-    assert!(branch.stability_changes.iter().all(|s| s.kind == Bifurcation::Fold));
+    assert!(branch
+        .stability_changes
+        .iter()
+        .all(|s| s.kind == Bifurcation::Fold));
     check_polished_points(&p, &polished("01_duffing_hb_polished.csv"));
 }
 
@@ -109,14 +160,26 @@ fn two_dof_cubic_peaks_match_nlvib() {
         s.stability = formulation == Formulation::Condensed;
         let branch = continue_branch(&p, &s, &mut |_| true).unwrap();
         assert!(branch.complete(), "{:?}", branch.termination);
-        let rms = |c: &[f64]| (0..c.len() / 2).map(|b| c[2 * b] * c[2 * b]).sum::<f64>().sqrt() / 2f64.sqrt();
-        let cases: [(&str, Box<dyn Fn(&[f64]) -> f64>); 3] =
-            [("a_fund_dof1", Box::new(a1(2, 0))), ("a_fund_dof2", Box::new(a1(2, 1))), ("a_rms_nlvib", Box::new(rms))];
+        let rms = |c: &[f64]| {
+            (0..c.len() / 2)
+                .map(|b| c[2 * b] * c[2 * b])
+                .sum::<f64>()
+                .sqrt()
+                / 2f64.sqrt()
+        };
+        let cases: [(&str, Measure); 3] = [
+            ("a_fund_dof1", Box::new(a1(2, 0))),
+            ("a_fund_dof2", Box::new(a1(2, 1))),
+            ("a_rms_nlvib", Box::new(rms)),
+        ];
         for (name, m) in cases.iter() {
             let peak = refine_maximum(&p, &branch, m.as_ref()).unwrap();
             let r = &peaks[*name]["refined_peak"];
             let (ra, rw) = (r["amplitude"].as_f64().unwrap(), r["Om"].as_f64().unwrap());
-            println!("{formulation:?} {name}: {} at {} (NLvib {ra} at {rw})", peak.value, peak.omega);
+            println!(
+                "{formulation:?} {name}: {} at {} (NLvib {ra} at {rw})",
+                peak.value, peak.omega
+            );
             assert!(rel(peak.value, ra) < 1e-3, "{name} amplitude");
             assert!(rel(peak.omega, rw) < 1e-3, "{name} frequency");
         }

@@ -1,3 +1,4 @@
+#![allow(clippy::needless_range_loop)]
 //! Two-DOF chain with a unilateral spring behind a gap (data/examples/hbm-2dof-unilateral-contact.toml):
 //! HBM steady states on both sides of the folds against Newmark time integration run to steady state
 //! (peak displacement within 1 %), and convergence of the HBM peak in H.
@@ -28,7 +29,11 @@ fn load(spec: &SystemSpec, omega: f64) -> HarmonicLoad {
     HarmonicLoad {
         omega,
         mean: vec![0.0; n],
-        harmonics: vec![(1, spec.excitation.cos.clone().unwrap(), spec.excitation.sin.clone().unwrap())],
+        harmonics: vec![(
+            1,
+            spec.excitation.cos.clone().unwrap(),
+            spec.excitation.sin.clone().unwrap(),
+        )],
     }
 }
 
@@ -39,7 +44,11 @@ fn solutions_at(branch: &Branch, omega: f64) -> Vec<(f64, Vec<f64>, bool)> {
     for w in branch.points.windows(2) {
         let (a, b) = (&w[0], &w[1]);
         if (a.omega - omega) * (b.omega - omega) <= 0.0 && a.omega != b.omega {
-            let p = if (a.omega - omega).abs() < (b.omega - omega).abs() { a } else { b };
+            let p = if (a.omega - omega).abs() < (b.omega - omega).abs() {
+                a
+            } else {
+                b
+            };
             out.push((p.omega, p.coefficients.clone(), p.stable.unwrap()));
         }
     }
@@ -48,7 +57,10 @@ fn solutions_at(branch: &Branch, omega: f64) -> Vec<(f64, Vec<f64>, bool)> {
 
 fn peaks(problem: &HbmProblem, omega: f64, coef: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let ts = time::reconstruct(problem, omega, coef, 4096).unwrap();
-    let pk = ts.q.iter().map(|q| q.iter().fold(0.0f64, |m, v| m.max(v.abs()))).collect();
+    let pk =
+        ts.q.iter()
+            .map(|q| q.iter().fold(0.0f64, |m, v| m.max(v.abs())))
+            .collect();
     let q0 = ts.q.iter().map(|q| q[0]).collect();
     let v0 = ts.qdot.iter().map(|q| q[0]).collect();
     (pk, q0, v0)
@@ -58,10 +70,16 @@ fn peaks(problem: &HbmProblem, omega: f64, coef: &[f64]) -> (Vec<f64>, Vec<f64>,
 fn hbm_matches_newmark_on_both_sides_of_the_folds() {
     let spec = spec_with(21);
     let problem = spec.build().unwrap();
-    let branch = continue_branch(&problem, spec.continuation.as_ref().unwrap(), &mut |_| true).unwrap();
+    let branch =
+        continue_branch(&problem, spec.continuation.as_ref().unwrap(), &mut |_| true).unwrap();
     assert!(branch.complete(), "{:?}", branch.termination);
     assert!(!branch.folds.is_empty());
-    let (f_lo, f_hi) = branch.folds.iter().fold((f64::INFINITY, 0.0f64), |(l, h), f| (l.min(f.omega), h.max(f.omega)));
+    let (f_lo, f_hi) = branch
+        .folds
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(l, h), f| {
+            (l.min(f.omega), h.max(f.omega))
+        });
     println!("folds between {f_lo} and {f_hi}");
     let nm = newmark_system(&spec);
     let mut compared = 0;
@@ -84,12 +102,19 @@ fn hbm_matches_newmark_on_both_sides_of_the_folds() {
             let total = periods * steps;
             let mut k = 0usize;
             let (qe, ve) = nm
-                .integrate(&load(&spec, omega), &qs, &vs, period / steps as f64, total, &mut |_, q| {
-                    if k >= total - steps {
-                        tail.push(q.to_vec());
-                    }
-                    k += 1;
-                })
+                .integrate(
+                    &load(&spec, omega),
+                    &qs,
+                    &vs,
+                    period / steps as f64,
+                    total,
+                    &mut |_, q| {
+                        if k >= total - steps {
+                            tail.push(q.to_vec());
+                        }
+                        k += 1;
+                    },
+                )
                 .unwrap();
             qs = qe;
             vs = ve;
@@ -98,7 +123,13 @@ fn hbm_matches_newmark_on_both_sides_of_the_folds() {
                 let nm_peak = tail.iter().fold(0.0f64, |m, q| m.max(q[i].abs()));
                 let r = (nm_peak - pk[i]).abs() / pk[i];
                 println!("omega {omega:.4} stable={stable} dof {}: HBM peak {:.6} Newmark {:.6} ({:.2e})", i + 1, pk[i], nm_peak, r);
-                assert!(r < 0.01, "omega {omega} dof {}: HBM {} vs Newmark {}", i + 1, pk[i], nm_peak);
+                assert!(
+                    r < 0.01,
+                    "omega {omega} dof {}: HBM {} vs Newmark {}",
+                    i + 1,
+                    pk[i],
+                    nm_peak
+                );
             }
             compared += 1;
         }
@@ -114,12 +145,26 @@ fn hbm_from_rest_newmark_reaches_the_hbm_orbit() {
     let omega = 1.04;
     let sol = problem.solve(omega, 1.0, None).unwrap();
     let (pk, _, _) = peaks(&problem, omega, &sol.coefficients);
-    assert!(pk[0] > spec.elements()[0].gap, "the contact must close at this frequency");
-    let ss = newmark_system(&spec).steady_state(&load(&spec, omega), &[0.0, 0.0], 600, 2048).unwrap();
-    assert!(ss.periodicity_error < 1e-4, "not periodic yet: {}", ss.periodicity_error);
+    assert!(
+        pk[0] > spec.elements()[0].gap,
+        "the contact must close at this frequency"
+    );
+    let ss = newmark_system(&spec)
+        .steady_state(&load(&spec, omega), &[0.0, 0.0], 600, 2048)
+        .unwrap();
+    assert!(
+        ss.periodicity_error < 1e-4,
+        "not periodic yet: {}",
+        ss.periodicity_error
+    );
     for i in 0..2 {
         let nm_peak = ss.q[i].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        println!("from rest, dof {}: HBM {} Newmark {}", i + 1, pk[i], nm_peak);
+        println!(
+            "from rest, dof {}: HBM {} Newmark {}",
+            i + 1,
+            pk[i],
+            nm_peak
+        );
         assert!((nm_peak - pk[i]).abs() / pk[i] < 0.01);
     }
 }
@@ -130,18 +175,33 @@ fn peak_converges_in_harmonics() {
     let hs = [5usize, 9, 15, 21, 41];
     // H = 21 from the linear response (with the built-in amplitude homotopy), the others started from it
     // (coefficients truncated or padded with zeros): the contact makes a cold start at small H hard.
-    let base = spec_with(21).build().unwrap().solve(omega, 1.0, None).unwrap();
+    let base = spec_with(21)
+        .build()
+        .unwrap()
+        .solve(omega, 1.0, None)
+        .unwrap();
     let ne = 1;
     let mut p = Vec::new();
     for &h in &hs {
         let problem = spec_with(h).build().unwrap();
         let nx = ne * (2 * h + 1);
-        let x0: Vec<f64> = (0..nx).map(|i| base.unknowns.get(i).copied().unwrap_or(0.0)).collect();
-        let sol = problem.solve(omega, 1.0, Some(&x0)).unwrap_or_else(|e| panic!("H = {h}: {e}"));
+        let x0: Vec<f64> = (0..nx)
+            .map(|i| base.unknowns.get(i).copied().unwrap_or(0.0))
+            .collect();
+        let sol = problem
+            .solve(omega, 1.0, Some(&x0))
+            .unwrap_or_else(|e| panic!("H = {h}: {e}"));
         p.push(peaks(&problem, omega, &sol.coefficients).0);
     }
     let reference = p.last().unwrap().clone();
-    let errs: Vec<f64> = p.iter().map(|x| (0..2).map(|i| (x[i] - reference[i]).abs() / reference[i]).fold(0.0, f64::max)).collect();
+    let errs: Vec<f64> = p
+        .iter()
+        .map(|x| {
+            (0..2)
+                .map(|i| (x[i] - reference[i]).abs() / reference[i])
+                .fold(0.0, f64::max)
+        })
+        .collect();
     println!("H {hs:?}: relative peak change vs H = 41: {errs:?}");
     for w in errs[..errs.len() - 1].windows(2) {
         assert!(w[1] < w[0], "not converging: {errs:?}");
@@ -161,7 +221,11 @@ fn orbit_that_hill_calls_unstable_is_left_by_newmark() {
     let mut fd = problem.frequency_data(omega).unwrap();
     let q = problem.to_full_unknowns(&fd, &sol.unknowns, 1.0);
     let st = stability::hill(&full, &mut fd, &q, 1.0).unwrap();
-    assert!(!st.stable, "expected an unstable orbit, critical exponent {:?}", st.critical);
+    assert!(
+        !st.stable,
+        "expected an unstable orbit, critical exponent {:?}",
+        st.critical
+    );
     assert_eq!(st.classify(omega), Bifurcation::NeimarkSacker);
     let (pk, q0, v0) = peaks(&problem, omega, &sol.coefficients);
     let q0p: Vec<f64> = q0.iter().map(|v| v * 1.001).collect();
@@ -171,14 +235,24 @@ fn orbit_that_hill_calls_unstable_is_left_by_newmark() {
     let mut tail: Vec<Vec<f64>> = Vec::new();
     let mut k = 0usize;
     newmark_system(&spec)
-        .integrate(&load(&spec, omega), &q0p, &v0, period / steps as f64, total, &mut |_, q| {
-            if k + 20 * steps >= total {
-                tail.push(q.to_vec());
-            }
-            k += 1;
-        })
+        .integrate(
+            &load(&spec, omega),
+            &q0p,
+            &v0,
+            period / steps as f64,
+            total,
+            &mut |_, q| {
+                if k + 20 * steps >= total {
+                    tail.push(q.to_vec());
+                }
+                k += 1;
+            },
+        )
         .unwrap();
     let nm_peak = tail.iter().fold(0.0f64, |m, q| m.max(q[1].abs()));
-    println!("unstable orbit at {omega}: HBM peak dof 2 {} , Newmark over the last 20 periods {}", pk[1], nm_peak);
+    println!(
+        "unstable orbit at {omega}: HBM peak dof 2 {} , Newmark over the last 20 periods {}",
+        pk[1], nm_peak
+    );
     assert!((nm_peak - pk[1]).abs() / pk[1] > 0.01);
 }
