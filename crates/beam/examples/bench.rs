@@ -62,8 +62,26 @@ fn main() {
         "10 modes free [ms]",
         "asm / static [us/elem]"
     );
-    for n in [100usize, 1_000, 10_000] {
+    for n in [100usize, 1_000, 10_000, 100_000] {
         let reps = if n >= 10_000 { 3 } else { 10 };
+        if n > 10_000 {
+            // Only assembly and static solve, to show their linear growth beyond the cache sizes.
+            let m = model(n, true);
+            let (t_asm, asm) = best(reps, || m.assemble().unwrap());
+            let (t_static, _) = best(reps, || asm.solve_static().unwrap());
+            println!(
+                "{:>9} {:>7} {:>13.2} {:>13.2} {:>18} {:>18} {:>11.2} / {:>10.2}",
+                n,
+                asm.dofs.len(),
+                1e3 * t_asm,
+                1e3 * t_static,
+                "-",
+                "-",
+                1e6 * t_asm / n as f64,
+                1e6 * t_static / n as f64
+            );
+            continue;
+        }
         let m = model(n, true);
         let (t_asm, asm) = best(reps, || m.assemble().unwrap());
         assert_eq!(asm.elements.len(), n);

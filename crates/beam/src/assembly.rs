@@ -194,8 +194,7 @@ impl Triplets {
     }
 
     fn build(&self, n: usize) -> SparseMatrix {
-        SparseColMat::try_new_from_triplets(n, n, &self.0)
-            .expect("triplet indices are in range by construction")
+        sparse_from_triplets(n, &self.0)
     }
 }
 
@@ -214,8 +213,10 @@ impl Model {
             })
         };
 
-        let mut kt = Triplets::default();
-        let mut mt = Triplets::default();
+        // Reserve the beam part up front: reallocation copies dominated assembly time for large meshes.
+        let n_elements: usize = dofs.beams.iter().map(|b| b.x.len() - 1).sum();
+        let mut kt = Triplets(Vec::with_capacity(36 * n_elements + 4 * self.springs.len()));
+        let mut mt = Triplets(Vec::with_capacity(36 * n_elements + 3 * self.masses.len()));
         let mut dt = Triplets::default();
         let mut rt = Triplets::default();
         let mut load = vec![0.0; n];
@@ -458,6 +459,49 @@ pub fn interpolate(stations: &[f64], values: &[f64], x: f64) -> f64 {
     }
     let (s0, s1) = (stations[i - 1], stations[i]);
     values[i - 1] + (values[i] - values[i - 1]) * (x - s0) / (s1 - s0)
+}
+
+/// Square n x n CSC matrix from triplets, duplicates summed, in O(nnz + n): a counting sort by column and
+/// a sort of each (short) column by row. faer's generic constructor sorts all triplets (O(nnz log nnz)),
+/// which made assembly grow faster than linearly with the element count.
+pub fn sparse_from_triplets(n: usize, triplets: &[Triplet<usize, usize, f64>]) -> SparseMatrix {
+    let mut count = vec![0usize; n + 1];
+    for t in triplets {
+        count[t.col + 1] += 1;
+    }
+    for j in 0..n {
+        count[j + 1] += count[j];
+    }
+    let mut next = count.clone();
+    let mut rows = vec![0usize; triplets.len()];
+    let mut vals = vec![0.0f64; triplets.len()];
+    for t in triplets {
+        let k = next[t.col];
+        rows[k] = t.row;
+        vals[k] = t.val;
+        next[t.col] += 1;
+    }
+    let mut col_ptr = Vec::with_capacity(n + 1);
+    let mut out_rows = Vec::with_capacity(triplets.len());
+    let mut out_vals = Vec::with_capacity(triplets.len());
+    let mut column: Vec<(usize, f64)> = Vec::new();
+    col_ptr.push(0usize);
+    for j in 0..n {
+        column.clear();
+        column.extend((count[j]..count[j + 1]).map(|k| (rows[k], vals[k])));
+        column.sort_unstable_by_key(|e| e.0);
+        for &(r, v) in &column {
+            if out_rows.len() > col_ptr[j] && *out_rows.last().unwrap() == r {
+                *out_vals.last_mut().unwrap() += v;
+            } else {
+                out_rows.push(r);
+                out_vals.push(v);
+            }
+        }
+        col_ptr.push(out_rows.len());
+    }
+    let symbolic = faer::sparse::SymbolicSparseColMat::new_checked(n, n, col_ptr, None, out_rows);
+    SparseColMat::new(symbolic, out_vals)
 }
 
 /// Calls `f(row, col, value)` for every stored entry of a sparse matrix.

@@ -6,10 +6,10 @@
 //! positive definite, so free-free rigid modes are found like any other mode (a block method, so their
 //! multiplicity is no problem).
 
-use crate::assembly::{for_each_entry, sparse_mul, Assembly, SparseMatrix};
+use crate::assembly::{for_each_entry, sparse_from_triplets, sparse_mul, Assembly, SparseMatrix};
 use crate::error::SolveError;
 use faer::linalg::solvers::Solve;
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::Triplet;
 use faer::{Mat, Par, Side};
 use nalgebra::{DMatrix, SymmetricEigen};
 
@@ -266,8 +266,7 @@ fn subspace_iteration(
             }
             for_each_entry(a, |i, j, v| t.push(Triplet::new(i, j, c * v)));
         }
-        let shifted =
-            SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &t).expect("indices in range");
+        let shifted = sparse_from_triplets(n, &t);
         match shifted.sp_cholesky(Side::Lower) {
             Ok(f) => {
                 factor = Some(f);

@@ -1,10 +1,10 @@
 //! Boundary-condition partitioning, the mechanism check, the static solve and force recovery.
 
-use crate::assembly::{sparse_mul, Assembly, SparseMatrix};
+use crate::assembly::{sparse_from_triplets, sparse_mul, Assembly, SparseMatrix};
 use crate::element::{Dof, Vector6};
 use crate::error::SolveError;
 use faer::linalg::solvers::Solve;
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::Triplet;
 use faer::{Mat, Side};
 use nalgebra::{DMatrix, SymmetricEigen};
 
@@ -35,7 +35,7 @@ impl Partition {
             }
         }
         let n = self.free.len();
-        SparseColMat::try_new_from_triplets(n, n, &t).expect("indices in range")
+        sparse_from_triplets(n, &t)
     }
 
     /// Full vector from free values, fixed DOFs taken from `fixed` (global index, value).

@@ -65,6 +65,13 @@ fn strip_free_free_table_f3() {
     let fe = elastic_hz(&sol);
     let thesis = [24.13, 66.51, 130.39];
     for i in 0..3 {
+        eprintln!(
+            "VERIFY strip free-free mode {}: FE {:.4} Hz, EB analytic {:.4} Hz, thesis {}",
+            i + 1,
+            fe[i],
+            analytic[i],
+            thesis[i]
+        );
         assert!(
             rel(fe[i], analytic[i]) < 1e-3,
             "mode {i}: {} vs {}",
@@ -96,6 +103,12 @@ fn strip_pinned_pinned_table_f3() {
         let n = (i + 1) as f64;
         let analytic = (n * PI).powi(2) * c;
         assert!(!m.rigid);
+        eprintln!(
+            "VERIFY strip pinned mode {}: FE {:.4} Hz, EB analytic {analytic:.4} Hz, thesis {}",
+            i + 1,
+            m.frequency_hz,
+            thesis[i]
+        );
         assert!(
             rel(m.frequency_hz, analytic) < 1e-3,
             "mode {i}: {} vs {analytic}",
@@ -175,6 +188,7 @@ fn thick_simply_supported_timoshenko_closed_form() {
     let timo = bending(Theory::Timoshenko);
     let eb = bending(Theory::EulerBernoulli);
     for n in 0..3 {
+        eprintln!("VERIFY thick SS mode {}: Timoshenko FE {:.3} rad/s, closed form {:.3}, EB FE {:.3} ({:+.1} %)", n + 1, timo[n], exact[n], eb[n], 100.0 * (eb[n] - exact[n]) / exact[n]);
         assert!(
             rel(timo[n], exact[n]) < 5e-3,
             "mode {n}: {} vs {}",
@@ -212,6 +226,7 @@ fn cantilever_uniform_load_tip_deflection_and_root_forces() {
     let sol = asm.solve_static().unwrap();
     let tip = sol.displacement[asm.dofs.dof_at("c", l, Dof::W).unwrap()];
     let exact = q * l.powi(4) / (8.0 * props.ei()) + q * l * l / (2.0 * props.kga().unwrap());
+    eprintln!("VERIFY cantilever tip: FE {tip:.6e} m, closed form {exact:.6e} m");
     assert!(rel(tip, exact) < 1e-3, "{tip} vs {exact}");
     // Root: M(0) = q L^2 / 2 (sagging positive), V(0) = q L (force in +z on the +x face).
     let root = &sol.internal_forces[0];
@@ -259,6 +274,12 @@ fn monopile_on_middle_saddle_hand_calculation() {
     let a = l / 2.0;
     let hand = q * a.powi(4) / (8.0 * p.ei()) + q * a * a / (2.0 * p.kga().unwrap());
     let fe = w(37.0) - w(0.0);
+    eprintln!(
+        "VERIFY middle saddle: FE end-vs-middle {:.4} mm, hand {:.4} mm (kappa {:.4})",
+        fe * 1e3,
+        hand * 1e3,
+        p.section.shear_area.unwrap() / p.section.area
+    );
     assert!(rel(fe, hand) < 1e-3, "{fe} vs {hand}");
     // About 12.6 mm in the estimate; the thesis' own beam tool gave 12 mm.
     assert!(fe > 0.0115 && fe < 0.0135, "{fe}");
@@ -298,6 +319,7 @@ fn monopile_three_saddles_force_method() {
     // Compatibility: (w2 - w1) = -(R2 - R1) / k = -sag_q + R2 lift_p with R1 = (W - R2) / 2.
     let r2 = (sag_q + weight / (2.0 * k)) / (lift_p + 1.5 / k);
     let r1 = 0.5 * (weight - r2);
+    eprintln!("VERIFY three saddles: FE R1 {:.1} R2 {:.1} R3 {:.1} kN, force method R1 {:.1} R2 {:.1} kN, weight {:.1} kN", f[0] / 1e3, f[1] / 1e3, f[2] / 1e3, r1 / 1e3, r2 / 1e3, weight / 1e3);
     assert!(rel(f[1], r2) < 1e-3, "{} vs {r2}", f[1]);
     assert!(
         rel(f[0], r1) < 1e-3 && rel(f[2], r1) < 1e-3,
