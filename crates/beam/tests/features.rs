@@ -1,0 +1,179 @@
+//! Schema coverage and the less common model features against independent references: stepped beams
+//! (unit-load method), prescribed displacements, point masses, dampers and Rayleigh damping, and a
+//! floating barge with cargo whose static equilibrium must balance the weight with the buoyancy.
+
+use shipcargo_beam::*;
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+fn dense(a: &SparseMatrix) -> faer::Mat<f64> {
+    a.to_dense()
+}
+
+/// Stepped cantilever (I1 on [0, a], I2 on [a, L]) with tip load P: by the unit-load method
+/// w_tip = P [ \int_0^a (L - x)^2 / (E I1) + \int_a^L (L - x)^2 / (E I2) ] + P [ a / kGA1 + (L - a) / kGA2 ].
+#[test]
+fn stepped_cantilever_unit_load_method() {
+    let mat = Material::from_poisson(205e9, 0.3, 7850.0);
+    let p1 = BeamProperties::new(
+        mat,
+        Section::Rectangle {
+            width: 0.2,
+            height: 0.5,
+            shear_coefficient: None,
+        },
+    )
+    .unwrap();
+    let p2 = BeamProperties::new(
+        mat,
+        Section::Rectangle {
+            width: 0.2,
+            height: 0.3,
+            shear_coefficient: None,
+        },
+    )
+    .unwrap();
+    let (l, a, load) = (6.0, 2.5, -5e4);
+    let mut m = Model::new();
+    m.add_beam(BeamSpec::uniform("c", l, 0.7, Theory::Timoshenko, p1).with_segment(a, l, p2));
+    m.add_support(At::new("c", 0.0), SupportKind::Clamped);
+    m.add_load(At::new("c", l), Dof::W, load);
+    let asm = m.assemble().unwrap();
+    assert!(asm.dofs.node_at(0, a).is_some());
+    let sol = asm.solve_static().unwrap();
+    let tip = sol.displacement[asm.dofs.dof_at("c", l, Dof::W).unwrap()];
+    let bend =
+        ((l.powi(3) - (l - a).powi(3)) / (3.0 * p1.ei())) + (l - a).powi(3) / (3.0 * p2.ei());
+    let shear = a / p1.kga().unwrap() + (l - a) / p2.kga().unwrap();
+    let exact = load * (bend + shear);
+    assert!(rel(tip, exact) < 1e-9, "{tip} vs {exact}");
+}
+
+/// Propped cantilever by a prescribed tip displacement d: the tip reaction is d / (L^3/(3EI) + L/kGA).
+#[test]
+fn prescribed_tip_displacement_gives_the_flexibility_reaction() {
+    let p = BeamProperties::new(
+        Material::from_poisson(205e9, 0.3, 7850.0),
+        Section::Tube {
+            diameter: 1.0,
+            thickness: 0.05,
+            shear_coefficient: None,
+        },
+    )
+    .unwrap();
+    let (l, d) = (8.0, -0.01);
+    let mut m = Model::new();
+    m.add_beam(BeamSpec::uniform("c", l, 0.5, Theory::Timoshenko, p));
+    m.add_support(At::new("c", 0.0), SupportKind::Clamped);
+    m.add_prescribed(At::new("c", l), Dof::W, d);
+    let asm = m.assemble().unwrap();
+    let sol = asm.solve_static().unwrap();
+    let g = asm.dofs.dof_at("c", l, Dof::W).unwrap();
+    assert_eq!(sol.displacement[g], d);
+    let r = sol.reactions.iter().find(|r| r.0 == g).unwrap().1;
+    let exact = d / (l.powi(3) / (3.0 * p.ei()) + l / p.kga().unwrap());
+    assert!(rel(r, exact) < 1e-9, "{r} vs {exact}");
+}
+
+#[test]
+fn point_mass_dampers_and_rayleigh_enter_the_matrices() {
+    let p = BeamProperties::new(
+        Material::from_poisson(205e9, 0.3, 7850.0),
+        Section::General {
+            area: 0.1,
+            inertia: 0.01,
+            shear_area: Some(0.05),
+            fibre: None,
+        },
+    )
+    .unwrap();
+    let l = 10.0;
+    let mut m = Model::new();
+    m.add_beam(BeamSpec::uniform("b", l, 1.0, Theory::Timoshenko, p));
+    m.add_mass(At::new("b", 3.0), 500.0, 20.0);
+    m.add_damper("d", At::new("b", 4.0), None, Dof::W, 1234.0);
+    let asm = m.assemble().unwrap();
+    // Rigid translation: 1^T M 1 = mu L + m in u and in w; rotary inertia adds on theta.
+    for dof in [Dof::U, Dof::W] {
+        let mut one = vec![0.0; asm.dofs.len()];
+        for g in asm.dofs.beam_dofs(0, dof) {
+            one[g] = 1.0;
+        }
+        let mo = assembly::sparse_mul(&asm.mass, &one);
+        let total: f64 = mo.iter().zip(&one).map(|(a, b)| a * b).sum();
+        assert!(rel(total, p.mass_per_length() * l + 500.0) < 1e-12);
+    }
+    let g = asm.dofs.dof_at("b", 4.0, Dof::W).unwrap();
+    assert_eq!(dense(&asm.damping)[(g, g)], 1234.0);
+
+    m.rayleigh(0.1, 1e-3);
+    let asm2 = m.assemble().unwrap();
+    let (d, k, mm) = (
+        dense(&asm2.damping),
+        dense(&asm2.stiffness),
+        dense(&asm2.mass),
+    );
+    for i in 0..asm2.dofs.len() {
+        for j in 0..asm2.dofs.len() {
+            let damper = if i == g && j == g { 1234.0 } else { 0.0 };
+            let expected = damper + 0.1 * mm[(i, j)] + 1e-3 * k[(i, j)];
+            assert!((d[(i, j)] - expected).abs() <= 1e-12 * expected.abs().max(1.0));
+        }
+    }
+}
+
+/// The all-features example: the barge floats, so the foundation force \int k(x) w(x) dx plus the mooring
+/// carries all weight and loads; the saddle springs carry the cargo weight plus the point load.
+#[test]
+fn cargo_on_barge_example_balances() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../data/examples/cargo-on-barge.toml");
+    let model = load_model(&path).unwrap();
+    assert_eq!(model.beams.len(), 2);
+    assert_eq!(model.beams[1].segments.len(), 2);
+    let asm = model.assemble().unwrap();
+    assert!(asm.dofs.dof_at("barge", 55.5, Dof::W).is_some());
+    let sol = asm.solve_static().unwrap();
+    let g = model.gravity;
+    let weight = |b: &BeamSpec| -> f64 {
+        b.segments[1..].iter().fold(
+            b.segments[0].properties.mass_per_length() * b.length,
+            |acc, s| {
+                acc + (s.properties.mass_per_length() - b.segments[0].properties.mass_per_length())
+                    * (s.to - s.from)
+            },
+        ) * g
+    };
+    let cargo_w = weight(&model.beams[1]);
+    let barge_w = weight(&model.beams[0]) + 50000.0 * g;
+    let dist = 0.5 * (1e4 + 2e4) * 60.0;
+    let point = 1e5;
+    let f = &sol.spring_forces;
+    // Saddles (compression positive) carry the cargo: weight + point load.
+    assert!(
+        rel(f[0] + f[1], cargo_w + point) < 1e-9,
+        "{} vs {}",
+        f[0] + f[1],
+        cargo_w + point
+    );
+    // Buoyancy: the upward foundation force on the barge, the sum of the w end forces of its consistent
+    // foundation matrices, equals all weight and loads (the mooring acts in u only).
+    let w = &sol.displacement;
+    let foundation_up: f64 = -asm
+        .elements
+        .iter()
+        .filter(|e| e.beam == 0)
+        .map(|e| {
+            let ue = nalgebra::SVector::<f64, 6>::from_fn(|k, _| w[e.dofs[k]]);
+            let fe = e.foundation_stiffness * ue;
+            fe[1] + fe[4]
+        })
+        .sum::<f64>();
+    assert!(rel(foundation_up, cargo_w + barge_w + dist + point) < 1e-9);
+    // Modal: no rigid motion (foundation + mooring), damping matrix has foundation and damper parts.
+    let modes = asm.modal(5).unwrap();
+    assert_eq!(modes.rigid_count, 0);
+    assert!(modes.modes[0].omega > 0.0);
+}
