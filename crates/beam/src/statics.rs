@@ -147,9 +147,21 @@ impl Assembly {
             .map(|v| sparse_mul(&self.restraint_stiffness, v))
             .collect();
         let mut g = DMatrix::<f64>::zeros(nr, nr);
+        // Rigid mode i lives on the DOFs of beam i / 3 only: restrict the dot products to that range.
+        let ranges: Vec<(usize, usize)> = self
+            .dofs
+            .beams
+            .iter()
+            .map(|b| (b.offset, b.offset + 3 * b.x.len()))
+            .collect();
         for i in 0..nr {
+            let (lo, hi) = ranges[i / 3];
             for j in 0..nr {
-                g[(i, j)] = r[i].iter().zip(&kr[j]).map(|(a, b)| a * b).sum();
+                g[(i, j)] = r[i][lo..hi]
+                    .iter()
+                    .zip(&kr[j][lo..hi])
+                    .map(|(a, b)| a * b)
+                    .sum();
             }
         }
         let gmax = g.iter().fold(0.0f64, |a, v| a.max(v.abs()));
