@@ -5,7 +5,11 @@ use shipcargo_hydro::wamit::{parse_wave, Scales, WamitOptions, WaveKind};
 
 fuzz_target!(|data: &[u8]| {
     let text = String::from_utf8_lossy(data);
-    let s = Scales { rho: 1025.0, g: 9.81, ulen: 1.0 };
+    let s = Scales {
+        rho: 1025.0,
+        g: 9.81,
+        ulen: 1.0,
+    };
     let opt = WamitOptions::default();
     let _ = parse_wave(&text, "fuzz.3", WaveKind::Excitation, &opt, &s);
     let _ = parse_wave(&text, "fuzz.4", WaveKind::Motion, &opt, &s);
