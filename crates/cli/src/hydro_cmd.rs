@@ -75,7 +75,8 @@ pub struct SourceArgs {
     /// Read .1 rows with I and J swapped (Capytaine 3.0.0 export).
     #[arg(long)]
     pub transpose_radiation: bool,
-    /// Read period -1 as omega = inf and 0 as omega = 0 (Capytaine export).
+    /// Read period -1 as omega = inf and 0 as omega = 0: only for writers that swap WAMIT's labels
+    /// (some Capytaine development versions; 3.0.0 writes WAMIT's own).
     #[arg(long)]
     pub swap_period_limits: bool,
 }

@@ -21,8 +21,10 @@
 //! Caveats about files that only claim WAMIT format ([`WamitOptions`] has switches for both):
 //! * Capytaine 3.0.0's `.1` export writes I = radiating and J = influenced DOF, the transpose of WAMIT's
 //!   definition (set `transpose_radiation`).
-//! * Capytaine's exporter labels omega = inf with period -1 and omega = 0 with period 0, the opposite of
-//!   WAMIT (set `swap_period_limits`).
+//! * Capytaine 3.0.0's exporter writes WAMIT's own labels (period -1 = omega 0, period 0 = omega inf),
+//!   although its docstring says the opposite; some development versions wrote them swapped. For files
+//!   from such a writer set `swap_period_limits`: reading a correct file with it confuses A(0) and A(inf)
+//!   (a factor of about two for the reference vessel's A33).
 
 use crate::database::{dof_list, HydroDatabase, Matrix6, Provenance, WaveResponse, DOF_NAMES};
 use crate::error::{HydroError, Result};
@@ -59,7 +61,8 @@ pub struct WamitOptions {
     pub first_column: FirstColumn,
     /// Swap I and J of `.1` rows (Capytaine 3.0.0 export).
     pub transpose_radiation: bool,
-    /// Read period -1 as omega = inf and period 0 as omega = 0 (Capytaine export).
+    /// Read period -1 as omega = inf and period 0 as omega = 0: only for writers that swap WAMIT's labels
+    /// (some Capytaine development versions; not 3.0.0).
     pub swap_period_limits: bool,
 }
 

@@ -325,7 +325,7 @@ fn frequency_first_column_and_capytaine_dialect_switches() {
             a_dim(2, 4, 0.0)
         ) < 1e-6
     );
-    // Transposed (Capytaine 3.0.0) and swapped limits.
+    // Transposed I/J (Capytaine 3.0.0) and swapped limit labels (older Capytaine development writers).
     let p1 = dir.write("t.1", &dot1());
     let db = load_wamit(
         &[p1],
