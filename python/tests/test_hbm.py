@@ -144,3 +144,17 @@ def test_non_convergence_is_a_convergence_error_with_diagnostics():
 
 def test_version():
     assert shipcargo.__version__.count(".") == 2
+
+
+def test_toml_file_and_python_dicts_are_the_same_system():
+    import pathlib
+
+    toml = pathlib.Path(__file__).resolve().parents[2] / "data" / "examples" / "hbm-duffing.toml"
+    if not toml.exists():
+        pytest.skip("data/examples/hbm-duffing.toml not present")
+    a = hbm.System.from_toml(toml).run()
+    s = hbm.System([[1.0]], [[0.05]], [[1.0]], nonlinear=[dict(type="cubic_spring", direction=[1.0], stiffness=0.1)],
+                   excitation=dict(cos=[0.18]))
+    b = s.continue_frequency(0.5, 1.6, 0.01, harmonics=7, samples=29)
+    np.testing.assert_array_equal(a.omega, b.omega)
+    np.testing.assert_array_equal(a.coefficients, b.coefficients)

@@ -57,6 +57,13 @@ fn matrix_arg(name: &str, m: Option<Vec<Vec<f64>>>) -> PyResult<Option<Matrix6>>
     Ok(Some(out))
 }
 
+/// (RAO values, solved DOFs, comparison with the source's RAOs as JSON).
+type RaoTuple<'py> = (
+    Bound<'py, PyArray3<Complex64>>,
+    Bound<'py, PyArray1<bool>>,
+    Option<String>,
+);
+
 /// A hydrodynamic database in SI units and the project's conventions.
 #[pyclass(module = "shipcargo._core", name = "HydroDatabase", frozen)]
 pub struct PyHydro {
@@ -225,11 +232,7 @@ impl PyHydro {
         py: Python<'py>,
         mass_matrix: Option<Vec<Vec<f64>>>,
         mass_properties_json: Option<&str>,
-    ) -> PyResult<(
-        Bound<'py, PyArray3<Complex64>>,
-        Bound<'py, PyArray1<bool>>,
-        Option<String>,
-    )> {
+    ) -> PyResult<RaoTuple<'py>> {
         let mut mp: MassProperties = match mass_properties_json {
             Some(j) => serde_json::from_str(j).map_err(|e| json_error("mass", e))?,
             None => MassProperties::default(),
