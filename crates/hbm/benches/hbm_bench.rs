@@ -152,12 +152,17 @@ fn main() {
 
     // 200-point sweep, H = 20
     let p20 = beam(20, 512);
+    let mc: usize = std::env::var("HBM_MAXCORR")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(15);
     let settings = ContinuationSettings {
         from: 6.0,
         to: 14.0,
         step: 0.05,
         max_points: 200,
         stability: false,
+        max_corrector_iterations: mc,
         ..Default::default()
     };
     let t = Instant::now();
@@ -170,5 +175,9 @@ fn main() {
         b.total_newton_iterations,
         b.folds.len(),
         b.termination
+    );
+    println!(
+        "   last omega {:.4}, corrector max {mc}",
+        b.points.last().unwrap().omega
     );
 }

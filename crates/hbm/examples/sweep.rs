@@ -1,7 +1,8 @@
-#![allow(clippy::needless_range_loop)]
+//! Run the continuation of a system TOML and print every point: cargo run --release -p shipcargo-hbm --example sweep -- FILE.toml
 use shipcargo_hbm::*;
 fn main() {
-    let toml = std::fs::read_to_string(std::env::args().nth(1).unwrap()).unwrap();
+    let path = std::env::args().nth(1).expect("usage: sweep FILE.toml");
+    let toml = std::fs::read_to_string(path).unwrap();
     let spec = SystemSpec::from_toml_str(&toml).unwrap();
     let t = std::time::Instant::now();
     let b = spec.run(&mut |_p| true).unwrap();
