@@ -116,3 +116,23 @@ def test_bad_inputs(tmp_path, both):
     assert info.value.argument == "mass_matrix"
     with pytest.raises(InputError):
         hydro.read_wamit(tmp_path / "x", first_column="hertz")
+
+
+def test_pressure_distribution_reproduces_its_target(both):
+    import pathlib
+
+    w, _ = both
+    lines = [ln for ln in (pathlib.Path(__file__).resolve().parents[2] / "data" / "reference-vessel"
+                           / "stations.csv").read_text().splitlines() if ln.strip() and not ln.startswith("#")]
+    head = lines[0].split(",")
+    rows = np.array([[float(v) for v in ln.split(",")] for ln in lines[1:]])
+    x, b, t = (rows[:, head.index(c)] for c in ("x_m", "breadth_m", "draught_m"))
+    p = w.pressure_distribution(x, b, t, 0.6, np.pi, "heave")
+    target = w.excitation_at(0.6, np.pi)[2]
+    assert p.target == pytest.approx(complex(target))
+    assert abs(p.heave_force - target) / abs(target) < 1e-9
+    assert p.k == pytest.approx(0.6**2 / w.g, rel=1e-12)  # deep water dispersion
+    assert abs(np.sum(p.nodal_force) - p.heave_force) / abs(p.heave_force) < 1e-9
+    with pytest.raises(InputError) as info:
+        w.pressure_distribution(x, b, t, 0.6, np.pi, "roll")
+    assert info.value.argument == "variant"
