@@ -344,10 +344,9 @@ pub fn continue_branch(
     };
     let (omega0, lambda0) = c.omega_lambda(settings.from);
     // First point: fixed-parameter Newton from the linear response.
-    let first = {
-        let fd = c.fd(omega0)?;
-        problem.solve_with(fd, lambda0, None)?
-    };
+    // (with the amplitude homotopy of HbmProblem::solve if Newton from the linear response fails)
+    let first = problem.solve(omega0, lambda0, None)?;
+    c.fd(omega0)?;
     let (xs0, rs0) = problem.scales(c.fd.as_ref().expect("set"), lambda0);
     let xmax = first.unknowns.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     c.xs = xmax.max(xs0).max(1e-300);

@@ -962,7 +962,10 @@ impl HbmProblem {
     ) -> Result<Solution, HbmError> {
         let mut fd = self.frequency_data(omega)?;
         match self.solve_with(&mut fd, lambda, initial) {
-            Err(HbmError::NotConverged { failure, .. }) if initial.is_none() && lambda != 0.0 => {
+            // (bounded recursion: the homotopy start solves at lambda/1000 and gives up below 1e-10)
+            Err(HbmError::NotConverged { failure, .. })
+                if initial.is_none() && lambda.abs() > 1e-10 =>
+            {
                 let settings = crate::continuation::ContinuationSettings {
                     parameter: crate::continuation::Parameter::Amplitude,
                     from: lambda * 1e-3,
