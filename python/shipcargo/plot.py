@@ -58,33 +58,27 @@ def frequency_response(
         (line,) = ax.plot(w * scale, y, "-", color=color, label=label)
     else:
         stable = np.asarray(stable)
+        used = set()
         for a, b, s in _segments(stable):
+            lab = f"{label} stable" if s else f"{label} unstable"
             (l,) = ax.plot(
                 w[a : b + 1] * scale,
                 y[a : b + 1],
                 "-" if s else "--",
                 color=color if line is None else line.get_color(),
-                label=(f"{label} stable" if s else f"{label} unstable"),
+                label=lab if lab not in used else "_nolegend_",
             )
+            used.add(lab)
             line = line or l
-        # one legend entry per style
-        handles, labels = ax.get_legend_handles_labels()
-        seen = {}
-        for h, lab in zip(handles, labels):
-            seen.setdefault(lab, h)
-        ax.legend(seen.values(), seen.keys())
-    if show_folds and branch.folds:
+    if show_folds and branch.folds and measure == "amplitude":
         fw = [f["omega"] * scale for f in branch.folds]
-        fa = [f["amplitude"][dof] for f in branch.folds] if measure == "amplitude" else None
-        if fa is not None:
-            ax.plot(fw, fa, "o", mfc="none", color=line.get_color() if line else "k", label="fold")
-            ax.legend()
+        fa = [f["amplitude"][dof] for f in branch.folds]
+        ax.plot(fw, fa, "o", mfc="none", color=line.get_color() if line else "k", label="fold")
+    ax.legend()
     meas = "fundamental amplitude" if measure == "amplitude" else "peak |q(t)|"
     ax.set_xlabel(f"excitation frequency ω [{frequency_unit}]" if frequency_unit == "rad/s" else "excitation frequency f [Hz]")
     ax.set_ylabel(f"{meas} of DOF {dof + 1} [{amplitude_unit}]")
     ax.grid(True, alpha=0.3)
-    if stable is None:
-        ax.legend()
     return ax
 
 
