@@ -94,10 +94,14 @@ impl PySolution {
     }
     fn __repr__(&self) -> String {
         format!(
-            "Solution(omega={}, amplitude={:?}, stable={:?})",
+            "Solution(omega={}, amplitude={:?}, stable={})",
             self.record.omega,
             self.record.amplitude.to_vec(),
-            self.record.stable
+            match self.record.stable {
+                Some(true) => "True",
+                Some(false) => "False",
+                None => "None",
+            }
         )
     }
 }
