@@ -163,6 +163,10 @@ fn main() {
         max_points: 200,
         stability: false,
         max_corrector_iterations: mc,
+        tolerance: std::env::var("HBM_TOL")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(1e-8),
         ..Default::default()
     };
     let t = Instant::now();

@@ -45,7 +45,8 @@ pub struct ContinuationSettings {
     pub stability: bool,
     /// Corrector iterations before the step is halved.
     pub max_corrector_iterations: usize,
-    /// Corrector tolerance on the scaled residual.
+    /// Corrector tolerance on the scaled residual (default 1e-8: stiff contact models with hundreds of DOFs
+    /// reach their round-off floor around 1e-10..1e-9, where iterating further only costs time).
     pub tolerance: f64,
 }
 
@@ -63,7 +64,7 @@ impl Default for ContinuationSettings {
             lambda: 1.0,
             stability: true,
             max_corrector_iterations: 15,
-            tolerance: 1e-10,
+            tolerance: 1e-8,
         }
     }
 }
@@ -808,7 +809,7 @@ fn corrector_with(
         y = yb;
         ra = rb;
         rn = bn;
-        if last_step < 1e-10 && rn <= tol.sqrt() {
+        if last_step < 1e-9 && rn <= 100.0 * tol {
             return Ok(Ok((y, it + 1, rn)));
         }
     }

@@ -215,7 +215,7 @@ pub fn solve(
         r = rb;
         rn = bn;
         // Stagnation at round-off: the step no longer changes x.
-        if last_step < 1e-10 && rn <= s.tolerance.sqrt() {
+        if last_step < 1e-9 && rn <= 100.0 * s.tolerance {
             return Ok(Ok((
                 x,
                 NewtonReport {
