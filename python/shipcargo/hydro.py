@@ -402,24 +402,33 @@ def from_capytaine(
         if var not in ds.variables:
             raise InputError(f"dataset: no '{var}' variable (is this a Capytaine result dataset?)", "dataset")
     ds = ds.sortby("omega")
+    omega_all = np.asarray(ds["omega"].values, dtype=float)
+    # Capytaine solves omega = 0 and omega = inf as ordinary rows (added mass only, damping 0, no
+    # excitation); the database keeps them as the zero- and infinite-frequency added mass instead.
+    zero_rows = np.nonzero(omega_all == 0.0)[0]
+    inf_rows = np.nonzero(np.isposinf(omega_all))[0]
+    ds_limits = ds
+    ds = ds.isel(omega=np.nonzero(np.isfinite(omega_all) & (omega_all > 0.0))[0])
     omega = np.asarray(ds["omega"].values, dtype=float)
-    if not np.all(np.isfinite(omega)):
-        finite = np.isfinite(omega)
-        ds = ds.isel(omega=np.nonzero(finite)[0])
-        omega = omega[finite]
     rad = [_dof_index(d, "dataset.radiating_dof") for d in ds["radiating_dof"].values]
     inf = [_dof_index(d, "dataset.influenced_dof") for d in ds["influenced_dof"].values]
     dofs = [False] * 6
     for i in set(rad) & set(inf):
         dofs[i] = True
 
-    def radiation(var: str) -> List[List[List[float]]]:
-        a = ds[var].transpose("omega", "influenced_dof", "radiating_dof").values
-        out = np.zeros((len(omega), 6, 6))
+    def radiation(var: str, source: Any = None) -> List[List[List[float]]]:
+        src = ds if source is None else source
+        a = src[var].transpose("omega", "influenced_dof", "radiating_dof").values
+        out = np.zeros((a.shape[0], 6, 6))
         for ii, i in enumerate(inf):
             for jj, j in enumerate(rad):
                 out[:, i, j] = a[:, ii, jj]
         return out.tolist()
+
+    def limit_added_mass(rows: np.ndarray) -> Optional[List[List[float]]]:
+        if rows.size == 0:
+            return None
+        return radiation("added_mass", ds_limits.isel(omega=rows[:1]))[0]
 
     arrays: Dict[str, Any] = dict(
         omega=omega.tolist(),
@@ -427,8 +436,8 @@ def from_capytaine(
         dofs=dofs,
         added_mass=radiation("added_mass"),
         damping=radiation("radiation_damping"),
-        added_mass_zero=None,
-        added_mass_infinite=None,
+        added_mass_zero=limit_added_mass(zero_rows),
+        added_mass_infinite=limit_added_mass(inf_rows),
         hydrostatic=None,
         excitation=None,
         froude_krylov=None,

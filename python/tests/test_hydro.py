@@ -136,3 +136,38 @@ def test_pressure_distribution_reproduces_its_target(both):
     with pytest.raises(InputError) as info:
         w.pressure_distribution(x, b, t, 0.6, np.pi, "roll")
     assert info.value.argument == "variant"
+
+
+def test_capytaine_limit_rows_become_zero_and_infinite_added_mass(both):
+    """Capytaine returns omega = 0 and omega = inf as ordinary rows; they must land in added_mass_zero /
+    added_mass_infinite, and agree with the WAMIT file's PER = -1 / PER = 0 rows of the same solve."""
+    import pathlib
+
+    w, _ = both
+    assert w.added_mass_zero is not None and w.added_mass_infinite is not None
+    d = pathlib.Path(__file__).resolve().parents[2] / "data" / "reference-vessel"
+    index = {"Surge": 0, "Sway": 1, "Heave": 2, "Roll": 3, "Pitch": 4, "Yaw": 5}
+    with xr.open_dataset(d / "mc_like.nc") as ds:
+        ds = ds.load()
+
+    def limit_row(a6, omega):
+        row = ds.isel(omega=[0]).copy(deep=True).assign_coords(omega=[omega])
+        for i in row.influenced_dof.values:
+            for j in row.radiating_dof.values:
+                row["added_mass"].loc[dict(influenced_dof=i, radiating_dof=j)] = a6[index[i], index[j]]
+                row["radiation_damping"].loc[dict(influenced_dof=i, radiating_dof=j)] = 0.0
+        return row
+
+    extended = xr.concat(
+        [limit_row(w.added_mass_infinite, np.inf), ds, limit_row(w.added_mass_zero, 0.0)],
+        dim="omega",
+        data_vars="minimal",
+        coords="minimal",
+        compat="override",
+    )
+    c = hydro.from_capytaine(extended)
+    assert rel(c.omega, w.omega) < RTOL
+    assert rel(c.added_mass_zero, w.added_mass_zero) < RTOL
+    assert rel(c.added_mass_infinite, w.added_mass_infinite) < RTOL
+    # the two limits differ by far more than the tolerance (a swap would be caught)
+    assert rel(w.added_mass_zero, w.added_mass_infinite) > 0.1
