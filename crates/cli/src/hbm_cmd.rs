@@ -94,6 +94,7 @@ pub fn run(args: &HbmArgs) -> Result<(), CliError> {
         let summary = serde_json::json!({
             "points": branch.points.len(),
             "folds": branch.folds.iter().map(|f| serde_json::json!({"omega": f.omega, "amplitude": f.amplitude})).collect::<Vec<_>>(),
+            "minor_reversals": branch.minor_reversals,
             "stability_changes": branch.stability_changes.iter().map(|c| serde_json::json!({
                 "omega": c.omega, "kind": c.kind, "becomes_stable": c.becomes_stable})).collect::<Vec<_>>(),
             "stability_note": branch.stability_note,

@@ -48,6 +48,13 @@ pub struct ContinuationSettings {
     /// Corrector tolerance on the scaled residual (default 1e-8: stiff contact models with hundreds of DOFs
     /// reach their round-off floor around 1e-10..1e-9, where iterating further only costs time).
     pub tolerance: f64,
+    /// Smallest reversal of the parameter that counts as a fold; default 1e-3 of |to - from|, 0 reports
+    /// every sign change of the tangent's parameter component. Sampling a non-smooth law (the exact
+    /// unilateral contact) in AFT makes the discretised branch piecewise smooth, with a kink wherever a
+    /// time sample enters or leaves contact; at such kinks the tangent can reverse over a parameter range
+    /// far below any physical hysteresis (about 1e-4 of the sweep for the 2-DOF contact example at
+    /// N = 1024). Those reversals are counted in [`Branch::minor_reversals`], not listed as folds.
+    pub fold_resolution: Option<f64>,
 }
 
 impl Default for ContinuationSettings {
@@ -65,6 +72,7 @@ impl Default for ContinuationSettings {
             stability: true,
             max_corrector_iterations: 15,
             tolerance: 1e-8,
+            fold_resolution: None,
         }
     }
 }
@@ -111,6 +119,11 @@ impl ContinuationSettings {
         }
         if self.max_points < 1 {
             return bad("max_points", "must be at least 1".into());
+        }
+        if let Some(r) = self.fold_resolution {
+            if !(r >= 0.0 && r.is_finite()) {
+                return bad("fold_resolution", format!("must be >= 0, got {r}"));
+            }
         }
         Ok(())
     }
@@ -198,6 +211,9 @@ pub struct Branch {
     pub stability_note: Option<String>,
     pub wall_time_s: f64,
     pub total_newton_iterations: usize,
+    /// Tangent reversals narrower than `continuation.fold_resolution`, left out of `folds`.
+    #[serde(default)]
+    pub minor_reversals: usize,
 }
 
 impl Branch {
@@ -393,6 +409,7 @@ pub fn continue_branch(
         stability_note: None,
         wall_time_s: 0.0,
         total_newton_iterations: 0,
+        minor_reversals: 0,
     };
 
     // Records a converged point; returns false if the callback cancels.
@@ -512,6 +529,7 @@ pub fn continue_branch(
         branch.termination = Termination::Cancelled;
         branch.wall_time_s = t0.elapsed().as_secs_f64();
         branch.stability_note = stability_note;
+        keep_significant_folds(&mut branch);
         return Ok(branch);
     }
 
@@ -649,7 +667,67 @@ pub fn continue_branch(
     }
     branch.wall_time_s = t0.elapsed().as_secs_f64();
     branch.stability_note = stability_note;
+    keep_significant_folds(&mut branch);
     Ok(branch)
+}
+
+/// Keeps the turning points where the branch really goes back. With `fold_resolution` = 0 every sign
+/// change of the tangent's parameter component stays a fold. Otherwise the folds are the turning points of
+/// the converged points' parameter sequence under a hysteresis of `fold_resolution` (a zig-zag filter: a
+/// running extremum becomes a fold once the parameter has retreated from it by more than the resolution).
+/// The points, not the tangents, decide: next to a kink of a piecewise-smooth branch the tangent's
+/// parameter component can change sign while the points keep advancing. Each fold is the tangent-based
+/// (interpolated) one next to the extremum where there is one, else the extremal point itself.
+fn keep_significant_folds(branch: &mut Branch) {
+    let s = &branch.continuation;
+    let resolution = s.fold_resolution.unwrap_or(1e-3 * (s.to - s.from).abs());
+    if resolution == 0.0 {
+        return;
+    }
+    let parameter: Vec<f64> = branch
+        .points
+        .iter()
+        .map(|q| match s.parameter {
+            Parameter::Frequency => q.omega,
+            Parameter::Amplitude => q.lambda,
+        })
+        .collect();
+    let mut direction = (s.to - s.from).signum();
+    let mut extremum = 0;
+    let mut turns = Vec::new();
+    for (i, &p) in parameter.iter().enumerate().skip(1) {
+        if (p - parameter[extremum]) * direction > 0.0 {
+            extremum = i;
+        } else if (parameter[extremum] - p) * direction > resolution {
+            turns.push(extremum);
+            direction = -direction;
+            extremum = i;
+        }
+    }
+    let raw = std::mem::take(&mut branch.folds);
+    branch.folds = turns
+        .iter()
+        .map(|&e| {
+            // a tangent fold with index e lies between points e-1 and e; index e+1 between e and e+1
+            raw.iter()
+                .filter(|f| f.index == e || f.index == e + 1)
+                .min_by(|a, b| {
+                    let d = |f: &Fold| (f.omega - branch.points[e].omega).abs();
+                    d(a).total_cmp(&d(b))
+                })
+                .cloned()
+                .unwrap_or_else(|| {
+                    let q = &branch.points[e];
+                    Fold {
+                        index: e,
+                        omega: q.omega,
+                        lambda: q.lambda,
+                        amplitude: q.amplitude.clone(),
+                    }
+                })
+        })
+        .collect();
+    branch.minor_reversals += raw.len().saturating_sub(branch.folds.len());
 }
 
 /// The watchdog of the fixed-parameter Newton is not used in the corrector: there a merit increase can
