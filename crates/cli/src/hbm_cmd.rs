@@ -86,7 +86,27 @@ pub fn run(args: &HbmArgs) -> Result<(), CliError> {
             "hbm: continuation: missing [continuation] table (from, to, step)",
         ));
     }
-    let branch = spec.run(&mut |_| true).map_err(to_cli)?;
+    // Progress on stderr: indicatif draws only when stderr is a terminal, so CSV/JSON output and logs stay
+    // clean. The fraction is of the parameter range (it steps back around folds).
+    let bar = indicatif::ProgressBar::new(1000).with_style(
+        indicatif::ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {bar:40} {percent:>3}% {msg}",
+        )
+        .expect("static template"),
+    );
+    let branch = spec
+        .run(&mut |p| {
+            bar.set_position((p.fraction * 1000.0).round() as u64);
+            bar.set_message(format!(
+                "point {}, omega {:.5} rad/s",
+                p.index + 1,
+                p.point.omega
+            ));
+            true
+        })
+        .map_err(to_cli);
+    bar.finish_and_clear();
+    let branch = branch?;
     std::fs::write(&args.out, branch_csv(&branch))
         .map_err(|e| CliError::failed(format!("hbm: cannot write {}: {e}", args.out.display())))?;
     let note = termination_text(&branch.termination);
