@@ -275,34 +275,6 @@ fn run_rao(a: &RaoArgs) -> Result<(), CliError> {
         other => CliError::input(format!("{name}: {other}")),
     })?;
     if a.json {
-        let part = |f: &dyn Fn(shipcargo_hydro::Complex64) -> f64| -> Value {
-            Value::Array(
-                r.rao
-                    .values
-                    .iter()
-                    .map(|per_h| {
-                        Value::Array(
-                            per_h
-                                .iter()
-                                .map(|v| {
-                                    Value::Array(
-                                        (0..6)
-                                            .map(|d| {
-                                                if r.dofs[d] {
-                                                    json!(f(v[d]))
-                                                } else {
-                                                    Value::Null
-                                                }
-                                            })
-                                            .collect(),
-                                    )
-                                })
-                                .collect(),
-                        )
-                    })
-                    .collect(),
-            )
-        };
         let dofs: Vec<&str> = (0..6)
             .filter(|&d| r.dofs[d])
             .map(|d| DOF_NAMES[d])
@@ -311,10 +283,10 @@ fn run_rao(a: &RaoArgs) -> Result<(), CliError> {
             "omega": r.omega,
             "heading": r.heading,
             "dofs": dofs,
-            "amplitude": part(&|c| c.norm()),
-            "phase": part(&|c| c.arg()),
-            "re": part(&|c| c.re),
-            "im": part(&|c| c.im),
+            "amplitude": r.rao.json_part(|c| c.norm()),
+            "phase": r.rao.json_part(|c| c.arg()),
+            "re": r.rao.json_part(|c| c.re),
+            "im": r.rao.json_part(|c| c.im),
             "comparison": r.comparison,
             "conventions": "per unit wave amplitude: m/m (surge, sway, heave), rad/m (roll, pitch, yaw); \
                 q(t) = amplitude cos(w t + phase), phase in rad relative to the incident elevation at the origin; \

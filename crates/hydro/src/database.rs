@@ -51,6 +51,29 @@ pub struct WaveResponse {
     pub values: Vec<Vec<[Complex64; 6]>>,
 }
 
+impl WaveResponse {
+    /// `f` of every value as JSON `[heading][omega][6]`, absent DOFs `null` (the layout of the CLI's
+    /// `--json` output for excitation and RAOs).
+    pub fn json_part(&self, f: impl Fn(Complex64) -> f64) -> serde_json::Value {
+        use serde_json::Value;
+        let per_dof = |v: &[Complex64; 6]| -> Value {
+            (0..6)
+                .map(|d| {
+                    if self.dofs[d] {
+                        Value::from(f(v[d]))
+                    } else {
+                        Value::Null
+                    }
+                })
+                .collect()
+        };
+        self.values
+            .iter()
+            .map(|per_h| per_h.iter().map(per_dof).collect::<Value>())
+            .collect()
+    }
+}
+
 /// Where the data came from.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Provenance {
@@ -572,34 +595,7 @@ impl HydroDatabase {
         // The hydrostatic matrix is reported for the radiation DOFs too: its other rows are not data.
         let resp = |r: &Option<WaveResponse>| -> Value {
             let Some(r) = r else { return Value::Null };
-            let part = |f: fn(&Complex64) -> f64| -> Value {
-                Value::Array(
-                    r.values
-                        .iter()
-                        .map(|per_h| {
-                            Value::Array(
-                                per_h
-                                    .iter()
-                                    .map(|v| {
-                                        Value::Array(
-                                            (0..6)
-                                                .map(|d| {
-                                                    if r.dofs[d] {
-                                                        json!(f(&v[d]))
-                                                    } else {
-                                                        Value::Null
-                                                    }
-                                                })
-                                                .collect(),
-                                        )
-                                    })
-                                    .collect(),
-                            )
-                        })
-                        .collect(),
-                )
-            };
-            json!({ "dofs": dof_names(&r.dofs), "re": part(|c| c.re), "im": part(|c| c.im) })
+            json!({ "dofs": dof_names(&r.dofs), "re": r.json_part(|c| c.re), "im": r.json_part(|c| c.im) })
         };
         json!({
             "omega": self.omega,
