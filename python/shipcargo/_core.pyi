@@ -38,6 +38,7 @@ class Branch:
     residual_norm: npt.NDArray[np.float64]
     step: npt.NDArray[np.float64]
     folds: List[Dict[str, Any]]  # index, omega, excitation_scale, amplitude
+    minor_reversals: int  # tangent reversals narrower than fold_resolution, left out of folds
     stability_changes: List[Dict[str, Any]]  # index, omega, excitation_scale, kind, becomes_stable
     termination: str
     termination_json: str

@@ -177,12 +177,17 @@ class System:
         excitation_scale: Optional[float] = None,
         tolerance: Optional[float] = None,
         max_corrector_iterations: Optional[int] = None,
+        fold_resolution: Optional[float] = None,
         formulation: Optional[str] = None,
         newton: Optional[Mapping[str, Any]] = None,
         progress: Optional[ProgressCallback] = None,
     ) -> "Branch":
         """Pseudo-arclength continuation in frequency from ``start`` to ``end`` (rad/s; either order),
         initial step ``step``. Options left at None take the same defaults as the CLI.
+
+        ``fold_resolution``: smallest reversal of the parameter that counts as a fold (default 1e-3 of the
+        range; 0 lists every tangent sign change); narrower reversals, the kinks that time sampling puts
+        into contact branches, are counted in ``Branch.minor_reversals``.
 
         ``progress(info)`` is called after every point with a dict (index, omega, amplitude, stable,
         newton_iterations, fraction); returning False stops the branch (termination "cancelled").
@@ -201,6 +206,7 @@ class System:
             "lambda": excitation_scale,
             "tolerance": tolerance,
             "max_corrector_iterations": max_corrector_iterations,
+            "fold_resolution": fold_resolution,
         }
         spec = self.spec(self._hbm_table(harmonics, samples, formulation, newton), cont)
         return _core.hbm_continue(dumps(spec, "continuation"), progress)
@@ -220,6 +226,7 @@ class System:
         stability: Optional[bool] = None,
         tolerance: Optional[float] = None,
         max_corrector_iterations: Optional[int] = None,
+        fold_resolution: Optional[float] = None,
         formulation: Optional[str] = None,
         newton: Optional[Mapping[str, Any]] = None,
         progress: Optional[ProgressCallback] = None,
@@ -238,6 +245,7 @@ class System:
             "stability": stability,
             "tolerance": tolerance,
             "max_corrector_iterations": max_corrector_iterations,
+            "fold_resolution": fold_resolution,
         }
         spec = self.spec(self._hbm_table(harmonics, samples, formulation, newton), cont)
         return _core.hbm_continue(dumps(spec, "continuation"), progress)

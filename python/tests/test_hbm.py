@@ -158,3 +158,28 @@ def test_toml_file_and_python_dicts_are_the_same_system():
     b = s.continue_frequency(0.5, 1.6, 0.01, harmonics=7, samples=29)
     np.testing.assert_array_equal(a.omega, b.omega)
     np.testing.assert_array_equal(a.coefficients, b.coefficients)
+
+
+def test_contact_branch_folds_are_turning_points_not_sampling_kinks():
+    """Exact unilateral contact: the discretised branch zig-zags where time samples enter contact. With the
+    default fold_resolution only the grazing point and the bent peak are folds; fold_resolution=0 lists every
+    tangent reversal. The grazing frequency comes from the linear receptance, independently."""
+    import pathlib
+
+    toml = pathlib.Path(__file__).resolve().parents[2] / "data" / "examples" / "hbm-2dof-unilateral-contact.toml"
+    system = hbm.System.from_toml(toml)
+    kw = dict(harmonics=21, samples=1024, stability=False)
+    every = system.continue_frequency(1.5, 0.7, 0.0085, fold_resolution=0.0, **kw)
+    filtered = system.continue_frequency(1.5, 0.7, 0.0085, **kw)
+    assert len(every.folds) >= 10 and every.minor_reversals == 0
+    assert len(filtered.folds) == 2
+    assert len(filtered.folds) + filtered.minor_reversals == len(every.folds)
+
+    m, d, k = np.eye(2), np.array([[0.06, -0.03], [-0.03, 0.06]]), np.array([[2.0, -1.0], [-1.0, 2.0]])
+    q1 = lambda w: abs(np.linalg.solve(k - w * w * m + 1j * w * d, [0.0, 0.1])[0])
+    lo, hi = 1.0, 1.5
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if q1(mid) > 0.5 else (lo, mid)
+    assert filtered.folds[0]["omega"] == pytest.approx(0.5 * (lo + hi), rel=1e-3)
+    assert filtered.folds[1]["omega"] > filtered.folds[0]["omega"] + 0.1

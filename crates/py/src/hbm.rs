@@ -243,6 +243,11 @@ impl PyBranch {
     fn step<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         Array1::from_iter(self.branch.points.iter().map(|p| p.step)).into_pyarray(py)
     }
+    /// Tangent reversals narrower than the continuation's `fold_resolution`, not listed in `folds`.
+    #[getter]
+    fn minor_reversals(&self) -> usize {
+        self.branch.minor_reversals
+    }
     /// Turning points: list of dicts {index, omega, excitation_scale, amplitude (n_dof,)}.
     #[getter]
     fn folds<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
