@@ -1,29 +1,8 @@
 //! `shipcargo modal` / `shipcargo static` end to end: JSON output against analytic values, and bad input
 //! giving exit code 2 with one line naming the field and value.
 
-use std::path::PathBuf;
-use std::process::Command;
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_shipcargo"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
-}
-
-fn json(s: &str) -> serde_json::Value {
-    serde_json::from_str(s).unwrap_or_else(|e| panic!("not JSON ({e}): {s}"))
-}
+mod common;
+use common::{json, run};
 
 /// Euler-Bernoulli strip: f_n = (beta_n L)^2 / (2 pi L^2) sqrt(E I / (rho A)), h = 5 mm bending depth.
 fn strip_constant() -> f64 {

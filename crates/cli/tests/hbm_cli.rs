@@ -1,23 +1,12 @@
 #![allow(clippy::needless_range_loop)]
 //! `shipcargo hbm`: runs the schema example of issue 3 and rejects bad input with exit code 2.
-use std::process::Command;
+mod common;
+use common::run;
 
 const EXAMPLE: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/../../data/examples/hbm-2dof-unilateral.toml"
 );
-
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_shipcargo"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
 
 fn tmp(name: &str) -> std::path::PathBuf {
     let d = std::env::temp_dir().join(format!("shipcargo-hbm-cli-{}", std::process::id()));

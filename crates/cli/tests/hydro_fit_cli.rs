@@ -2,24 +2,13 @@
 //! importer, and the results are checked against the Capytaine arrays of mc_like.json (written by the same
 //! run from the NetCDF-side dataset, not through the WAMIT files) with integrals computed here.
 
-use std::process::Command;
+mod common;
+use common::run;
 
 fn data(name: &str) -> String {
     format!(
         "{}/../../data/reference-vessel/{name}",
         env!("CARGO_MANIFEST_DIR")
-    )
-}
-
-fn run(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_shipcargo"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
     )
 }
 
