@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what shipcargo needs on a fresh Debian machine with Rust and Python 3.11, only where missing:
-# system libraries via apt-get, Python packages via pip. Sourced by run-default.sh and test-all.sh.
+# system libraries via apt-get, Python packages via pip (with $PYTHON, default python3). Sourced by
+# run-default.sh, test-all.sh and python/run_tests.sh.
 set -euo pipefail
 
 need_apt=()
@@ -14,14 +15,15 @@ if [ ${#need_apt[@]} -gt 0 ]; then
 fi
 
 if [ "${SHIPCARGO_SKIP_PYTHON:-0}" != "1" ]; then
+    PY="${PYTHON:-python3}"
     py_missing=()
     for spec in maturin:maturin numpy:numpy h5py:h5py xarray:xarray h5netcdf:h5netcdf netCDF4:netCDF4 \
                 matplotlib:matplotlib pytest:pytest; do
         mod=${spec%%:*}; pkg=${spec##*:}
-        python3 -c "import $mod" >/dev/null 2>&1 || py_missing+=("$pkg")
+        "$PY" -c "import $mod" >/dev/null 2>&1 || py_missing+=("$pkg")
     done
     if [ ${#py_missing[@]} -gt 0 ]; then
         echo "setup: pip install ${py_missing[*]}"
-        python3 -m pip install -q "${py_missing[@]}"
+        "$PY" -m pip install -q "${py_missing[@]}"
     fi
 fi

@@ -138,16 +138,13 @@ def test_pressure_distribution_reproduces_its_target(both):
     assert info.value.argument == "variant"
 
 
-def test_capytaine_limit_rows_become_zero_and_infinite_added_mass(both):
+def test_capytaine_limit_rows_become_zero_and_infinite_added_mass(both, vessel_dir):
     """Capytaine returns omega = 0 and omega = inf as ordinary rows; they must land in added_mass_zero /
     added_mass_infinite, and agree with the WAMIT file's PER = -1 / PER = 0 rows of the same solve."""
-    import pathlib
-
     w, _ = both
     assert w.added_mass_zero is not None and w.added_mass_infinite is not None
-    d = pathlib.Path(__file__).resolve().parents[2] / "data" / "reference-vessel"
     index = {"Surge": 0, "Sway": 1, "Heave": 2, "Roll": 3, "Pitch": 4, "Yaw": 5}
-    with xr.open_dataset(d / "mc_like.nc") as ds:
+    with xr.open_dataset(vessel_dir / "mc_like.nc") as ds:
         ds = ds.load()
 
     def limit_row(a6, omega):
