@@ -684,13 +684,14 @@ fn keep_significant_folds(branch: &mut Branch) {
     if resolution == 0.0 {
         return;
     }
+    let parameter_of = |omega: f64, lambda: f64| match s.parameter {
+        Parameter::Frequency => omega,
+        Parameter::Amplitude => lambda,
+    };
     let parameter: Vec<f64> = branch
         .points
         .iter()
-        .map(|q| match s.parameter {
-            Parameter::Frequency => q.omega,
-            Parameter::Amplitude => q.lambda,
-        })
+        .map(|q| parameter_of(q.omega, q.lambda))
         .collect();
     let mut direction = (s.to - s.from).signum();
     let mut extremum = 0;
@@ -712,7 +713,7 @@ fn keep_significant_folds(branch: &mut Branch) {
             raw.iter()
                 .filter(|f| f.index == e || f.index == e + 1)
                 .min_by(|a, b| {
-                    let d = |f: &Fold| (f.omega - branch.points[e].omega).abs();
+                    let d = |f: &Fold| (parameter_of(f.omega, f.lambda) - parameter[e]).abs();
                     d(a).total_cmp(&d(b))
                 })
                 .cloned()
