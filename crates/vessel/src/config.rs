@@ -1,0 +1,211 @@
+//! The `[vessel]` table of a scenario file (docs/scenario-schema.md) and the split of a scenario file into
+//! the beam-model part (docs/model-schema.md) and the scenario tables that other layers read.
+
+use crate::error::{Result, VesselError};
+use serde::{Deserialize, Serialize};
+
+/// Top-level keys of a scenario file that are not part of the beam-model schema. The vessel crate reads
+/// `vessel`; the coupled-scenario layer reads the others.
+pub const SCENARIO_KEYS: &[&str] = &[
+    "vessel",
+    "mode",
+    "linear",
+    "cargo",
+    "saddle",
+    "lashing",
+    "stopper",
+    "deck_motion",
+    "waves",
+    "analysis",
+    "sweep",
+];
+
+/// Hydrostatic restoring distribution c(x).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Hydrostatics {
+    /// rho g b(x) of the station table.
+    #[default]
+    Strip,
+    /// rho g b(x) tilted to the database's C33, C35, C55 (keeps C55's rho g V (z_B - z_G)).
+    Fit,
+}
+
+/// Added-mass and damping distributions a(x; w), b(x; w).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Radiation {
+    /// Fitted to the database's (33, 35, 55) moments at every database frequency.
+    #[default]
+    Fit,
+    /// The sectional table's a33, b33 as given.
+    Sections,
+    /// The sectional table's shapes tilted to the database's moments.
+    SectionsMatched,
+    /// No radiation (dry hull, hydrostatics only).
+    None,
+}
+
+/// Wave load distribution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum ExcitationKind {
+    /// Pressure shape scaled to the database's heave force X3 (thesis eq. E.9-E.11).
+    PressureHeave,
+    /// Pressure shape scaled to the database's pitch moment X5.
+    PressurePitch,
+    /// Pressure shape times a complex linear function of x, reproducing both X3 and X5.
+    #[default]
+    PressureBoth,
+    /// The sectional table's f3.
+    Sections,
+}
+
+/// How the hydrodynamic coefficients depend on the harmonic.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum FrequencyDependence {
+    /// Harmonic k sees a(x; k w), b(x; k w); k = 0 sees hydrostatics only.
+    #[default]
+    Harmonic,
+    /// Every harmonic uses the fundamental's a(x; w), b(x; w) (a constant-coefficient time-domain model).
+    Frozen,
+}
+
+/// Format of the hydrodynamic database file.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum HydroFormat {
+    Wamit,
+    Json,
+    Csv,
+    Hdf5,
+}
+
+fn default_heading() -> f64 {
+    180.0
+}
+
+/// The `[vessel]` table as written in the file.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct VesselFile {
+    /// Name of the `[[beam]]` that is the hull; absent: generated from the station table.
+    pub beam: Option<String>,
+    /// Name of the generated hull beam (default "hull").
+    pub name: Option<String>,
+    /// Element size of the generated hull beam, m (default: hull length / 100).
+    pub element_size: Option<f64>,
+    /// Young's modulus of the generated hull, Pa (default 205e9); with `steel_density` it turns the
+    /// station table's EI and mass into an equivalent steel section (thesis eq. E.13).
+    pub youngs_modulus: Option<f64>,
+    /// Steel density of the generated hull, kg/m^3 (default 7830): sets the section's rotary inertia.
+    pub steel_density: Option<f64>,
+    /// Station table CSV (relative to the scenario file).
+    pub stations: String,
+    /// Hydrodynamic database: WAMIT prefix, project JSON, CSV table(s) or the store's HDF5.
+    pub hydro: String,
+    /// Format of `hydro`; absent: from the extension (.json, .h5/.hdf5, .csv; otherwise WAMIT).
+    pub hydro_format: Option<HydroFormat>,
+    /// Position on the hull beam of the database reference point (x_db = x_beam - origin); absent: the
+    /// hull beam starts at the first station.
+    pub origin: Option<f64>,
+    #[serde(default = "default_heading")]
+    pub heading_deg: f64,
+    /// Water density, kg/m^3 (default: the database's, 1025 for WAMIT files).
+    pub rho: Option<f64>,
+    #[serde(default)]
+    pub hydrostatics: Hydrostatics,
+    #[serde(default)]
+    pub radiation: Radiation,
+    #[serde(default)]
+    pub excitation: ExcitationKind,
+    #[serde(default)]
+    pub frequency_dependence: FrequencyDependence,
+    /// Sectional table CSV for `radiation = "sections"`/`"sections-matched"` or `excitation = "sections"`.
+    pub sections: Option<String>,
+}
+
+/// A scenario file split into its beam-model part and the rest.
+#[derive(Debug, Clone)]
+pub struct ScenarioText {
+    /// Directory of the scenario file: relative paths are taken from here.
+    pub base_dir: std::path::PathBuf,
+    /// Tables of the beam-model schema.
+    pub model: toml::Table,
+    /// The scenario tables (keys of [`SCENARIO_KEYS`]).
+    pub scenario: toml::Table,
+    /// True when the file sets `gravity` (otherwise the vessel takes g from the database).
+    pub has_gravity: bool,
+}
+
+impl ScenarioText {
+    /// Parses TOML text; `source` names it in errors.
+    pub fn parse(text: &str, source: &str, base_dir: &std::path::Path) -> Result<Self> {
+        let table: toml::Table = toml::from_str(text).map_err(|e| {
+            let msg = e.message().replace('\n', " ");
+            let line = e
+                .span()
+                .map(|s| text[..s.start.min(text.len())].matches('\n').count() + 1);
+            VesselError::input(
+                match line {
+                    Some(l) => format!("{source} line {l}"),
+                    None => source.to_string(),
+                },
+                msg,
+            )
+        })?;
+        let mut model = toml::Table::new();
+        let mut scenario = toml::Table::new();
+        for (k, v) in table {
+            if SCENARIO_KEYS.contains(&k.as_str()) {
+                scenario.insert(k, v);
+            } else {
+                model.insert(k, v);
+            }
+        }
+        let has_gravity = model.contains_key("gravity");
+        Ok(ScenarioText {
+            base_dir: base_dir.to_path_buf(),
+            model,
+            scenario,
+            has_gravity,
+        })
+    }
+
+    /// Reads and parses a scenario file.
+    pub fn from_path(path: &std::path::Path) -> Result<Self> {
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            VesselError::input("scenario", format!("{}: cannot read: {e}", path.display()))
+        })?;
+        let dir = path
+            .parent()
+            .map(std::path::Path::to_path_buf)
+            .unwrap_or_default();
+        Self::parse(&text, &path.display().to_string(), &dir)
+    }
+
+    /// The `[vessel]` table, if present.
+    pub fn vessel(&self) -> Result<Option<VesselFile>> {
+        match self.scenario.get("vessel") {
+            None => Ok(None),
+            Some(v) => v
+                .clone()
+                .try_into()
+                .map(Some)
+                .map_err(|e: toml::de::Error| {
+                    VesselError::input("vessel", e.message().replace('\n', " "))
+                }),
+        }
+    }
+
+    /// A path of the file, relative to the scenario's directory.
+    pub fn resolve(&self, path: &str) -> std::path::PathBuf {
+        let p = std::path::Path::new(path);
+        if p.is_absolute() {
+            p.to_path_buf()
+        } else {
+            self.base_dir.join(p)
+        }
+    }
+}

@@ -1,0 +1,341 @@
+//! Building the hull: the beam model of the scenario file (or a hull beam generated from the station
+//! table), buoyancy and the hydrostatic foundation, the surge restraint, and the hydrodynamic database.
+
+use crate::config::{HydroFormat, Hydrostatics, ScenarioText, VesselFile};
+use crate::error::{Result, VesselError};
+use shipcargo_beam::schema::{
+    BeamFile, MaterialFile, ModelFile, SectionFile, SegmentFile, TheoryFile,
+};
+use shipcargo_beam::{At, Dof, Foundation, Model};
+use shipcargo_hydro::fit::{match_supplied, FitOptions, HeaveMoments};
+use shipcargo_hydro::pressure::StationTable;
+use shipcargo_hydro::{load, Format, HydroDatabase, LoadOptions};
+
+/// Default Young's modulus and steel density of a generated hull (thesis Table E.7).
+pub const DEFAULT_YOUNGS_MODULUS: f64 = 205e9;
+pub const DEFAULT_STEEL_DENSITY: f64 = 7830.0;
+
+/// Rigid-body heave and pitch of a hull section at x_db (database axes): the beam DOFs (w, theta) of a
+/// unit heave and of a unit pitch. Pitch is positive bow down in the database and theta ~ dw/dx on the
+/// beam, so a unit pitch is w = -x_db, theta = -1. This is the one place where the sign is converted.
+pub fn rigid_motion(x_db: f64) -> [(f64, f64); 2] {
+    [(1.0, 0.0), (-x_db, -1.0)]
+}
+
+/// Database pitch (bow down positive) from the beam's rotation theta ~ dw/dx.
+pub fn pitch_from_theta<T: std::ops::Neg<Output = T>>(theta: T) -> T {
+    -theta
+}
+
+/// Loads the hydrodynamic database named in the `[vessel]` table.
+pub fn load_database(vf: &VesselFile, scenario: &ScenarioText) -> Result<HydroDatabase> {
+    let path = scenario.resolve(&vf.hydro);
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let format = vf.hydro_format.unwrap_or(match ext.as_deref() {
+        Some("json") => HydroFormat::Json,
+        Some("h5") | Some("hdf5") => HydroFormat::Hdf5,
+        Some("csv") => HydroFormat::Csv,
+        _ => HydroFormat::Wamit,
+    });
+    let bad = |e: String| VesselError::input("vessel.hydro", format!("{}: {e}", path.display()));
+    let db = match format {
+        HydroFormat::Hdf5 => {
+            shipcargo_store::load_hydro_database(&path).map_err(|e| bad(e.to_string()))?
+        }
+        HydroFormat::Wamit | HydroFormat::Json | HydroFormat::Csv => {
+            let mut opts = LoadOptions::default();
+            if format == HydroFormat::Wamit {
+                opts.wamit.rho = vf.rho;
+            }
+            let f = match format {
+                HydroFormat::Wamit => Format::Wamit,
+                HydroFormat::Json => Format::Json,
+                _ => Format::Csv,
+            };
+            load(std::slice::from_ref(&path), f, &opts).map_err(|e| bad(e.to_string()))?
+        }
+    };
+    if let Some(rho) = vf.rho {
+        if format != HydroFormat::Wamit && (rho - db.rho).abs() > 1e-9 * db.rho {
+            return Err(VesselError::input(
+                "vessel.rho",
+                format!(
+                    "{rho} differs from the database's rho = {} (dimensional data are not rescaled)",
+                    db.rho
+                ),
+            ));
+        }
+    }
+    if !(db.dofs[2] && db.dofs[4]) {
+        return Err(bad(
+            "the database has no heave and pitch radiation data".into()
+        ));
+    }
+    Ok(db)
+}
+
+/// Reads the station table.
+pub fn load_stations(vf: &VesselFile, scenario: &ScenarioText) -> Result<StationTable> {
+    let path = scenario.resolve(&vf.stations);
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        VesselError::input(
+            "vessel.stations",
+            format!("{}: cannot read: {e}", path.display()),
+        )
+    })?;
+    StationTable::from_csv_str(&text, &path.display().to_string())
+        .map_err(|e| VesselError::input("vessel.stations", e.to_string()))
+}
+
+/// The hull beam generated from the station table: one segment per station interval with the interval's
+/// mean EI, GA and mass per metre, as an equivalent steel section (thesis eq. E.13): I = EI / E, shear
+/// area = GA / G, area = m / rho_steel (so the rotary inertia is rho_steel I).
+pub fn generated_hull(vf: &VesselFile, st: &StationTable) -> Result<BeamFile> {
+    let missing = |c: &str| {
+        VesselError::input(
+            "vessel.stations",
+            format!(
+                "column '{c}' is needed to generate the hull beam (or name a [[beam]] with vessel.beam)"
+            ),
+        )
+    };
+    let ei = st.ei.as_ref().ok_or_else(|| missing("ei_n_m2"))?;
+    let ga = st.ga.as_ref().ok_or_else(|| missing("ga_n"))?;
+    let light = st
+        .lightship_mass_per_m
+        .as_ref()
+        .ok_or_else(|| missing("lightship_kg_per_m"))?;
+    let dead = st.deadweight_mass_per_m.clone();
+    let e_mod = vf.youngs_modulus.unwrap_or(DEFAULT_YOUNGS_MODULUS);
+    let rho_s = vf.steel_density.unwrap_or(DEFAULT_STEEL_DENSITY);
+    for (field, v) in [
+        ("vessel.youngs_modulus", e_mod),
+        ("vessel.steel_density", rho_s),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(VesselError::input(field, format!("{v} must be > 0")));
+        }
+    }
+    let nu = 0.3;
+    let g_mod = e_mod / (2.0 * (1.0 + nu));
+    let n = st.x.len();
+    let x0 = st.x[0];
+    let length = st.x[n - 1] - x0;
+    let mass = |i: usize| light[i] + dead.as_ref().map_or(0.0, |d| d[i]);
+    let mut segments = Vec::with_capacity(n - 1);
+    for i in 0..n - 1 {
+        let mean = |v: &[f64]| 0.5 * (v[i] + v[i + 1]);
+        let (ei_m, ga_m) = (mean(ei), mean(ga));
+        let m_m = 0.5 * (mass(i) + mass(i + 1));
+        for (c, v) in [("ei_n_m2", ei_m), ("ga_n", ga_m), ("mass per metre", m_m)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(VesselError::input(
+                    "vessel.stations",
+                    format!(
+                        "{c} must be > 0 between x = {} and {} m, got {v}",
+                        st.x[i],
+                        st.x[i + 1]
+                    ),
+                ));
+            }
+        }
+        segments.push(SegmentFile {
+            from: st.x[i] - x0,
+            to: st.x[i + 1] - x0,
+            material: None,
+            section: Some(SectionFile::General {
+                area: m_m / rho_s,
+                inertia: ei_m / e_mod,
+                shear_area: Some(ga_m / g_mod),
+                shear_coefficient: None,
+                fibre: None,
+            }),
+            nonstructural_mass: None,
+        });
+    }
+    let first = segments[0].section.expect("section");
+    let element_size = vf.element_size.unwrap_or(length / 100.0);
+    Ok(BeamFile {
+        name: vf.name.clone().unwrap_or_else(|| "hull".into()),
+        length,
+        element_size,
+        theory: TheoryFile::Timoshenko,
+        material: MaterialFile {
+            youngs_modulus: e_mod,
+            poisson: Some(nu),
+            shear_modulus: None,
+            density: rho_s,
+        },
+        section: first,
+        nonstructural_mass: 0.0,
+        segment: segments,
+    })
+}
+
+/// The beam model of the scenario file with the hull beam (named or generated) and gravity.
+pub fn base_model(
+    vf: &VesselFile,
+    scenario: &ScenarioText,
+    st: &StationTable,
+    g: f64,
+) -> Result<(Model, String)> {
+    let mut table = scenario.model.clone();
+    if !table.contains_key("beam") {
+        table.insert("beam".into(), toml::Value::Array(vec![]));
+    }
+    let mut file: ModelFile =
+        toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| {
+                VesselError::input("model", e.message().replace('\n', " "))
+            })?;
+    let hull = match &vf.beam {
+        Some(name) => {
+            if !file.beam.iter().any(|b| &b.name == name) {
+                let have: Vec<&str> = file.beam.iter().map(|b| b.name.as_str()).collect();
+                return Err(VesselError::input(
+                    "vessel.beam",
+                    format!(
+                        "'{name}' is not a [[beam]] of the file (have: {})",
+                        if have.is_empty() {
+                            "none".into()
+                        } else {
+                            have.join(", ")
+                        }
+                    ),
+                ));
+            }
+            name.clone()
+        }
+        None => {
+            let b = generated_hull(vf, st)?;
+            if file.beam.iter().any(|o| o.name == b.name) {
+                return Err(VesselError::input(
+                    "vessel.name",
+                    format!(
+                        "a [[beam]] called '{}' exists; name it in vessel.beam to use it as the hull, or choose another vessel.name",
+                        b.name
+                    ),
+                ));
+            }
+            let name = b.name.clone();
+            file.beam.insert(0, b);
+            name
+        }
+    };
+    let mut model = file
+        .into_model()
+        .map_err(|e| VesselError::input("model", e.message))?;
+    if !scenario.has_gravity {
+        model.gravity = g;
+    }
+    Ok((model, hull))
+}
+
+/// Hydrostatic restoring per metre at the stations (database axes).
+pub fn hydrostatic_per_metre(
+    kind: Hydrostatics,
+    st: &StationTable,
+    db: &HydroDatabase,
+    rho: f64,
+) -> Result<(Vec<f64>, Option<String>)> {
+    let strip: Vec<f64> = st.breadth.iter().map(|b| rho * db.g * b).collect();
+    match kind {
+        Hydrostatics::Strip => Ok((strip, None)),
+        Hydrostatics::Fit => {
+            let c = db.hydrostatic.as_ref().ok_or_else(|| {
+                VesselError::input(
+                    "vessel.hydrostatics",
+                    "\"fit\" needs the database's hydrostatic stiffness (.hst)",
+                )
+            })?;
+            let fit = match_supplied(
+                "hydrostatic stiffness",
+                &st.x,
+                &strip,
+                HeaveMoments::from_matrix6(c),
+                &FitOptions::default(),
+            )
+            .map_err(|e| VesselError::solve("vessel.hydrostatics = \"fit\"", e))?;
+            let note = format!(
+                "hydrostatics: rho g b(x) tilted to the database's C33, C35, C55 (shape alone missed them by {:.2e} relative)",
+                fit.shape_residuals.max_abs()
+            );
+            Ok((fit.distribution.per_metre, Some(note)))
+        }
+    }
+}
+
+/// Adds buoyancy, the hydrostatic foundation, the surge restraint and mesh points to the model.
+/// `origin`: x on the hull beam of the database reference point.
+#[allow(clippy::too_many_arguments)]
+pub fn add_still_water(
+    model: &mut Model,
+    hull: &str,
+    origin: f64,
+    st: &StationTable,
+    c_per_metre: &[f64],
+    rho: f64,
+    g: f64,
+    mesh_points_db: &[f64],
+) -> Result<()> {
+    let length = model.beam(hull).map(|b| b.length).expect("hull beam");
+    let xb: Vec<f64> = st.x.iter().map(|x| x + origin).collect();
+    let tol = 1e-6 * length;
+    let (s0, s1) = (xb[0], xb[xb.len() - 1]);
+    if (s0).abs() > tol || (s1 - length).abs() > tol {
+        return Err(VesselError::input(
+            "vessel.stations",
+            format!(
+                "the stations cover x = {:.6} to {:.6} m on the hull beam '{hull}' (x_db {} to {} with origin {origin}), \
+                 but the beam spans 0 to {length} m: the stations must cover the hull from end to end",
+                s0,
+                s1,
+                st.x[0],
+                st.x[st.x.len() - 1]
+            ),
+        ));
+    }
+    // Snap the end stations onto the beam ends (they agree within the tolerance).
+    let mut xs = xb.clone();
+    xs[0] = 0.0;
+    let last = xs.len() - 1;
+    xs[last] = length;
+    model.add_foundation(Foundation {
+        name: "hydrostatic restoring".into(),
+        beam: hull.into(),
+        dof: Dof::W,
+        stations: xs.clone(),
+        stiffness: c_per_metre.to_vec(),
+        damping: vec![],
+        mass: vec![],
+    });
+    // Buoyancy rho g b d per metre, linear between stations (the sectional area curve between stations).
+    for i in 0..last {
+        let q0 = rho * g * st.breadth[i] * st.draught[i];
+        let q1 = rho * g * st.breadth[i + 1] * st.draught[i + 1];
+        model.add_distributed_load(hull, xs[i], xs[i + 1], Dof::W, q0, q1);
+    }
+    let surge_fixed = model
+        .supports
+        .iter()
+        .any(|s| s.at.beam == hull && s.kind.dofs().contains(&Dof::U))
+        || model
+            .prescribed
+            .iter()
+            .any(|p| p.at.beam == hull && p.dof == Dof::U);
+    if !surge_fixed {
+        // Surge has no restoring: hold the hull's axial motion at the reference point.
+        model.add_prescribed(At::new(hull, origin), Dof::U, 0.0);
+    }
+    model.add_mesh_point(At::new(hull, origin));
+    model.add_mesh_point(At::new(hull, 0.5 * length));
+    for &x in mesh_points_db {
+        let xb = (x + origin).clamp(0.0, length);
+        model.add_mesh_point(At::new(hull, xb));
+    }
+    Ok(())
+}

@@ -1,0 +1,810 @@
+//! The flexible hull in waves: construction from a scenario, wave loads, still water, RAOs and modes.
+
+use crate::config::{ExcitationKind, FrequencyDependence, Radiation, ScenarioText, VesselFile};
+use crate::distribution::Distribution;
+use crate::error::{Result, VesselError};
+use crate::hull::{self, pitch_from_theta, rigid_motion};
+use crate::linear::{PatternBuilder, PatternIndex, VesselLinear};
+use crate::radiation::{radiation_model, RadiationModel};
+use crate::sections::SectionTable;
+use faer::Mat;
+use num_complex::Complex64 as C64;
+use shipcargo_beam::assembly::for_each_entry;
+use shipcargo_beam::element::{self, Dof};
+use shipcargo_beam::{Assembly, ModalOptions, Model, SparseMatrix};
+use shipcargo_hbm::linear::LinearSolver;
+use shipcargo_hbm::LinearPart;
+use shipcargo_hydro::pressure::StationTable;
+use shipcargo_hydro::waves::{wave_number, WaterDepth};
+use shipcargo_hydro::{HydroDatabase, Interpolation};
+
+/// Settings of a built vessel (the `[vessel]` table with its defaults resolved).
+#[derive(Debug, Clone, PartialEq)]
+pub struct VesselSettings {
+    pub file: VesselFile,
+    /// Wave heading, rad (direction the waves travel; pi = head seas).
+    pub heading: f64,
+    pub rho: f64,
+    pub g: f64,
+    pub depth: WaterDepth,
+    /// Position of the database reference point on the hull beam, m.
+    pub origin: f64,
+}
+
+/// The hull: beam model with buoyancy and hydrostatics, the radiation model, the wave-load model and the
+/// per-harmonic linear part.
+pub struct Vessel {
+    pub settings: VesselSettings,
+    pub hull_name: String,
+    /// Beam number of the hull in `assembly.dofs`.
+    pub hull: usize,
+    pub model: Model,
+    pub assembly: Assembly,
+    pub stations: StationTable,
+    pub database: HydroDatabase,
+    pub sections: Option<SectionTable>,
+    /// c(x), database axes.
+    pub hydrostatic: Distribution,
+    pub radiation: RadiationModel,
+    pub linear: VesselLinear,
+    /// Fixed DOFs (supports, the surge restraint), sorted.
+    pub fixed: Vec<usize>,
+    /// Remarks on how the model was built (fallbacks, assumptions).
+    pub notes: Vec<String>,
+    index: PatternIndex,
+    /// Indices into `assembly.elements` of the hull's elements, ascending x.
+    hull_elements: Vec<usize>,
+}
+
+/// Wave load on the hull at one frequency, per metre of wave amplitude.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WaveLoad {
+    pub omega: f64,
+    pub wave_number: f64,
+    /// Consistent nodal loads over all DOFs (project convention, phase at the reference point's crest).
+    pub nodal: Vec<C64>,
+    /// Heave force and pitch moment (bow down positive) the nodal loads carry.
+    pub heave_force: C64,
+    pub pitch_moment: C64,
+    /// The database's X3, X5 at this frequency (pressure variants).
+    pub database_heave: Option<C64>,
+    pub database_pitch: Option<C64>,
+}
+
+/// One point of a hull RAO.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RaoPoint {
+    pub omega: f64,
+    /// Heave (m/m) and pitch (rad/m, bow down positive) at the reference point.
+    pub heave: C64,
+    pub pitch: C64,
+    /// Bending moment at midship, N m per m (sagging positive).
+    pub midship_moment: C64,
+    /// Rigid-body heave-pitch RAO from the database's A, B, C, X and the hull's own mass matrix.
+    pub database_heave: C64,
+    pub database_pitch: C64,
+}
+
+/// Which added mass the modes carry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ModeKind {
+    /// No added mass (hydrostatic restoring kept).
+    Dry,
+    /// Added mass frozen at this frequency.
+    Frozen(f64),
+    /// Each mode's frequency iterated until omega_i = omega_i(A(omega_i)).
+    SelfConsistent,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct VesselMode {
+    pub index: usize,
+    pub omega: f64,
+    pub frequency_hz: f64,
+    /// Fixed-point iterations of the self-consistent solve (0 for dry and frozen).
+    pub iterations: usize,
+    pub converged: bool,
+    /// Mass-normalised shape over all DOFs.
+    pub shape: Vec<f64>,
+}
+
+/// Still-water equilibrium.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StillWater {
+    /// Node positions on the hull, database axes.
+    pub x: Vec<f64>,
+    /// Vertical deflection at the nodes (m, up positive).
+    pub deflection: Vec<f64>,
+    /// Bending moment at the nodes (N m, sagging positive) and shear force (N).
+    pub moment: Vec<f64>,
+    pub shear: Vec<f64>,
+    /// Sinkage (m, up positive: negative means deeper) and trim (rad, bow down positive) at the reference point.
+    pub heave: f64,
+    pub pitch: f64,
+    /// Total weight and buoyancy at the table draught, N.
+    pub weight: f64,
+    pub buoyancy: f64,
+}
+
+fn depth_of(db: &HydroDatabase) -> WaterDepth {
+    match db.depth {
+        Some(h) if h.is_finite() => WaterDepth::Finite(h),
+        _ => WaterDepth::Infinite,
+    }
+}
+
+const GL6: [(f64, f64); 6] = [
+    (-0.932_469_514_203_152, 0.171_324_492_379_170),
+    (-0.661_209_386_466_265, 0.360_761_573_048_139),
+    (-0.238_619_186_083_197, 0.467_913_934_572_691),
+    (0.238_619_186_083_197, 0.467_913_934_572_691),
+    (0.661_209_386_466_265, 0.360_761_573_048_139),
+    (0.932_469_514_203_152, 0.171_324_492_379_170),
+];
+
+/// Attenuation of the incident-wave pressure at depth d below the waterline (Froude-Krylov on the bottom).
+fn attenuation(k: f64, d: f64, depth: WaterDepth) -> f64 {
+    match depth {
+        WaterDepth::Infinite => (-k * d).exp(),
+        WaterDepth::Finite(h) => {
+            let z = -d.min(h);
+            (k * z).exp() * (1.0 + (-2.0 * k * (h + z)).exp()) / (1.0 + (-2.0 * k * h).exp())
+        }
+    }
+}
+
+impl Vessel {
+    /// Builds the vessel of a scenario file.
+    pub fn from_path(path: &std::path::Path) -> Result<Self> {
+        let scenario = ScenarioText::from_path(path)?;
+        Self::from_scenario(&scenario)
+    }
+
+    /// Builds the vessel of a parsed scenario (its `[vessel]` table is required).
+    pub fn from_scenario(scenario: &ScenarioText) -> Result<Self> {
+        let vf = scenario
+            .vessel()?
+            .ok_or_else(|| VesselError::input("vessel", "the scenario has no [vessel] table"))?;
+        Self::build(scenario, vf, |_| Ok(()))
+    }
+
+    /// Builds the vessel; `extend` may add to the beam model (e.g. cargo masses) before it is assembled.
+    pub fn build(
+        scenario: &ScenarioText,
+        vf: VesselFile,
+        extend: impl FnOnce(&mut Model) -> Result<()>,
+    ) -> Result<Self> {
+        if !vf.heading_deg.is_finite() {
+            return Err(VesselError::input(
+                "vessel.heading_deg",
+                format!("{} is not finite", vf.heading_deg),
+            ));
+        }
+        let heading = vf.heading_deg.to_radians();
+        let db = hull::load_database(&vf, scenario)?;
+        let stations = hull::load_stations(&vf, scenario)?;
+        let rho = vf.rho.unwrap_or(db.rho);
+        if !(rho.is_finite() && rho > 0.0) {
+            return Err(VesselError::input(
+                "vessel.rho",
+                format!("{rho} must be > 0"),
+            ));
+        }
+        let needs_sections = matches!(
+            vf.radiation,
+            Radiation::Sections | Radiation::SectionsMatched
+        ) || vf.excitation == ExcitationKind::Sections;
+        let sections = match (&vf.sections, needs_sections) {
+            (Some(p), _) => Some(SectionTable::from_path(&scenario.resolve(p))?),
+            (None, true) => {
+                return Err(VesselError::input(
+                    "vessel.sections",
+                    "radiation = \"sections\"/\"sections-matched\" or excitation = \"sections\" needs a sectional table",
+                ))
+            }
+            (None, false) => None,
+        };
+        if let Some(t) = &sections {
+            if t.omega.len() == 1 && vf.frequency_dependence != FrequencyDependence::Frozen {
+                return Err(VesselError::input(
+                    "vessel.frequency_dependence",
+                    format!(
+                        "the sectional table {} has a single frequency ({} rad/s): it needs frequency_dependence = \"frozen\"",
+                        t.source, t.omega[0]
+                    ),
+                ));
+            }
+        }
+        if matches!(
+            vf.excitation,
+            ExcitationKind::PressureBoth
+                | ExcitationKind::PressureHeave
+                | ExcitationKind::PressurePitch
+        ) {
+            if db.excitation.is_none() {
+                return Err(VesselError::input(
+                    "vessel.excitation",
+                    "the pressure variants need the database's wave excitation (.3)",
+                ));
+            }
+            db.heading_index(heading).map_err(|e| {
+                VesselError::input("vessel.heading_deg", format!("{}: {e}", vf.heading_deg))
+            })?;
+        }
+        if vf.excitation == ExcitationKind::Sections {
+            sections.as_ref().expect("checked").force_for(heading)?;
+        }
+        let (mut model, hull_name) = hull::base_model(&vf, scenario, &stations, db.g)?;
+        let length = model.beam(&hull_name).expect("hull").length;
+        let origin = vf.origin.unwrap_or(-stations.x[0]);
+        if !(origin.is_finite() && (0.0..=length).contains(&origin)) {
+            return Err(VesselError::input(
+                "vessel.origin",
+                format!("{origin} m is off the hull beam '{hull_name}' (0 to {length} m)"),
+            ));
+        }
+        let mut notes = Vec::new();
+        let (c, note) = hull::hydrostatic_per_metre(vf.hydrostatics, &stations, &db, rho)?;
+        notes.extend(note);
+        let hydrostatic = Distribution::linear(&stations.x, &c);
+        let radiation = radiation_model(vf.radiation, &db, &stations.x, sections.as_ref())?;
+        notes.extend(radiation.notes.iter().cloned());
+        let mut mesh: Vec<f64> = Vec::new();
+        if let Some(t) = &sections {
+            let (a, b) = t.layout.span();
+            let tol = 1e-6 * length;
+            if a < stations.x[0] - tol || b > stations.x[stations.x.len() - 1] + tol {
+                return Err(VesselError::input(
+                    "vessel.sections",
+                    format!(
+                        "{} covers x = {a} to {b} m, beyond the hull ({} to {} m)",
+                        t.source,
+                        stations.x[0],
+                        stations.x[stations.x.len() - 1]
+                    ),
+                ));
+            }
+            mesh.extend(t.a33[0].breakpoints());
+        }
+        hull::add_still_water(
+            &mut model, &hull_name, origin, &stations, &c, rho, db.g, &mesh,
+        )?;
+        extend(&mut model)?;
+        let assembly = model
+            .assemble()
+            .map_err(|e| VesselError::input("model", e.message))?;
+        let hull = assembly.dofs.beam_index(&hull_name).expect("hull in mesh");
+        let hull_elements: Vec<usize> = (0..assembly.elements.len())
+            .filter(|&i| assembly.elements[i].beam == hull)
+            .collect();
+        let fixed: Vec<usize> = assembly.constraints.iter().map(|c| c.0).collect();
+        let settings = VesselSettings {
+            heading,
+            rho,
+            g: db.g,
+            depth: depth_of(&db),
+            origin,
+            file: vf,
+        };
+        let (linear, index) =
+            Self::linear_part(&assembly, &hull_elements, origin, &radiation, &settings);
+        Ok(Vessel {
+            settings,
+            hull_name,
+            hull,
+            model,
+            assembly,
+            stations,
+            database: db,
+            sections,
+            hydrostatic,
+            radiation,
+            linear,
+            fixed,
+            notes,
+            index,
+            hull_elements,
+        })
+    }
+
+    /// Assembles the pattern, K + C, M, D and the radiation matrices at every grid frequency.
+    fn linear_part(
+        asm: &Assembly,
+        hull_elements: &[usize],
+        origin: f64,
+        rad: &RadiationModel,
+        settings: &VesselSettings,
+    ) -> (VesselLinear, PatternIndex) {
+        let n = asm.dofs.len();
+        let mut pb = PatternBuilder::new(n);
+        for a in [&asm.stiffness, &asm.mass, &asm.damping] {
+            for_each_entry(a, |i, j, _| pb.add(i, j));
+        }
+        for &e in hull_elements {
+            let d = asm.elements[e].dofs;
+            for &i in &d {
+                for &j in &d {
+                    pb.add(i, j);
+                }
+            }
+        }
+        let (pattern, index) = pb.finish();
+        let scatter = |a: &SparseMatrix| {
+            let mut v = vec![0.0; index.len()];
+            for_each_entry(a, |i, j, x| v[index.get(i, j).expect("in pattern")] += x);
+            v
+        };
+        let foundation = |dist: &Distribution| {
+            let mut v = vec![0.0; index.len()];
+            for &e in hull_elements {
+                let el = &asm.elements[e];
+                let (c0, c1) = dist.on_interval(el.x[0] - origin, el.x[1] - origin);
+                if c0 == 0.0 && c1 == 0.0 {
+                    continue;
+                }
+                let m = element::foundation_matrix(Dof::W, el.length(), el.phi, c0, c1);
+                for r in 0..6 {
+                    for c in 0..6 {
+                        v[index.get(el.dofs[r], el.dofs[c]).expect("in pattern")] += m[(r, c)];
+                    }
+                }
+            }
+            v
+        };
+        let linear = VesselLinear {
+            k: scatter(&asm.stiffness),
+            m: scatter(&asm.mass),
+            d: scatter(&asm.damping),
+            grid: rad.omega.clone(),
+            a: rad.added_mass.iter().map(foundation).collect(),
+            b: rad.damping.iter().map(foundation).collect(),
+            a_inf: rad.added_mass_infinite.as_ref().map(foundation),
+            frozen: settings.file.frequency_dependence == FrequencyDependence::Frozen,
+            pattern,
+        };
+        (linear, index)
+    }
+
+    /// Hull nodes: (global w DOF, global theta DOF, x_db) for every node of the hull beam.
+    pub fn hull_nodes(&self) -> Vec<(usize, usize, f64)> {
+        let b = &self.assembly.dofs.beams[self.hull];
+        (0..b.x.len())
+            .map(|i| {
+                (
+                    self.assembly.dofs.index(self.hull, i, Dof::W),
+                    self.assembly.dofs.index(self.hull, i, Dof::Theta),
+                    b.x[i] - self.settings.origin,
+                )
+            })
+            .collect()
+    }
+
+    /// Unit rigid heave and pitch (bow down) of the hull as DOF vectors.
+    pub fn rigid_modes(&self) -> [Vec<f64>; 2] {
+        let n = self.assembly.dofs.len();
+        let mut r = [vec![0.0; n], vec![0.0; n]];
+        for (w, t, x) in self.hull_nodes() {
+            for (j, (rw, rt)) in rigid_motion(x).into_iter().enumerate() {
+                r[j][w] = rw;
+                r[j][t] = rt;
+            }
+        }
+        r
+    }
+
+    /// The hull's rigid-body heave-pitch mass matrix about the reference point, from its mass matrix.
+    pub fn rigid_mass_matrix(&self) -> [[f64; 2]; 2] {
+        let r = self.rigid_modes();
+        let mut out = [[0.0; 2]; 2];
+        for_each_entry(&self.assembly.mass, |i, j, m| {
+            for a in 0..2 {
+                for b in 0..2 {
+                    out[a][b] += r[a][i] * m * r[b][j];
+                }
+            }
+        });
+        out
+    }
+
+    /// Node index on the hull at x_db (the mesh has one at the reference point and at midship).
+    fn hull_node_at(&self, x_beam: f64) -> usize {
+        self.assembly
+            .dofs
+            .node_at(self.hull, x_beam)
+            .expect("mesh node")
+    }
+
+    /// Wave number at omega.
+    pub fn wave_number(&self, omega: f64) -> Result<f64> {
+        wave_number(omega, self.settings.depth, self.settings.g)
+            .map_err(|e| VesselError::input("omega", format!("{omega}: {e}")))
+    }
+
+    fn check_omega(&self, omega: f64) -> Result<()> {
+        if !(omega.is_finite() && omega > 0.0) {
+            return Err(VesselError::input(
+                "omega",
+                format!("{omega} rad/s must be > 0"),
+            ));
+        }
+        Ok(())
+    }
+
+    /// Consistent nodal wave loads at omega, per metre of wave amplitude (docs/vessel.md, "Wave loads").
+    pub fn wave_load(&self, omega: f64) -> Result<WaveLoad> {
+        self.check_omega(omega)?;
+        let k = self.wave_number(omega)?;
+        let n = self.assembly.dofs.len();
+        let kind = self.settings.file.excitation;
+        let origin = self.settings.origin;
+        let mut nodal = vec![C64::new(0.0, 0.0); n];
+        let (mut db3, mut db5) = (None, None);
+        if kind == ExcitationKind::Sections {
+            let t = self.sections.as_ref().expect("sections");
+            let (re, im) = t.force_at(omega, self.settings.heading, |w| self.wave_number(w))?;
+            for &e in &self.hull_elements {
+                let el = &self.assembly.elements[e];
+                let (xa, xb) = (el.x[0] - origin, el.x[1] - origin);
+                let (r0, r1) = re.on_interval(xa, xb);
+                let (i0, i1) = im.on_interval(xa, xb);
+                let fr = element::distributed_load(Dof::W, el.length(), el.phi, r0, r1);
+                let fi = element::distributed_load(Dof::W, el.length(), el.phi, i0, i1);
+                for r in 0..6 {
+                    nodal[el.dofs[r]] += C64::new(fr[r], fi[r]);
+                }
+            }
+        } else {
+            let x = self
+                .database
+                .excitation_at(omega, self.settings.heading, Interpolation::default())
+                .map_err(|e| VesselError::input("omega", format!("{omega} rad/s: {e}")))?;
+            let (x3, x5) = (x[2], x[4]);
+            db3 = Some(x3);
+            db5 = Some(x5);
+            // Unit-pressure shape s(x) = b D(k, d) e^{-i k x cos beta} (thesis eq. E.7), its moments S_j =
+            // int x^j s dx and the consistent loads of s and x s, by Gauss-Legendre on sub-intervals no longer
+            // than 1/k.
+            let kc = k * self.settings.heading.cos();
+            let st = &self.stations;
+            let bdist = Distribution::linear(&st.x, &st.breadth);
+            let ddist = Distribution::linear(&st.x, &st.draught);
+            let mut s = [C64::new(0.0, 0.0); 3];
+            let mut n0 = vec![C64::new(0.0, 0.0); n];
+            let mut n1 = vec![C64::new(0.0, 0.0); n];
+            for &e in &self.hull_elements {
+                let el = &self.assembly.elements[e];
+                let le = el.length();
+                let (xa, xb) = (el.x[0] - origin, el.x[1] - origin);
+                let (b0, b1) = bdist.on_interval(xa, xb);
+                let (d0, d1) = ddist.on_interval(xa, xb);
+                let m = ((k * le).ceil() as usize).max(1);
+                for sub in 0..m {
+                    let (s0, s1) = (sub as f64 / m as f64, (sub + 1) as f64 / m as f64);
+                    for (g, wg) in GL6 {
+                        let xi = s0 + 0.5 * (g + 1.0) * (s1 - s0);
+                        let wq = wg * 0.5 * (s1 - s0) * le;
+                        let xq = xa + xi * le;
+                        let b = b0 + (b1 - b0) * xi;
+                        let d = d0 + (d1 - d0) * xi;
+                        let f =
+                            C64::from_polar(b * attenuation(k, d, self.settings.depth), -kc * xq)
+                                * wq;
+                        s[0] += f;
+                        s[1] += f * xq;
+                        s[2] += f * xq * xq;
+                        let nv = element::shape_vector(Dof::W, xi, le, el.phi);
+                        for r in 0..6 {
+                            n0[el.dofs[r]] += f * nv[r];
+                            n1[el.dofs[r]] += f * xq * nv[r];
+                        }
+                    }
+                }
+            }
+            let degenerate = |what: &str, v: C64, scale: f64| {
+                VesselError::solve(
+                    format!("wave load at {omega} rad/s"),
+                    format!(
+                        "the pressure shape's {what} integral is {:.3e} ({:.1e} of its scale): the distribution would need an unbounded pressure",
+                        v.norm(),
+                        v.norm() / scale
+                    ),
+                )
+            };
+            let area: f64 = bdist.raw_moments()[0];
+            let (c0, c1) = match kind {
+                ExcitationKind::PressureHeave => {
+                    if s[0].norm() < 1e-9 * area {
+                        return Err(degenerate("heave", s[0], area));
+                    }
+                    (x3 / s[0], C64::new(0.0, 0.0))
+                }
+                ExcitationKind::PressurePitch => {
+                    if s[1].norm() < 1e-9 * area * st.x[st.x.len() - 1].abs() {
+                        return Err(degenerate("pitch", s[1], area));
+                    }
+                    (-x5 / s[1], C64::new(0.0, 0.0))
+                }
+                _ => {
+                    // (c0 + c1 x) s(x): c0 S0 + c1 S1 = X3 and -(c0 S1 + c1 S2) = X5.
+                    let det = s[0] * (-s[2]) - s[1] * (-s[1]);
+                    if det.norm() < 1e-12 * (s[0].norm() * s[2].norm()).max(f64::MIN_POSITIVE) {
+                        return Err(degenerate(
+                            "moment",
+                            det,
+                            (s[0].norm() * s[2].norm()).sqrt(),
+                        ));
+                    }
+                    let c0 = (x3 * (-s[2]) - s[1] * x5) / det;
+                    let c1 = (s[0] * x5 - (-s[1]) * x3) / det;
+                    (c0, c1)
+                }
+            };
+            for i in 0..n {
+                nodal[i] = c0 * n0[i] + c1 * n1[i];
+            }
+        }
+        let r = self.rigid_modes();
+        let dot = |v: &[f64]| nodal.iter().zip(v).map(|(f, x)| f * x).sum::<C64>();
+        Ok(WaveLoad {
+            omega,
+            wave_number: k,
+            heave_force: dot(&r[0]),
+            pitch_moment: dot(&r[1]),
+            nodal,
+            database_heave: db3,
+            database_pitch: db5,
+        })
+    }
+
+    /// Linear response to a regular wave of unit amplitude at omega: all DOFs (complex) and the load.
+    pub fn response(&self, omega: f64) -> Result<(Vec<C64>, WaveLoad)> {
+        let load = self.wave_load(omega)?;
+        let solver = LinearSolver::new(&self.linear, &self.fixed)
+            .map_err(|e| VesselError::solve("hull linear part", e))?;
+        let q = self.solve_harmonic(&solver, 1, omega, &load.nodal)?;
+        Ok((q, load))
+    }
+
+    /// Z_k(omega) q = f on the free DOFs (fixed DOFs at zero).
+    pub fn solve_harmonic(
+        &self,
+        solver: &LinearSolver,
+        k: usize,
+        omega: f64,
+        f: &[C64],
+    ) -> Result<Vec<C64>> {
+        let fac = solver
+            .factor(&self.linear, k, omega)
+            .map_err(|e| VesselError::solve(format!("hull at {omega} rad/s"), e))?;
+        let free = solver.free();
+        let mut rhs = Mat::<C64>::zeros(free.len(), 1);
+        for (i, &g) in free.iter().enumerate() {
+            rhs[(i, 0)] = f[g];
+        }
+        solver
+            .solve(&fac, &mut rhs)
+            .map_err(|e| VesselError::solve(format!("hull at {omega} rad/s"), e))?;
+        let mut q = vec![C64::new(0.0, 0.0); self.linear.n_dof()];
+        for (i, &g) in free.iter().enumerate() {
+            q[g] = rhs[(i, 0)];
+        }
+        Ok(q)
+    }
+
+    /// Bending moment (sagging positive) at the hull nodes from the element stiffness, for a complex
+    /// displacement: (x_db, M) at every node (the element on the left of a node gives its value; node 0 its
+    /// right element).
+    pub fn moment_along(&self, q: &[C64]) -> (Vec<f64>, Vec<C64>) {
+        let mut x = Vec::with_capacity(self.hull_elements.len() + 1);
+        let mut m = Vec::with_capacity(self.hull_elements.len() + 1);
+        for (k, &e) in self.hull_elements.iter().enumerate() {
+            let el = &self.assembly.elements[e];
+            let qe: [C64; 6] = std::array::from_fn(|r| q[el.dofs[r]]);
+            let end =
+                |row: usize| -> C64 { (0..6).map(|c| qe[c] * el.stiffness[(row, c)]).sum::<C64>() };
+            if k == 0 {
+                x.push(el.x[0] - self.settings.origin);
+                m.push(-end(2));
+            }
+            x.push(el.x[1] - self.settings.origin);
+            m.push(end(5));
+        }
+        (x, m)
+    }
+
+    /// Rigid-body heave-pitch RAO from the database at omega with the hull's own mass matrix.
+    pub fn database_rao(&self, omega: f64) -> Result<(C64, C64)> {
+        let db = &self.database;
+        let i = Interpolation::default();
+        let err = |e: shipcargo_hydro::HydroError| {
+            VesselError::input("omega", format!("{omega} rad/s: {e}"))
+        };
+        let a = db.added_mass_at(omega, i).map_err(err)?;
+        let b = db.damping_at(omega, i).map_err(err)?;
+        let c = db.hydrostatic.unwrap_or([[0.0; 6]; 6]);
+        let x = db
+            .excitation_at(omega, self.settings.heading, i)
+            .map_err(err)?;
+        let m = self.rigid_mass_matrix();
+        let idx = [2usize, 4];
+        let z = |r: usize, s: usize| {
+            let (p, q) = (idx[r], idx[s]);
+            C64::new(
+                -omega * omega * (m[r][s] + a[p][q]) + c[p][q],
+                omega * b[p][q],
+            )
+        };
+        let (z11, z12, z21, z22) = (z(0, 0), z(0, 1), z(1, 0), z(1, 1));
+        let det = z11 * z22 - z12 * z21;
+        let (f3, f5) = (x[2], x[4]);
+        Ok(((f3 * z22 - z12 * f5) / det, (z11 * f5 - z21 * f3) / det))
+    }
+
+    /// Hull RAO at each omega (one factorisation per frequency).
+    pub fn rao(&self, omegas: &[f64]) -> Result<Vec<RaoPoint>> {
+        let solver = LinearSolver::new(&self.linear, &self.fixed)
+            .map_err(|e| VesselError::solve("hull linear part", e))?;
+        let b = &self.assembly.dofs.beams[self.hull];
+        let ref_node = self.hull_node_at(self.settings.origin);
+        let mid_node = self.hull_node_at(0.5 * b.length);
+        let w_ref = self.assembly.dofs.index(self.hull, ref_node, Dof::W);
+        let t_ref = self.assembly.dofs.index(self.hull, ref_node, Dof::Theta);
+        omegas
+            .iter()
+            .map(|&w| {
+                let load = self.wave_load(w)?;
+                let q = self.solve_harmonic(&solver, 1, w, &load.nodal)?;
+                let (_, m) = self.moment_along(&q);
+                let (dh, dp) = self.database_rao(w)?;
+                Ok(RaoPoint {
+                    omega: w,
+                    heave: q[w_ref],
+                    pitch: pitch_from_theta(q[t_ref]),
+                    midship_moment: m[mid_node],
+                    database_heave: dh,
+                    database_pitch: dp,
+                })
+            })
+            .collect()
+    }
+
+    /// An assembly whose mass matrix carries the added mass at frequency s (None: dry).
+    fn assembly_with_added_mass(&self, s: Option<f64>) -> Assembly {
+        let mut asm = self.assembly.clone();
+        if let Some(s) = s {
+            let a = self.linear.added_mass_values(s);
+            let mut trip = Vec::new();
+            for_each_entry(&asm.mass, |i, j, v| {
+                trip.push(faer::sparse::Triplet::new(i, j, v))
+            });
+            for (i, j, p) in self.index.entries() {
+                if a[p] != 0.0 {
+                    trip.push(faer::sparse::Triplet::new(i, j, a[p]));
+                }
+            }
+            asm.mass = shipcargo_beam::assembly::sparse_from_triplets(asm.dofs.len(), &trip);
+        }
+        asm
+    }
+
+    /// The lowest `n` modes of the floating hull (surge restrained, hydrostatic restoring included).
+    pub fn modes(&self, n: usize, kind: ModeKind) -> Result<Vec<VesselMode>> {
+        if n == 0 {
+            return Err(VesselError::input("modes", "must be at least 1"));
+        }
+        let solve = |s: Option<f64>, count: usize| {
+            self.assembly_with_added_mass(s)
+                .modal_with(ModalOptions::new(count))
+                .map_err(|e| VesselError::solve("vessel modes", e))
+        };
+        let wrap = |i: usize, m: &shipcargo_beam::Mode, it: usize, ok: bool| VesselMode {
+            index: i + 1,
+            omega: m.omega,
+            frequency_hz: m.omega / std::f64::consts::TAU,
+            iterations: it,
+            converged: ok,
+            shape: m.shape.clone(),
+        };
+        match kind {
+            ModeKind::Dry => Ok(solve(None, n)?
+                .modes
+                .iter()
+                .enumerate()
+                .map(|(i, m)| wrap(i, m, 0, true))
+                .collect()),
+            ModeKind::Frozen(w) => {
+                self.check_omega(w)?;
+                Ok(solve(Some(w), n)?
+                    .modes
+                    .iter()
+                    .enumerate()
+                    .map(|(i, m)| wrap(i, m, 0, true))
+                    .collect())
+            }
+            ModeKind::SelfConsistent => {
+                let dry = solve(None, n)?;
+                let mut out = Vec::with_capacity(n);
+                for (i, start) in dry.modes.iter().enumerate() {
+                    // Fixed point omega <- omega_i(A(omega)), relaxed after a few iterations in case A(omega)
+                    // varies fast enough to make the plain iteration oscillate.
+                    let mut w = start.omega.max(1e-6);
+                    let mut last = None;
+                    let mut converged = false;
+                    let mut it = 0;
+                    while it < 60 {
+                        it += 1;
+                        let sol = solve(Some(w), i + 1)?;
+                        let m = sol.modes[i].clone();
+                        let relax = if it > 10 { 0.5 } else { 1.0 };
+                        let next = w + relax * (m.omega - w);
+                        let done = (m.omega - w).abs() <= 1e-9 * w.max(1e-9);
+                        last = Some(m);
+                        w = next.max(1e-6);
+                        if done {
+                            converged = true;
+                            break;
+                        }
+                    }
+                    let m = last.expect("at least one iteration");
+                    out.push(wrap(i, &m, it, converged));
+                }
+                out.sort_by(|a, b| a.omega.total_cmp(&b.omega));
+                for (i, m) in out.iter_mut().enumerate() {
+                    m.index = i + 1;
+                }
+                Ok(out)
+            }
+        }
+    }
+
+    /// Still-water equilibrium at the table draught: weight against buoyancy on the hydrostatic foundation.
+    pub fn still_water(&self) -> Result<StillWater> {
+        let sol = self
+            .assembly
+            .solve_static()
+            .map_err(|e| VesselError::solve("still water", e))?;
+        let nodes = self.hull_nodes();
+        let mut moment = vec![0.0; nodes.len()];
+        let mut shear = vec![0.0; nodes.len()];
+        for (k, &e) in self.hull_elements.iter().enumerate() {
+            let f = &sol.internal_forces[e];
+            if k == 0 {
+                moment[0] = f.moment[0];
+                shear[0] = f.shear[0];
+            }
+            moment[k + 1] = f.moment[1];
+            shear[k + 1] = f.shear[1];
+        }
+        let ref_node = self.hull_node_at(self.settings.origin);
+        let (w_ref, t_ref, _) = nodes[ref_node];
+        // Weight and buoyancy as the heave components of the load vector's two parts.
+        let r = self.rigid_modes();
+        let total: f64 = self
+            .assembly
+            .load
+            .iter()
+            .zip(&r[0])
+            .map(|(f, x)| f * x)
+            .sum();
+        let st = &self.stations;
+        let area = Distribution::linear(
+            &st.x,
+            &st.breadth
+                .iter()
+                .zip(&st.draught)
+                .map(|(b, d)| b * d)
+                .collect::<Vec<_>>(),
+        );
+        let buoyancy = self.settings.rho * self.settings.g * area.raw_moments()[0];
+        Ok(StillWater {
+            x: nodes.iter().map(|n| n.2).collect(),
+            deflection: nodes.iter().map(|n| sol.displacement[n.0]).collect(),
+            moment,
+            shear,
+            heave: sol.displacement[w_ref],
+            pitch: pitch_from_theta(sol.displacement[t_ref]),
+            weight: buoyancy - total,
+            buoyancy,
+        })
+    }
+}
