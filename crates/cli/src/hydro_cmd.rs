@@ -1,7 +1,8 @@
 //! `shipcargo hydro ...` (owner: hydro database side): `import`, `rao`; `fit` and `pressure` are dispatched
 //! to `hydro_fit_cmd` (owner: fit/pressure side).
 use crate::hydro_fit_cmd::{run_fit, run_pressure, FitArgs, PressureArgs};
-use crate::CliError;
+use crate::output::emit;
+use crate::{outln, CliError};
 use clap::{Args, Subcommand};
 use serde_json::{json, Value};
 use shipcargo_hydro::database::dof_list;
@@ -10,25 +11,6 @@ use shipcargo_hydro::{
     MassProperties, WamitOptions, DOF_NAMES,
 };
 use std::path::PathBuf;
-
-/// Appends a line to the output buffer (printed at once by [`emit`], so a closed pipe is not a panic).
-macro_rules! outln {
-    ($s:expr, $($arg:tt)*) => {{
-        use std::fmt::Write as _;
-        let _ = writeln!($s, $($arg)*);
-    }};
-}
-
-/// Writes the output; a reader that went away (`| head`) is not an error.
-fn emit(text: &str) -> Result<(), CliError> {
-    use std::io::Write;
-    let mut out = std::io::stdout().lock();
-    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
-        Ok(()) => Ok(()),
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        Err(e) => Err(CliError::failed(format!("writing the output: {e}"))),
-    }
-}
 
 #[derive(Args, Debug)]
 pub struct HydroArgs {

@@ -8,6 +8,8 @@ mod error;
 mod hbm_cmd;
 mod hydro_cmd;
 mod hydro_fit_cmd;
+mod output;
+mod vessel_cmd;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -32,6 +34,8 @@ enum Command {
     Hbm(hbm_cmd::HbmArgs),
     /// Hydrodynamic databases: import, RAOs, sectional fits, pressure distributions.
     Hydro(hydro_cmd::HydroArgs),
+    /// The flexible hull in waves (scenario TOML): RAOs, dry and wet modes, still-water bending.
+    Vessel(vessel_cmd::VesselArgs),
 }
 
 /// Piped into `head` or `less`, a command-line tool should end quietly when the reader goes away, as Unix
@@ -59,6 +63,7 @@ fn main() -> ExitCode {
         Command::Static(args) => beam_cmd::run_static(&args),
         Command::Hbm(args) => hbm_cmd::run(&args),
         Command::Hydro(args) => hydro_cmd::run(&args),
+        Command::Vessel(args) => vessel_cmd::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
