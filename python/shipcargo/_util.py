@@ -47,3 +47,13 @@ def matrix(value: Any, argument: str) -> np.ndarray:
     if a.ndim != 2:
         raise InputError(f"{argument}: expected a 2-D matrix, got shape {a.shape}", argument)
     return a
+
+
+class AttrDict(dict):
+    """A dict whose keys are also attributes (results: ``r.moment`` or ``r["moment"]``)."""
+
+    def __getattr__(self, name: str) -> Any:
+        try:
+            return self[name]
+        except KeyError:
+            raise AttributeError(name) from None

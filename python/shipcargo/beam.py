@@ -14,23 +14,17 @@ from typing import Any, Dict, List, Mapping, Optional
 import numpy as np
 
 from . import _core
-from ._util import dumps
+from ._util import AttrDict, dumps
 from .errors import FileError
 
 ModalResult = _core.ModalResult
 
 
-class StaticResult(dict):
+class StaticResult(AttrDict):
     """Dict of numpy arrays (keys as attributes too): ``node_x``, ``node_beam``, ``displacement``
     (n_nodes, 3: u, w, theta), ``spring_forces``, ``spring_names``, ``reactions`` [(dof, force)],
     ``element_x``, ``normal_force``, ``shear_force``, ``bending_moment`` (n_elements, 2 ends),
     ``max_abs_moment``, ``max_abs_deflection``, ``beam_names``."""
-
-    def __getattr__(self, name: str) -> Any:
-        try:
-            return self[name]
-        except KeyError:
-            raise AttributeError(name) from None
 
 
 class Model:

@@ -168,4 +168,62 @@ def stations_profile(x: Sequence[float], values: Sequence[float], ax: Any = None
     return ax
 
 
-__all__ = ["frequency_response", "hydro_coefficient", "rao", "sectional_distribution", "stations_profile"]
+def vessel_rao(rao: Any, quantity: str = "heave", axes: Any = None, label: str = "hull") -> Any:
+    """Amplitude (top) and phase (bottom) of the hull's ``quantity`` ("heave" or "pitch") against the
+    database's rigid-body RAO, from :meth:`shipcargo.vessel.Vessel.rao`. Returns the two axes."""
+    if quantity not in ("heave", "pitch"):
+        raise ValueError(f"quantity must be 'heave' or 'pitch', got {quantity!r}")
+    if axes is None:
+        import matplotlib.pyplot as plt
+
+        _, axes = plt.subplots(2, 1, sharex=True, figsize=(7, 6), constrained_layout=True)
+    w = np.asarray(rao["omega"])
+    unit = "m/m" if quantity == "heave" else "deg/m"
+    scale = 1.0 if quantity == "heave" else 180.0 / np.pi
+    for z, lab, style in ((rao[quantity], label, "-"), (rao["database_" + quantity], "database, rigid body", "--")):
+        z = np.asarray(z)
+        axes[0].plot(w, scale * np.abs(z), style, label=lab)
+        axes[1].plot(w, np.degrees(np.angle(z)), style, label=lab)
+    axes[0].set_ylabel(f"{quantity} amplitude [{unit}]")
+    axes[1].set_ylabel(f"{quantity} phase [deg]")
+    axes[1].set_xlabel("wave frequency ω [rad/s]")
+    for a in axes:
+        a.grid(True, alpha=0.3)
+    axes[0].legend()
+    return axes
+
+
+def bending_moment(
+    still_water: Any = None, wave: Any = None, ax: Any = None, wave_amplitude: float = 1.0
+) -> Any:
+    """Bending moment along the hull (sagging positive) in MN m: the still-water moment and/or the
+    amplitude of the wave bending moment for ``wave_amplitude`` metres (from
+    :meth:`shipcargo.vessel.Vessel.wave_moment`); with both, also still water +- the wave amplitude."""
+    ax = _axes(ax)
+    if still_water is not None:
+        ax.plot(still_water["x"], np.asarray(still_water["moment"]) / 1e6, "k-", label="still water")
+    if wave is not None:
+        amp = wave_amplitude * np.abs(np.asarray(wave["moment"])) / 1e6
+        lab = f"wave, ζa = {wave_amplitude:g} m at ω = {wave['omega']:g} rad/s"
+        if still_water is not None and np.allclose(still_water["x"], wave["x"]):
+            sw = np.asarray(still_water["moment"]) / 1e6
+            ax.fill_between(wave["x"], sw - amp, sw + amp, alpha=0.25, label=f"still water ± {lab}")
+        else:
+            ax.plot(wave["x"], amp, "-", label=f"|M|, {lab}")
+    ax.axhline(0.0, color="0.6", lw=0.8)
+    ax.set_xlabel("position along the hull x [m] (forward from the reference point)")
+    ax.set_ylabel("bending moment [MN m] (sagging +)")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    return ax
+
+
+__all__ = [
+    "frequency_response",
+    "hydro_coefficient",
+    "rao",
+    "sectional_distribution",
+    "stations_profile",
+    "vessel_rao",
+    "bending_moment",
+]

@@ -1,19 +1,16 @@
-import os
 import pathlib
 
 import pytest
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-# ../shared next to the checkout (CI lays a copy of shared/ beside the clone).
-SHARED = pathlib.Path(os.environ.get("SHIPCARGO_SHARED", ROOT.parent / "shared"))
-NLVIB = SHARED / "reference" / "nlvib"
+# The repository's own copy of the NLvib references (the Rust tests read the same files).
+NLVIB = ROOT / "crates" / "hbm" / "tests" / "nlvib"
 VESSEL = ROOT / "data" / "reference-vessel"
 
 
 @pytest.fixture
 def nlvib_dir():
-    if not NLVIB.is_dir():
-        pytest.skip(f"NLvib reference data not found at {NLVIB}")
+    assert NLVIB.is_dir(), f"NLvib reference data missing from the repository: {NLVIB}"
     return NLVIB
 
 

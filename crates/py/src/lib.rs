@@ -9,6 +9,7 @@ mod beam;
 mod errors;
 mod hbm;
 mod hydro;
+mod vessel;
 
 use pyo3::prelude::*;
 
@@ -29,5 +30,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(beam::beam_model_from_json, m)?)?;
     m.add_class::<beam::PyBeamModel>()?;
     m.add_class::<beam::PyModal>()?;
+    m.add_function(wrap_pyfunction!(vessel::vessel_load, m)?)?;
+    m.add_class::<vessel::PyVessel>()?;
     Ok(())
 }
