@@ -14,6 +14,12 @@ pub fn vessel_error(e: VesselError) -> PyErr {
     }
 }
 
+/// Positions along the hull and a complex quantity there.
+type AlongHull<'py> = (
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<num_complex::Complex64>>,
+);
+
 /// A flexible hull built from a scenario file.
 #[pyclass(module = "shipcargo._core", name = "Vessel", frozen)]
 pub struct PyVessel {
@@ -175,14 +181,7 @@ impl PyVessel {
     }
 
     /// Wave bending moment along the hull per metre of wave amplitude at `omega`: (x, complex M(x)).
-    fn wave_moment<'py>(
-        &self,
-        py: Python<'py>,
-        omega: f64,
-    ) -> PyResult<(
-        Bound<'py, PyArray1<f64>>,
-        Bound<'py, PyArray1<num_complex::Complex64>>,
-    )> {
+    fn wave_moment<'py>(&self, py: Python<'py>, omega: f64) -> PyResult<AlongHull<'py>> {
         let (q, _) = py
             .detach(|| self.vessel.response(omega))
             .map_err(vessel_error)?;
