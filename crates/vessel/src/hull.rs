@@ -40,7 +40,18 @@ pub fn load_database(vf: &VesselFile, scenario: &ScenarioText) -> Result<HydroDa
         Some("csv") => HydroFormat::Csv,
         _ => HydroFormat::Wamit,
     });
-    let bad = |e: String| VesselError::input("vessel.hydro", format!("{}: {e}", path.display()));
+    let shown = path.display().to_string();
+    // Reader messages usually name the file already.
+    let bad = |e: String| {
+        VesselError::input(
+            "vessel.hydro",
+            if e.contains(&shown) {
+                e
+            } else {
+                format!("{shown}: {e}")
+            },
+        )
+    };
     let db = match format {
         HydroFormat::Hdf5 => {
             shipcargo_store::load_hydro_database(&path).map_err(|e| bad(e.to_string()))?

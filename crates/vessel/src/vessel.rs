@@ -457,7 +457,7 @@ impl Vessel {
             let x = self
                 .database
                 .excitation_at(omega, self.settings.heading, Interpolation::default())
-                .map_err(|e| VesselError::input("omega", format!("{omega} rad/s: {e}")))?;
+                .map_err(|e| VesselError::input("omega", e.to_string()))?;
             let (x3, x5) = (x[2], x[4]);
             db3 = Some(x3);
             db5 = Some(x5);
@@ -616,9 +616,7 @@ impl Vessel {
     pub fn database_rao(&self, omega: f64) -> Result<(C64, C64)> {
         let db = &self.database;
         let i = Interpolation::default();
-        let err = |e: shipcargo_hydro::HydroError| {
-            VesselError::input("omega", format!("{omega} rad/s: {e}"))
-        };
+        let err = |e: shipcargo_hydro::HydroError| VesselError::input("omega", e.to_string());
         let a = db.added_mass_at(omega, i).map_err(err)?;
         let b = db.damping_at(omega, i).map_err(err)?;
         let c = db.hydrostatic.unwrap_or([[0.0; 6]; 6]);

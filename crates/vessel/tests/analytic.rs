@@ -162,3 +162,40 @@ fn box_with_weight_equal_to_buoyancy_has_no_still_water_bending() {
     assert!(mmax < 1e-10 * scale && wmax < 1e-10);
     assert!((sw.weight / sw.buoyancy - 1.0).abs() < 1e-12);
 }
+
+#[test]
+fn a_mass_forward_trims_a_stiff_box_bow_down_by_the_hydrostatic_amount() {
+    // Rigid box: C33 eta3 = F3 = -m g, C55 eta5 = F5 = x m g with C33 = rho g b L, C55 = rho g b L^3 / 12
+    // (C35 = 0 by symmetry); bow down is positive pitch.
+    let dir = tempfile::tempdir().unwrap();
+    let (l, b, d) = (100.0, 20.0, 5.0);
+    let (mass, x_db) = (5e5, 25.0);
+    let extra = format!(
+        "[[mass]]\nbeam = \"hull\"\nat = {}\nmass = {mass}\n",
+        x_db + 0.5 * l
+    );
+    let v = box_vessel(
+        dir.path(),
+        &BoxHull {
+            l,
+            b,
+            d,
+            ei: 2e13,
+            m: RHO * b * d,
+            a33: 0.0,
+        },
+        &extra,
+    );
+    let sw = v.still_water().unwrap();
+    let (c33, c55) = (RHO * G * b * l, RHO * G * b * l.powi(3) / 12.0);
+    let (heave, pitch) = (-mass * G / c33, x_db * mass * G / c55);
+    println!(
+        "heave {:.6e} vs {heave:.6e}, pitch {:.6e} vs {pitch:.6e}",
+        sw.heave, sw.pitch
+    );
+    assert!(pitch > 0.0 && sw.pitch > 0.0);
+    // EI = 2e13 (lambda L = 0.71; far stiffer cannot be factorised accurately next to rho g b in f64): the
+    // bending adds 0.04 % to the heave and 0.1 % to the local pitch at the reference point.
+    assert!((sw.heave / heave - 1.0).abs() < 2e-3);
+    assert!((sw.pitch / pitch - 1.0).abs() < 2e-3);
+}

@@ -76,3 +76,43 @@ fn single_moment_pressure_variants_miss_the_database_rao() {
         assert!(m[other].0 > 0.1, "{variant}: {m:?}");
     }
 }
+
+#[test]
+fn what_is_left_is_the_databases_own_asymmetry() {
+    // The database's A35 and A53 (B35, B53) differ by about 1 % (panel discretisation), a distributed model is
+    // reciprocal by construction: the stiff hull equals the database's RAO with symmetrised pairs.
+    let dir = tempfile::tempdir().unwrap();
+    let st = stiffened_stations(dir.path(), 1000.0);
+    let s = reference_scenario(
+        dir.path(),
+        &st,
+        "radiation = \"fit\"\nhydrostatics = \"fit\"",
+    );
+    let v = Vessel::from_path(&s).unwrap();
+    let m = v.rigid_mass_matrix();
+    let db = &v.database;
+    let mut worst: f64 = 0.0;
+    for p in v.rao(&omegas()).unwrap() {
+        let w = p.omega;
+        let a = db.added_mass_at(w, Default::default()).unwrap();
+        let b = db.damping_at(w, Default::default()).unwrap();
+        let c = db.hydrostatic.unwrap();
+        let x = db
+            .excitation_at(w, std::f64::consts::PI, Default::default())
+            .unwrap();
+        let idx = [2usize, 4];
+        let z = |r: usize, q: usize| {
+            let (i, j) = (idx[r], idx[q]);
+            let sym = |t: &[[f64; 6]; 6]| 0.5 * (t[i][j] + t[j][i]);
+            num_complex::Complex64::new(-w * w * (m[r][q] + sym(&a)) + sym(&c), w * sym(&b))
+        };
+        let det = z(0, 0) * z(1, 1) - z(0, 1) * z(1, 0);
+        let heave = (x[2] * z(1, 1) - z(0, 1) * x[4]) / det;
+        let pitch = (z(0, 0) * x[4] - z(1, 0) * x[2]) / det;
+        worst = worst
+            .max((p.heave - heave).norm() / heave.norm().max(0.05))
+            .max((p.pitch - pitch).norm() / pitch.norm().max(1e-3));
+    }
+    println!("stiff hull vs symmetrised database RAO: {worst:.2e}");
+    assert!(worst < 1e-3, "{worst}");
+}
