@@ -266,3 +266,35 @@ fn pitch_bow_down_is_minus_theta() {
     let (bow_w, _, bow_x) = nodes[nodes.len() - 1];
     assert!(bow_x > 0.0 && r5[bow_w] < 0.0);
 }
+
+#[test]
+fn every_database_format_gives_the_same_hull() {
+    // WAMIT prefix, the project JSON of the same solve and the store's HDF5 of the WAMIT import.
+    let dir = tempfile::tempdir().unwrap();
+    let wamit = shipcargo_hydro::load(
+        &[reference_dir().join("mc_like")],
+        shipcargo_hydro::Format::Wamit,
+        &Default::default(),
+    )
+    .unwrap();
+    let h5 = dir.path().join("db.h5");
+    shipcargo_store::save_hydro_database(&h5, &wamit).unwrap();
+    let json = dir.path().join("db.json");
+    std::fs::write(&json, wamit.to_json().unwrap()).unwrap();
+    let rao = |hydro: &std::path::Path| {
+        let body = format!(
+            "[vessel]\nstations = {:?}\nhydro = {:?}\n",
+            reference_dir().join("stations.csv").display().to_string(),
+            hydro.display().to_string()
+        );
+        let p = scenario(dir.path(), "s.toml", &body);
+        Vessel::from_path(&p).unwrap().rao(&[0.4, 0.8]).unwrap()
+    };
+    let base = rao(&reference_dir().join("mc_like"));
+    for other in [rao(&h5), rao(&json)] {
+        for (a, b) in base.iter().zip(&other) {
+            assert!((a.heave - b.heave).norm() <= 1e-12 * a.heave.norm());
+            assert!((a.pitch - b.pitch).norm() <= 1e-12 * a.pitch.norm());
+        }
+    }
+}
