@@ -96,11 +96,8 @@ pub struct VesselFile {
     pub name: Option<String>,
     /// Element size of the generated hull beam, m (default: hull length / 100).
     pub element_size: Option<f64>,
-    /// Young's modulus of the generated hull, Pa (default 205e9); with `steel_density` it turns the
-    /// station table's EI and mass into an equivalent steel section (thesis eq. E.13).
+    /// Young's modulus of the generated hull, Pa (default 205e9): I = EI / E (bending stresses, if asked).
     pub youngs_modulus: Option<f64>,
-    /// Steel density of the generated hull, kg/m^3 (default 7830): sets the section's rotary inertia.
-    pub steel_density: Option<f64>,
     /// Station table CSV (relative to the scenario file).
     pub stations: String,
     /// Hydrodynamic database: WAMIT prefix, project JSON, CSV table(s) or the store's HDF5.

@@ -11,9 +11,8 @@ use shipcargo_hydro::fit::{match_supplied, FitOptions, HeaveMoments};
 use shipcargo_hydro::pressure::StationTable;
 use shipcargo_hydro::{load, Format, HydroDatabase, LoadOptions};
 
-/// Default Young's modulus and steel density of a generated hull (thesis Table E.7).
+/// Default Young's modulus of a generated hull (thesis Table E.7).
 pub const DEFAULT_YOUNGS_MODULUS: f64 = 205e9;
-pub const DEFAULT_STEEL_DENSITY: f64 = 7830.0;
 
 /// Rigid-body heave and pitch of a hull section at x_db (database axes): the beam DOFs (w, theta) of a
 /// unit heave and of a unit pitch. Pitch is positive bow down in the database and theta ~ dw/dx on the
@@ -102,8 +101,10 @@ pub fn load_stations(vf: &VesselFile, scenario: &ScenarioText) -> Result<Station
 }
 
 /// The hull beam generated from the station table: one segment per station interval with the interval's
-/// mean EI, GA and mass per metre, as an equivalent steel section (thesis eq. E.13): I = EI / E, shear
-/// area = GA / G, area = m / rho_steel (so the rotary inertia is rho_steel I).
+/// mean EI, GA and mass per metre. Section: I = EI / E, shear area = GA / G (G = E / 2.6), area = the shear
+/// area (EA only acts on the axial DOFs, which carry no load); the mass is non-structural mass per metre
+/// (moving in u and w, no rotary inertia: the table says nothing of the vertical mass distribution, and
+/// stiffening the hull must not change its mass).
 pub fn generated_hull(vf: &VesselFile, st: &StationTable) -> Result<BeamFile> {
     let missing = |c: &str| {
         VesselError::input(
@@ -121,14 +122,11 @@ pub fn generated_hull(vf: &VesselFile, st: &StationTable) -> Result<BeamFile> {
         .ok_or_else(|| missing("lightship_kg_per_m"))?;
     let dead = st.deadweight_mass_per_m.clone();
     let e_mod = vf.youngs_modulus.unwrap_or(DEFAULT_YOUNGS_MODULUS);
-    let rho_s = vf.steel_density.unwrap_or(DEFAULT_STEEL_DENSITY);
-    for (field, v) in [
-        ("vessel.youngs_modulus", e_mod),
-        ("vessel.steel_density", rho_s),
-    ] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(VesselError::input(field, format!("{v} must be > 0")));
-        }
+    if !(e_mod.is_finite() && e_mod > 0.0) {
+        return Err(VesselError::input(
+            "vessel.youngs_modulus",
+            format!("{e_mod} must be > 0"),
+        ));
     }
     let nu = 0.3;
     let g_mod = e_mod / (2.0 * (1.0 + nu));
@@ -158,16 +156,17 @@ pub fn generated_hull(vf: &VesselFile, st: &StationTable) -> Result<BeamFile> {
             to: st.x[i + 1] - x0,
             material: None,
             section: Some(SectionFile::General {
-                area: m_m / rho_s,
+                area: ga_m / g_mod,
                 inertia: ei_m / e_mod,
                 shear_area: Some(ga_m / g_mod),
                 shear_coefficient: None,
                 fibre: None,
             }),
-            nonstructural_mass: None,
+            nonstructural_mass: Some(m_m),
         });
     }
     let first = segments[0].section.expect("section");
+    let segments_mass0 = segments[0].nonstructural_mass.expect("mass");
     let element_size = vf.element_size.unwrap_or(length / 100.0);
     Ok(BeamFile {
         name: vf.name.clone().unwrap_or_else(|| "hull".into()),
@@ -178,10 +177,10 @@ pub fn generated_hull(vf: &VesselFile, st: &StationTable) -> Result<BeamFile> {
             youngs_modulus: e_mod,
             poisson: Some(nu),
             shear_modulus: None,
-            density: rho_s,
+            density: 0.0,
         },
         section: first,
-        nonstructural_mass: 0.0,
+        nonstructural_mass: segments_mass0,
         segment: segments,
     })
 }
