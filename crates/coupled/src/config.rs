@@ -1,0 +1,168 @@
+//! The scenario tables of the coupled model (docs/scenario-schema.md, "Cargo and sea-fastening"):
+//! `mode`, `linear`, `[[cargo]]`, `[[saddle]]`, `[[lashing]]`, `[waves]`, `[analysis]`.
+
+use serde::Deserialize;
+use shipcargo_vessel::{ScenarioText, VesselError};
+
+/// How hull and cargo interact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Mode {
+    /// Hull and cargo in one system; the saddle forces act back on the hull.
+    #[default]
+    TwoWay,
+    /// The hull's motion imposed on the cargo (thesis eq. 5.7).
+    OneWay,
+}
+
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct CargoFile {
+    /// The `[[beam]]` that is this cargo.
+    pub beam: String,
+    /// Position on the hull beam of the cargo's x = 0, m.
+    pub position: f64,
+    /// Identical items side by side on identical sea-fastening, moving together (thesis: A and I times 4).
+    #[serde(default = "one")]
+    pub count: u32,
+}
+
+fn one() -> u32 {
+    1
+}
+
+/// Contact law of a saddle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum SaddleLaw {
+    /// Exact piecewise-linear contact (compression only).
+    #[default]
+    Unilateral,
+    /// Linear spring (tension allowed).
+    Linear,
+    /// Smooth contact f = k u (1 + tanh(p u)) / 2 with p = `regularization`.
+    Regularized,
+}
+
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SaddleFile {
+    pub name: String,
+    /// The cargo's beam name.
+    pub cargo: String,
+    /// Position on the cargo, m.
+    pub at: f64,
+    /// Contact stiffness, N/m (per item of a `count`).
+    pub stiffness: f64,
+    #[serde(default)]
+    pub law: SaddleLaw,
+    pub regularization: Option<f64>,
+    /// Clearance that must close before contact, m.
+    #[serde(default)]
+    pub gap: f64,
+    /// Linear spring in parallel (the thesis' k_z at the outer saddles), N/m.
+    pub linear_stiffness: Option<f64>,
+    /// Rotational spring (the thesis' k_theta), N m/rad.
+    pub rotational_stiffness: Option<f64>,
+    /// Vertical dashpot, N s/m.
+    pub damping: Option<f64>,
+    pub mass: Option<f64>,
+    pub rotary_inertia: Option<f64>,
+}
+
+/// Lashing law.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum LashingLaw {
+    #[default]
+    Linear,
+    TensionOnly,
+}
+
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LashingFile {
+    pub name: String,
+    pub cargo: String,
+    /// Position on the cargo, m.
+    pub at: f64,
+    /// Position on the hull beam of the lashing's deck end, m.
+    pub hull_at: f64,
+    /// Vertical stiffness of the lashing, N/m.
+    pub stiffness: f64,
+    /// Pretension, N (a static load in the 0th harmonic).
+    #[serde(default)]
+    pub pretension: f64,
+    #[serde(default)]
+    pub law: LashingLaw,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct WavesFile {
+    /// Wave frequency, rad/s.
+    pub omega: f64,
+    /// Wave amplitude, m.
+    pub amplitude: f64,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct AnalysisFile {
+    #[serde(default = "default_harmonics")]
+    pub harmonics: usize,
+    pub samples: Option<usize>,
+    pub tolerance: Option<f64>,
+    pub max_iterations: Option<usize>,
+}
+
+fn default_harmonics() -> usize {
+    15
+}
+
+impl Default for AnalysisFile {
+    fn default() -> Self {
+        AnalysisFile {
+            harmonics: default_harmonics(),
+            samples: None,
+            tolerance: None,
+            max_iterations: None,
+        }
+    }
+}
+
+/// The scenario tables the coupled model reads.
+#[derive(Debug, Clone, Deserialize, PartialEq, Default)]
+pub struct ScenarioTables {
+    #[serde(default)]
+    pub mode: Mode,
+    #[serde(default)]
+    pub linear: bool,
+    #[serde(default)]
+    pub cargo: Vec<CargoFile>,
+    #[serde(default)]
+    pub saddle: Vec<SaddleFile>,
+    #[serde(default)]
+    pub lashing: Vec<LashingFile>,
+    #[serde(default)]
+    pub stopper: Vec<toml::Value>,
+    #[serde(default)]
+    pub deck_motion: Vec<toml::Value>,
+    pub waves: Option<WavesFile>,
+    #[serde(default)]
+    pub analysis: AnalysisFile,
+    pub sweep: Option<toml::Value>,
+}
+
+impl ScenarioTables {
+    /// The tables of a parsed scenario file (the `[vessel]` table is the vessel crate's).
+    pub fn from_scenario(s: &ScenarioText) -> Result<Self, VesselError> {
+        let mut t = s.scenario.clone();
+        t.remove("vessel");
+        toml::Value::Table(t)
+            .try_into()
+            .map_err(|e: toml::de::Error| {
+                VesselError::input("scenario", e.message().replace('\n', " "))
+            })
+    }
+}

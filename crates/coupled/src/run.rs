@@ -1,0 +1,261 @@
+//! One sea state: the static state with contact, the periodic response by harmonic balance, and the
+//! summaries a naval architect reads (saddle forces over a period, detachment, cargo and hull moments).
+
+use crate::model::{Contact, CoupledModel};
+use num_complex::Complex64 as C64;
+use shipcargo_beam::Dof;
+use shipcargo_hbm::{Excitation, HbmProblem, HbmSettings, NewtonReport};
+use shipcargo_vessel::hull::pitch_from_theta;
+use shipcargo_vessel::VesselError;
+use std::sync::Arc;
+
+type Result<T> = std::result::Result<T, VesselError>;
+
+/// Force and opening of one contact over a period.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ContactResult {
+    pub name: String,
+    /// Per item of a `count` (N): saddles compression positive, lashings tension positive.
+    pub force_max: f64,
+    pub force_min: f64,
+    pub force_mean: f64,
+    /// Fourier coefficients of the force, k = 0..H (force_sin[0] = 0).
+    pub force_cos: Vec<f64>,
+    pub force_sin: Vec<f64>,
+    /// Opening (m, positive open, zero at first contact): cargo minus deck plus the clearance.
+    pub gap_max: f64,
+    pub gap_min: f64,
+    pub gap_cos: Vec<f64>,
+    pub gap_sin: Vec<f64>,
+    /// Share of the period with zero contact force (tension in the linear variant).
+    pub open_fraction: f64,
+}
+
+/// The response at one sea state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunResult {
+    pub omega: f64,
+    pub amplitude: f64,
+    pub harmonics: usize,
+    pub linear: bool,
+    /// Static saddle forces per item (N, compression positive).
+    pub static_saddles: Vec<(String, f64)>,
+    pub saddles: Vec<ContactResult>,
+    pub lashings: Vec<ContactResult>,
+    /// Heave (m) and pitch (rad, bow down) at the database reference point, per harmonic k = 0..H.
+    pub heave_cos: Vec<f64>,
+    pub heave_sin: Vec<f64>,
+    pub pitch_cos: Vec<f64>,
+    pub pitch_sin: Vec<f64>,
+    /// Newton report of the periodic solve (None for the linear variant, solved directly).
+    pub newton: Option<NewtonReport>,
+    /// All DOF coefficients, harmonic-major [Q0; Qc1; Qs1; ...] over n DOFs.
+    pub coefficients: Vec<f64>,
+}
+
+/// Samples per period for extremes and open fractions.
+fn fine_samples(h: usize) -> usize {
+    (32 * (2 * h + 1)).max(256)
+}
+
+/// (cos, sin) coefficients k = 0..H of DOF `dof` in harmonic-major coefficients over `n` DOFs.
+fn dof_series(coef: &[f64], n: usize, h: usize, dof: usize) -> (Vec<f64>, Vec<f64>) {
+    let mut c = vec![coef[dof]];
+    let mut s = vec![0.0];
+    for k in 1..=h {
+        c.push(coef[(2 * k - 1) * n + dof]);
+        s.push(coef[(2 * k) * n + dof]);
+    }
+    (c, s)
+}
+
+fn synthesize(c: &[f64], s: &[f64], tau: f64) -> f64 {
+    c[0] + (1..c.len())
+        .map(|k| c[k] * (k as f64 * tau).cos() + s[k] * (k as f64 * tau).sin())
+        .sum::<f64>()
+}
+
+/// Fourier coefficients k = 0..H of samples on [0, 2 pi).
+fn analyze(v: &[f64], h: usize) -> (Vec<f64>, Vec<f64>) {
+    let n = v.len() as f64;
+    let mut c = vec![v.iter().sum::<f64>() / n];
+    let mut s = vec![0.0];
+    for k in 1..=h {
+        let (mut a, mut b) = (0.0, 0.0);
+        for (j, x) in v.iter().enumerate() {
+            let t = k as f64 * std::f64::consts::TAU * j as f64 / n;
+            a += x * t.cos();
+            b += x * t.sin();
+        }
+        c.push(2.0 * a / n);
+        s.push(2.0 * b / n);
+    }
+    (c, s)
+}
+
+fn contact_result(ct: &Contact, coef: &[f64], n: usize, h: usize, linear: bool) -> ContactResult {
+    let (cc, cs) = dof_series(coef, n, h, ct.cargo_w);
+    let (hc, hs) = dof_series(coef, n, h, ct.hull_w);
+    let ns = fine_samples(h);
+    let items = ct.count as f64;
+    let mut force = Vec::with_capacity(ns);
+    let mut opening = Vec::with_capacity(ns);
+    for j in 0..ns {
+        let tau = std::f64::consts::TAU * j as f64 / ns as f64;
+        let g = ct.coordinate(synthesize(&cc, &cs, tau), synthesize(&hc, &hs, tau));
+        force.push(ct.force(g, linear) / items);
+        // saddles: contact once g reaches the clearance; the opening is gap - g
+        opening.push(ct.gap - g);
+    }
+    // Open: the contact part is unloaded (nonlinear) or in tension (linear variant), i.e. u = g - gap < 0.
+    let open = opening.iter().filter(|&&o| o > 0.0).count();
+    let (force_cos, force_sin) = analyze(&force, h);
+    let (gap_cos, gap_sin) = analyze(&opening, h);
+    let max = |v: &[f64]| v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let min = |v: &[f64]| v.iter().cloned().fold(f64::INFINITY, f64::min);
+    ContactResult {
+        name: ct.name.clone(),
+        force_max: max(&force),
+        force_min: min(&force),
+        force_mean: force_cos[0],
+        force_cos,
+        force_sin,
+        gap_max: max(&opening),
+        gap_min: min(&opening),
+        gap_cos,
+        gap_sin,
+        open_fraction: open as f64 / ns as f64,
+    }
+}
+
+impl CoupledModel {
+    fn settings(&self) -> HbmSettings {
+        let a = &self.tables.analysis;
+        let mut s = HbmSettings::new(a.harmonics.max(1));
+        if let Some(n) = a.samples {
+            s.samples = n;
+        }
+        if let Some(t) = a.tolerance {
+            s.newton.tolerance = t;
+        }
+        if let Some(m) = a.max_iterations {
+            s.newton.max_iterations = m;
+        }
+        s
+    }
+
+    /// The harmonic balance problem at wave frequency `omega` for a wave of `amplitude` metres.
+    pub fn problem(&self, omega: f64, amplitude: f64) -> Result<HbmProblem> {
+        let load = self.vessel.wave_load(omega)?;
+        let f1: Vec<C64> = load.nodal.iter().map(|f| f * amplitude).collect();
+        let f0: Vec<C64> = self.static_load.iter().map(|&f| C64::new(f, 0.0)).collect();
+        let excitation = Excitation {
+            force: vec![(0, f0), (1, f1)],
+            imposed_dofs: self.vessel.fixed.clone(),
+            imposed: vec![],
+        };
+        HbmProblem::new(
+            Arc::new(self.vessel.linear.clone()),
+            self.elements.clone(),
+            &excitation,
+            self.settings(),
+        )
+        .map_err(|e| VesselError::input("analysis", e.to_string()))
+    }
+
+    /// The response at one sea state (`omega` rad/s, wave `amplitude` m). The static state (gravity,
+    /// buoyancy, pretension, clearances, contact) is solved first and starts the periodic solve.
+    pub fn run(&self, omega: f64, amplitude: f64) -> Result<RunResult> {
+        if !(omega.is_finite() && omega > 0.0) {
+            return Err(VesselError::input(
+                "waves.omega",
+                format!("{omega} must be > 0"),
+            ));
+        }
+        if !(amplitude.is_finite() && amplitude >= 0.0) {
+            return Err(VesselError::input(
+                "waves.amplitude",
+                format!("{amplitude} must be >= 0"),
+            ));
+        }
+        let h = self.settings().harmonics;
+        let n = self.vessel.assembly.dofs.len();
+        let linear = self.elements.is_empty();
+        let (coef, stat, newton) = if linear {
+            // No contact corrections: Z_0 q_0 = f_0 and Z_1 q_1 = f_1 directly.
+            let solver =
+                shipcargo_hbm::linear::LinearSolver::new(&self.vessel.linear, &self.vessel.fixed)
+                    .map_err(|e| VesselError::solve("coupled linear part", e))?;
+            let f0: Vec<C64> = self.static_load.iter().map(|&f| C64::new(f, 0.0)).collect();
+            let q0 = self.vessel.solve_harmonic(&solver, 0, omega, &f0)?;
+            let load = self.vessel.wave_load(omega)?;
+            let f1: Vec<C64> = load.nodal.iter().map(|f| f * amplitude).collect();
+            let q1 = self.vessel.solve_harmonic(&solver, 1, omega, &f1)?;
+            let mut coef = vec![0.0; n * (2 * h + 1)];
+            for i in 0..n {
+                coef[i] = q0[i].re;
+                coef[n + i] = q1[i].re;
+                coef[2 * n + i] = -q1[i].im;
+            }
+            let stat = coef[..n].to_vec();
+            (coef, stat, None)
+        } else {
+            let p = self.problem(omega, amplitude)?;
+            let err = |e: shipcargo_hbm::HbmError| match e {
+                shipcargo_hbm::HbmError::Input { .. } => {
+                    VesselError::input("analysis", e.to_string())
+                }
+                other => VesselError::solve(format!("harmonic balance at {omega} rad/s"), other),
+            };
+            let st = p.solve(omega, 0.0, None).map_err(err)?;
+            let stat = st.coefficients[..n].to_vec();
+            let x0 = st.unknowns.clone();
+            let sol = match p.solve(omega, 1.0, Some(&x0)) {
+                Ok(s) => s,
+                Err(_) => p.solve(omega, 1.0, None).map_err(err)?,
+            };
+            (sol.coefficients, stat, Some(sol.newton))
+        };
+        let static_saddles = self
+            .saddles
+            .iter()
+            .map(|c| {
+                let g = c.coordinate(stat[c.cargo_w], stat[c.hull_w]);
+                (c.name.clone(), c.force(g, linear) / c.count as f64)
+            })
+            .collect();
+        let v = &self.vessel;
+        let node = v
+            .assembly
+            .dofs
+            .node_at(v.hull, v.settings.origin)
+            .expect("reference node");
+        let w_ref = v.assembly.dofs.index(v.hull, node, Dof::W);
+        let t_ref = v.assembly.dofs.index(v.hull, node, Dof::Theta);
+        let (heave_cos, heave_sin) = dof_series(&coef, n, h, w_ref);
+        let (tc, ts) = dof_series(&coef, n, h, t_ref);
+        Ok(RunResult {
+            omega,
+            amplitude,
+            harmonics: h,
+            linear,
+            static_saddles,
+            saddles: self
+                .saddles
+                .iter()
+                .map(|c| contact_result(c, &coef, n, h, linear))
+                .collect(),
+            lashings: self
+                .lashings
+                .iter()
+                .map(|c| contact_result(c, &coef, n, h, linear))
+                .collect(),
+            heave_cos,
+            heave_sin,
+            pitch_cos: tc.into_iter().map(pitch_from_theta).collect(),
+            pitch_sin: ts.into_iter().map(pitch_from_theta).collect(),
+            newton,
+            coefficients: coef,
+        })
+    }
+}

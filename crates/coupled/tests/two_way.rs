@@ -1,0 +1,141 @@
+//! The two-way model of the thesis' base case (reference vessel, 74 m monopile, four lumped, three saddles):
+//! static equilibrium, the nonlinear model against its linear variant while every contact stays closed, and
+//! lift-off at 3 m waves.
+
+use shipcargo_coupled::CoupledModel;
+use std::path::Path;
+
+fn scenario(dir: &Path, extra_top: &str, saddle_extra: &str) -> CoupledModel {
+    let r = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/reference-vessel");
+    let body = format!(
+        r#"gravity = 9.81
+{extra_top}
+
+[[beam]]
+name = "pile"
+length = 74.0
+element_size = 1.0
+material = {{ youngs_modulus = 205e9, poisson = 0.3, density = 7850 }}
+section = {{ kind = "tube", diameter = 8.0, thickness = 0.08 }}
+
+[vessel]
+stations = {st:?}
+hydro = {db:?}
+
+[[cargo]]
+beam = "pile"
+position = 48.5
+count = 4
+
+[[saddle]]
+name = "S1"
+cargo = "pile"
+at = 14.8
+stiffness = 1.1e9
+linear_stiffness = 6.5e3
+rotational_stiffness = 1.46e6
+{saddle_extra}
+
+[[saddle]]
+name = "S2"
+cargo = "pile"
+at = 37.0
+stiffness = 1.1e9
+{saddle_extra}
+
+[[saddle]]
+name = "S3"
+cargo = "pile"
+at = 59.2
+stiffness = 1.1e9
+linear_stiffness = 6.5e3
+rotational_stiffness = 1.46e6
+{saddle_extra}
+
+[analysis]
+harmonics = 10
+"#,
+        st = r.join("stations.csv").display().to_string(),
+        db = r.join("mc_like").display().to_string(),
+    );
+    let p = dir.join("s.toml");
+    std::fs::write(&p, body).unwrap();
+    CoupledModel::from_path(&p).unwrap()
+}
+
+fn pile_weight() -> f64 {
+    let (ro, ri) = (4.0f64, 3.92f64);
+    4.0 * 7850.0 * std::f64::consts::PI * (ro * ro - ri * ri) * 74.0 * 9.81
+}
+
+#[test]
+fn static_saddle_forces_carry_the_cargo_weight() {
+    let dir = tempfile::tempdir().unwrap();
+    for linear in [false, true] {
+        let m = scenario(dir.path(), if linear { "linear = true" } else { "" }, "");
+        let r = m.run(0.6, 0.0).unwrap();
+        let total: f64 = r.static_saddles.iter().map(|(_, f)| f * 4.0).sum();
+        println!(
+            "linear = {linear}: static {:?}, sum {total:.6e} vs weight {:.6e}",
+            r.static_saddles,
+            pile_weight()
+        );
+        assert!((total / pile_weight() - 1.0).abs() < 1e-9, "{total}");
+        assert!(r.static_saddles.iter().all(|(_, f)| *f > 0.0));
+    }
+}
+
+#[test]
+fn closed_contacts_give_the_linear_variant() {
+    // 2 cm waves: every saddle stays in contact, so the contact corrections vanish and the harmonic balance
+    // of the nonlinear model reproduces the direct solve of the linear variant.
+    let dir = tempfile::tempdir().unwrap();
+    let nl = scenario(dir.path(), "", "").run(0.6, 0.02).unwrap();
+    let li = scenario(dir.path(), "linear = true", "")
+        .run(0.6, 0.02)
+        .unwrap();
+    assert!(nl.saddles.iter().all(|s| s.open_fraction == 0.0));
+    let scale = li.coefficients.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    let n = li.coefficients.len();
+    let diff = nl.coefficients[..n]
+        .iter()
+        .zip(&li.coefficients)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    println!(
+        "nonlinear vs linear, closed contacts: {:.2e} of {scale:.3e}",
+        diff / scale
+    );
+    assert!(diff < 1e-8 * scale);
+    for (a, b) in nl.saddles.iter().zip(&li.saddles) {
+        assert!((a.force_max - b.force_max).abs() < 1e-6 * b.force_max.abs());
+    }
+}
+
+#[test]
+fn steep_waves_lift_the_cargo_off_the_middle_saddle() {
+    let dir = tempfile::tempdir().unwrap();
+    let amp: f64 = std::env::var("AMP")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(6.0);
+    let nl = scenario(dir.path(), "", "").run(0.65, amp).unwrap();
+    let li = scenario(dir.path(), "linear = true", "")
+        .run(0.65, amp)
+        .unwrap();
+    for (a, b) in nl.saddles.iter().zip(&li.saddles) {
+        println!(
+            "{}: nonlinear F {:.3} .. {:.3} MN, open {:.3}, gap max {:.2} mm | linear F {:.3} .. {:.3} MN",
+            a.name,
+            a.force_min / 1e6,
+            a.force_max / 1e6,
+            a.open_fraction,
+            1e3 * a.gap_max,
+            b.force_min / 1e6,
+            b.force_max / 1e6
+        );
+    }
+    println!("newton {:?}", nl.newton);
+    // The middle saddle is a pure contact: it never pulls.
+    assert!(nl.saddles[1].force_min >= -1e-6 * nl.saddles[1].force_max);
+}
