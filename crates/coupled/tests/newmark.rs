@@ -1,0 +1,260 @@
+//! The two-way model with frozen hydrodynamic coefficients (a constant-coefficient time-domain model) by
+//! harmonic balance and by Newmark time integration of the same equations: a box hull carrying a pile on
+//! three saddles, waves steep enough to open the middle saddle. Newmark starts on the HBM orbit and must
+//! stay on it (the orbit is stable and the time integration is an independent solution of the equations).
+
+use num_complex::Complex64 as C64;
+use shipcargo_coupled::CoupledModel;
+use shipcargo_hbm::faer::Mat;
+use shipcargo_hbm::newmark::{HarmonicLoad, NewmarkSystem};
+use shipcargo_hbm::LinearPart;
+use std::path::Path;
+
+const RHO: f64 = 1025.0;
+const G: f64 = 9.81;
+const OMEGA: f64 = 0.8;
+
+fn box_scenario(dir: &Path, amplitude: f64) -> CoupledModel {
+    let (b, d) = (20.0f64, 5.0f64);
+    let m = RHO * b * d;
+    let mut st = String::from("x_m,breadth_m,draught_m,lightship_kg_per_m,ei_n_m2,ga_n\n");
+    for i in 0..=10 {
+        st += &format!("{},{b},{d},{m},5e11,1e11\n", -50.0 + 10.0 * i as f64);
+    }
+    std::fs::write(dir.join("st.csv"), st).unwrap();
+    let k = OMEGA * OMEGA / G;
+    let mut sec = String::from(
+        "# convention: exp(+iwt)\nomega_rad_s,x_from_m,x_to_m,a33_kg_per_m,b33_n_s_per_m2,f3_re_n_per_m2,f3_im_n_per_m2\n",
+    );
+    for i in 0..10 {
+        let x0 = -50.0 + 10.0 * i as f64;
+        // Froude-Krylov heave force of a head wave on a wall-sided strip: rho g b e^{-k d} e^{+i k x}
+        let f = C64::from_polar(RHO * G * b * (-k * d).exp(), k * (x0 + 5.0));
+        sec += &format!(
+            "{OMEGA},{x0},{},{},2e4,{},{}\n",
+            x0 + 10.0,
+            0.8 * m,
+            f.re,
+            f.im
+        );
+    }
+    std::fs::write(dir.join("sec.csv"), sec).unwrap();
+    let db = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/reference-vessel/mc_like");
+    let body = format!(
+        r#"gravity = 9.81
+rayleigh = {{ alpha = 0.0, beta = 2e-3 }}
+
+[[beam]]
+name = "pile"
+length = 40.0
+element_size = 4.0
+material = {{ youngs_modulus = 205e9, poisson = 0.3, density = 7850 }}
+section = {{ kind = "tube", diameter = 8.0, thickness = 0.08 }}
+
+[vessel]
+stations = "st.csv"
+hydro = {db:?}
+sections = "sec.csv"
+radiation = "sections"
+excitation = "sections"
+frequency_dependence = "frozen"
+element_size = 10.0
+
+[[cargo]]
+beam = "pile"
+position = 30.0
+
+[[saddle]]
+name = "S1"
+cargo = "pile"
+at = 8.0
+stiffness = 5e8
+linear_stiffness = 1e4
+
+[[saddle]]
+name = "S2"
+cargo = "pile"
+at = 20.0
+stiffness = 5e8
+
+[[saddle]]
+name = "S3"
+cargo = "pile"
+at = 32.0
+stiffness = 5e8
+linear_stiffness = 1e4
+
+[waves]
+omega = {OMEGA}
+amplitude = {amplitude}
+
+[analysis]
+harmonics = 40
+"#,
+        db = db.display().to_string()
+    );
+    std::fs::write(dir.join("s.toml"), body).unwrap();
+    CoupledModel::from_path(&dir.join("s.toml")).unwrap()
+}
+
+#[test]
+fn harmonic_balance_orbit_is_kept_by_newmark() {
+    let dir = tempfile::tempdir().unwrap();
+    let amplitude = 2.5;
+    let model = box_scenario(dir.path(), amplitude);
+    let r = model.run(OMEGA, amplitude).unwrap();
+    for s in &r.saddles {
+        println!(
+            "HBM {}: F {:.4} .. {:.4} MN, open {:.3}",
+            s.name,
+            s.force_min / 1e6,
+            s.force_max / 1e6,
+            s.open_fraction
+        );
+    }
+    assert!(
+        r.saddles[1].open_fraction > 0.05,
+        "the middle saddle must open"
+    );
+
+    // The same equations in the time domain on the free DOFs (frozen A, B: constant M, D, K).
+    let lin = &model.vessel.linear;
+    let n = lin.n_dof();
+    let free: Vec<usize> = (0..n).filter(|i| !model.vessel.fixed.contains(i)).collect();
+    let local: Vec<Option<usize>> = (0..n).map(|i| free.iter().position(|&f| f == i)).collect();
+    let nf = free.len();
+    let (mv, dv) = lin.harmonic_mass_damping(1, OMEGA);
+    let kv = lin.stiffness_values();
+    let (mut mm, mut dm, mut km) = (
+        Mat::<f64>::zeros(nf, nf),
+        Mat::<f64>::zeros(nf, nf),
+        Mat::<f64>::zeros(nf, nf),
+    );
+    let pat = lin.pattern();
+    for j in 0..n {
+        for p in pat.col_ptr()[j]..pat.col_ptr()[j + 1] {
+            let i = pat.row_idx()[p];
+            if let (Some(a), Some(b)) = (local[i], local[j]) {
+                mm[(a, b)] += mv[p];
+                dm[(a, b)] += dv[p];
+                km[(a, b)] += kv[p];
+            }
+        }
+    }
+    let elements = model
+        .elements
+        .iter()
+        .map(|e| {
+            let mut e = e.clone();
+            e.direction = free.iter().map(|&i| e.direction[i]).collect();
+            e
+        })
+        .collect();
+    let sys = NewmarkSystem {
+        mass: mm,
+        damping: dm,
+        stiffness: km,
+        elements,
+    };
+    let wave = model.vessel.wave_load(OMEGA).unwrap();
+    let load = HarmonicLoad {
+        omega: OMEGA,
+        mean: free.iter().map(|&i| model.static_load[i]).collect(),
+        harmonics: vec![(
+            1,
+            free.iter().map(|&i| amplitude * wave.nodal[i].re).collect(),
+            free.iter()
+                .map(|&i| -amplitude * wave.nodal[i].im)
+                .collect(),
+        )],
+    };
+    // Start on the HBM orbit at t = 0.
+    let h = r.harmonics;
+    let c = &r.coefficients;
+    let q0: Vec<f64> = free
+        .iter()
+        .map(|&i| c[i] + (1..=h).map(|k| c[(2 * k - 1) * n + i]).sum::<f64>())
+        .collect();
+    let v0: Vec<f64> = free
+        .iter()
+        .map(|&i| {
+            (1..=h)
+                .map(|k| k as f64 * OMEGA * c[(2 * k) * n + i])
+                .sum::<f64>()
+        })
+        .collect();
+    let steps = 2048;
+    let periods = 6;
+    let dt = std::f64::consts::TAU / OMEGA / steps as f64;
+    let mut hist: Vec<Vec<f64>> = Vec::new();
+    let mut step = 0;
+    sys.integrate(&load, &q0, &v0, dt, periods * steps, &mut |_, q| {
+        if step >= (periods - 1) * steps {
+            hist.push(q.to_vec());
+        }
+        step += 1;
+    })
+    .unwrap();
+    // Impacts ring the high modes (both solutions resolve them differently: H harmonics against the time
+    // step), so the forces are compared low-pass, through their harmonics 0..=5, and the open fraction raw.
+    let low = 5;
+    let lowpass = |c: &[f64], s: &[f64]| -> (f64, f64) {
+        let (mut hi, mut lo) = (f64::MIN, f64::MAX);
+        for j in 0..1024 {
+            let t = std::f64::consts::TAU * j as f64 / 1024.0;
+            let v = c[0]
+                + (1..=low)
+                    .map(|k| c[k] * (k as f64 * t).cos() + s[k] * (k as f64 * t).sin())
+                    .sum::<f64>();
+            hi = hi.max(v);
+            lo = lo.min(v);
+        }
+        (hi, lo)
+    };
+    for (s, hbm) in model.saddles.iter().zip(&r.saddles) {
+        let (ic, ih) = (local[s.cargo_w].unwrap(), local[s.hull_w].unwrap());
+        let f: Vec<f64> = hist[..steps]
+            .iter()
+            .map(|q| s.force(s.coordinate(q[ic], q[ih]), false) / s.count as f64)
+            .collect();
+        let (mut c, mut sn) = (vec![f.iter().sum::<f64>() / steps as f64], vec![0.0]);
+        for k in 1..=low {
+            let (mut a, mut b) = (0.0, 0.0);
+            for (j, v) in f.iter().enumerate() {
+                let t = k as f64 * std::f64::consts::TAU * j as f64 / steps as f64;
+                a += v * t.cos();
+                b += v * t.sin();
+            }
+            c.push(2.0 * a / steps as f64);
+            sn.push(2.0 * b / steps as f64);
+        }
+        let (nmax, nmin) = lowpass(&c, &sn);
+        let (hmax, hmin) = lowpass(&hbm.force_cos, &hbm.force_sin);
+        let range = hmax - hmin;
+        let (emax, emin) = ((nmax - hmax) / range, (nmin - hmin) / range);
+        let open = f.iter().filter(|&&v| v <= 1e-9 * range).count() as f64 / f.len() as f64;
+        println!(
+            "{}: low-pass F Newmark {:.4} .. {:.4} MN, HBM {:.4} .. {:.4} MN ({emax:+.1e} / {emin:+.1e} of the range); \
+             raw peak Newmark {:.4}, HBM {:.4} MN; open {open:.3} vs {:.3}",
+            s.name,
+            nmin / 1e6,
+            nmax / 1e6,
+            hmin / 1e6,
+            hmax / 1e6,
+            f.iter().cloned().fold(f64::MIN, f64::max) / 1e6,
+            hbm.force_max / 1e6,
+            hbm.open_fraction
+        );
+        assert!(
+            emax.abs() < 5e-3 && emin.abs() < 5e-3,
+            "{}: {emax} {emin}",
+            s.name
+        );
+        assert!(
+            (open - hbm.open_fraction).abs() < 0.02,
+            "{}: open {open} vs {}",
+            s.name,
+            hbm.open_fraction
+        );
+    }
+}
