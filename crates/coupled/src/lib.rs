@@ -2,17 +2,21 @@
 //! saddles and lashings as linear springs with nonlinear contact corrections, solved at a sea state by
 //! harmonic balance (two-way), and the linear variant (every contact a linear spring, tension allowed).
 //!
-//! This version: two-way and linear two-way at one sea state with the static contact state. One-way mode,
-//! stoppers, deck motion, saddle DOFs, sweeps and coupled modes are not here yet (they are rejected with a
+//! This version: two-way and linear two-way at one sea state with the static contact state, and coupled
+//! modes. One-way mode, stoppers, deck motion, saddle DOFs and sweeps are not here yet (they are rejected with a
 //! message naming the key). Equations: docs/coupled.md.
 
 // `!(x > 0.0)` is how a check that also rejects NaN reads most plainly.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
+// Sparse-pattern loops index values and row indices with the same position.
+#![allow(clippy::needless_range_loop)]
 
 pub mod config;
 pub mod model;
+pub mod modes;
 pub mod run;
 
 pub use config::{Mode, ScenarioTables};
 pub use model::{Contact, CoupledModel};
-pub use run::{ContactResult, RunResult};
+pub use modes::CoupledMode;
+pub use run::{BeamResult, ContactResult, RunResult};

@@ -31,6 +31,19 @@ pub struct ContactResult {
     pub open_fraction: f64,
 }
 
+/// Bending of one beam over a period (per item of a `count` for cargo).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BeamResult {
+    pub name: String,
+    /// Largest |M| over the period and the beam (N m) and where it occurs (m on the beam).
+    pub max_abs_moment: f64,
+    pub max_abs_moment_at: f64,
+    /// M c / I at that moment (Pa); None when the section has no fibre distance.
+    pub max_bending_stress: Option<f64>,
+    /// Largest deflection relative to the chord through the beam's ends (m).
+    pub max_deflection: f64,
+}
+
 /// The response at one sea state.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunResult {
@@ -47,6 +60,8 @@ pub struct RunResult {
     pub heave_sin: Vec<f64>,
     pub pitch_cos: Vec<f64>,
     pub pitch_sin: Vec<f64>,
+    pub cargo: Vec<BeamResult>,
+    pub hull: BeamResult,
     /// Newton report of the periodic solve (None for the linear variant, solved directly).
     pub newton: Option<NewtonReport>,
     /// All DOF coefficients, harmonic-major [Q0; Qc1; Qs1; ...] over n DOFs.
@@ -125,6 +140,89 @@ fn contact_result(ct: &Contact, coef: &[f64], n: usize, h: usize, linear: bool) 
         gap_cos,
         gap_sin,
         open_fraction: open as f64 / ns as f64,
+    }
+}
+
+/// Bending of beam number `beam` from the DOF coefficients: element-end moments from the element stiffness
+/// (sagging positive) per harmonic, sampled over the period; `items` divides forces and moments.
+fn beam_result(
+    asm: &shipcargo_beam::Assembly,
+    beam: usize,
+    coef: &[f64],
+    n: usize,
+    h: usize,
+    items: f64,
+) -> BeamResult {
+    let elems: Vec<&shipcargo_beam::Element> =
+        asm.elements.iter().filter(|e| e.beam == beam).collect();
+    let nb = 2 * h + 1;
+    // moment coefficients at every node (left element's right end; node 0 from the first element)
+    let mut nodes_x = vec![elems[0].x[0]];
+    let mut mc: Vec<Vec<f64>> = Vec::new();
+    let mut fibre: Vec<Option<f64>> = Vec::new();
+    let end = |e: &shipcargo_beam::Element, b: usize, row: usize| -> f64 {
+        (0..6)
+            .map(|c| e.stiffness[(row, c)] * coef[b * n + e.dofs[c]])
+            .sum::<f64>()
+    };
+    mc.push((0..nb).map(|b| -end(elems[0], b, 2)).collect());
+    let sec = |e: &shipcargo_beam::Element| {
+        e.properties
+            .section
+            .fibre
+            .map(|c| c / e.properties.section.inertia)
+    };
+    fibre.push(sec(elems[0]));
+    for e in &elems {
+        nodes_x.push(e.x[1]);
+        mc.push((0..nb).map(|b| end(e, b, 5)).collect());
+        fibre.push(sec(e));
+    }
+    // deflection relative to the chord through the end nodes
+    let bd = &asm.dofs.beams[beam];
+    let wdof: Vec<usize> = (0..bd.x.len())
+        .map(|i| asm.dofs.index(beam, i, Dof::W))
+        .collect();
+    let ns = fine_samples(h);
+    let (mut best, mut at, mut stress, mut defl) = (0.0f64, 0.0, None, 0.0f64);
+    let value = |series: &dyn Fn(usize) -> f64, tau: f64| -> f64 {
+        series(0)
+            + (1..=h)
+                .map(|k| {
+                    series(2 * k - 1) * (k as f64 * tau).cos()
+                        + series(2 * k) * (k as f64 * tau).sin()
+                })
+                .sum::<f64>()
+    };
+    for j in 0..ns {
+        let tau = std::f64::consts::TAU * j as f64 / ns as f64;
+        for (i, m) in mc.iter().enumerate() {
+            let v = value(&|b| m[b], tau) / items;
+            if v.abs() > best {
+                best = v.abs();
+                at = nodes_x[i];
+                // the section of a `count` beam is count times one item's, so M c / I of the lumped beam
+                // (v items / I) is one item's stress
+                stress = fibre[i].map(|cf| v.abs() * cf * items);
+            }
+        }
+        let w: Vec<f64> = wdof
+            .iter()
+            .map(|&d| value(&|b| coef[b * n + d], tau))
+            .collect();
+        let (x0, x1) = (bd.x[0], bd.x[bd.x.len() - 1]);
+        let (w0, w1) = (w[0], w[w.len() - 1]);
+        for (x, wi) in bd.x.iter().zip(&w) {
+            let chord = w0 + (w1 - w0) * (x - x0) / (x1 - x0);
+            defl = defl.max((wi - chord).abs());
+        }
+    }
+    BeamResult {
+        name: bd.name.clone(),
+        max_abs_moment: best,
+        max_abs_moment_at: at,
+        max_bending_stress: stress,
+        max_deflection: defl,
     }
 }
 
@@ -254,6 +352,15 @@ impl CoupledModel {
             heave_sin,
             pitch_cos: tc.into_iter().map(pitch_from_theta).collect(),
             pitch_sin: ts.into_iter().map(pitch_from_theta).collect(),
+            cargo: self
+                .cargo
+                .iter()
+                .map(|c| {
+                    let b = v.assembly.dofs.beam_index(&c.beam).expect("cargo beam");
+                    beam_result(&v.assembly, b, &coef, n, h, c.count as f64)
+                })
+                .collect(),
+            hull: beam_result(&v.assembly, v.hull, &coef, n, h, 1.0),
             newton,
             coefficients: coef,
         })

@@ -82,6 +82,16 @@ fn static_saddle_forces_carry_the_cargo_weight() {
         );
         assert!((total / pile_weight() - 1.0).abs() < 1e-9, "{total}");
         assert!(r.static_saddles.iter().all(|(_, f)| *f > 0.0));
+        // One pile's bending stress is its moment times c / I of one tube.
+        let c = &r.cargo[0];
+        let (ro, ri) = (4.0f64, 3.92f64);
+        let i1 = std::f64::consts::PI / 4.0 * (ro.powi(4) - ri.powi(4));
+        let s = c.max_bending_stress.unwrap();
+        println!(
+            "cargo: max |M| {:.4e} N m at {:.2} m, stress {:.4e} Pa, deflection {:.3e} m",
+            c.max_abs_moment, c.max_abs_moment_at, s, c.max_deflection
+        );
+        assert!((s / (c.max_abs_moment * ro / i1) - 1.0).abs() < 1e-12);
     }
 }
 
@@ -138,4 +148,25 @@ fn steep_waves_lift_the_cargo_off_the_middle_saddle() {
     println!("newton {:?}", nl.newton);
     // The middle saddle is a pure contact: it never pulls.
     assert!(nl.saddles[1].force_min >= -1e-6 * nl.saddles[1].force_max);
+}
+
+#[test]
+fn coupled_modes_share_energy_between_hull_and_cargo() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = scenario(dir.path(), "", "");
+    let modes = m.modes(8, shipcargo_vessel::ModeKind::Dry).unwrap();
+    for md in &modes {
+        println!(
+            "mode {}: {:.4} rad/s, hull energy {:.3}",
+            md.index, md.omega, md.hull_energy_fraction
+        );
+        assert!((0.0..=1.0 + 1e-12).contains(&md.hull_energy_fraction));
+    }
+    // The hydrostatic heave and pitch modes are hull modes; the piles' first bending on their saddles (about
+    // 25 rad/s on a rigid deck, thesis section 5.2) couples with the hull's 3- and 4-node modes: more than
+    // 40 % of those modes' energy is in the cargo.
+    assert!(modes[..2].iter().all(|m| m.hull_energy_fraction > 0.85));
+    assert!(modes
+        .iter()
+        .any(|m| m.omega > 15.0 && m.omega < 35.0 && m.hull_energy_fraction < 0.6));
 }
