@@ -4,6 +4,7 @@
 //! codes: 2 for bad input (a message naming the field and value), 1 for a failure of the computation.
 
 mod beam_cmd;
+mod coupled_cmd;
 mod error;
 mod hbm_cmd;
 mod hydro_cmd;
@@ -36,6 +37,10 @@ enum Command {
     Hydro(hydro_cmd::HydroArgs),
     /// The flexible hull in waves (scenario TOML): RAOs, dry and wet modes, still-water bending.
     Vessel(vessel_cmd::VesselArgs),
+    /// Ship-cargo scenario at one sea state: saddle forces, detachment, cargo and hull bending.
+    Run(coupled_cmd::RunArgs),
+    /// Coupled eigenfrequencies of a ship-cargo scenario (contacts closed), with the hull's energy share.
+    Modes(coupled_cmd::ModesArgs),
 }
 
 /// Piped into `head` or `less`, a command-line tool should end quietly when the reader goes away, as Unix
@@ -64,6 +69,8 @@ fn main() -> ExitCode {
         Command::Hbm(args) => hbm_cmd::run(&args),
         Command::Hydro(args) => hydro_cmd::run(&args),
         Command::Vessel(args) => vessel_cmd::run(&args),
+        Command::Run(args) => coupled_cmd::run(&args),
+        Command::Modes(args) => coupled_cmd::modes(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

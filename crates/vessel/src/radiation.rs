@@ -61,9 +61,11 @@ fn fill_failures(
                 let d = donor.scaled(s.max(0.0));
                 let got = d.heave_moments();
                 let rel = |a: f64, b: f64, scale: f64| (a - b) / scale.abs().max(f64::MIN_POSITIVE);
+                // FitError messages start with the quantity's name again
+                let why = why.strip_prefix(&format!("{quantity}: ")).unwrap_or(why);
                 notes.push(format!(
-                    "{quantity} at {:.4} rad/s: {why}; used the shape of {:.4} rad/s scaled to the target 33 value \
-                     (35 off by {:+.2e} of sqrt(|33 55|), 55 off by {:+.2e} relative)",
+                    "{quantity} at {:.4} rad/s not fitted ({why}); used the shape of {:.4} rad/s scaled to the \
+                     target 33 value (35 off by {:+.2e} of sqrt(|33 55|), 55 off by {:+.2e} relative)",
                     omega[i],
                     omega[j],
                     rel(got.m35, t.m35, (t.m33 * t.m55).abs().sqrt()),

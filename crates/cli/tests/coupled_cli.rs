@@ -1,0 +1,146 @@
+//! `shipcargo run` and `shipcargo modes` on the two-way example: JSON layout, static equilibrium, the linear
+//! variant, the HDF5 output, and bad input.
+
+mod common;
+use common::{json, run};
+
+const SCENARIO: &str = "data/examples/coupled/monopile-two-way.toml";
+
+#[test]
+fn run_prints_the_documented_json() {
+    let (code, out, err) = run(&["run", SCENARIO, "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v = json(&out);
+    for key in [
+        "mode",
+        "linear",
+        "omega",
+        "amplitude",
+        "harmonics",
+        "stable",
+        "static",
+        "saddles",
+        "cargo",
+        "hull",
+        "newton",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["mode"], "two-way");
+    assert_eq!(v["omega"], 0.6);
+    let h = v["harmonics"].as_u64().unwrap() as usize;
+    let s = &v["saddles"][1];
+    assert_eq!(s["name"], "S2");
+    assert_eq!(s["force_cos"].as_array().unwrap().len(), h + 1);
+    for key in [
+        "force_max",
+        "force_min",
+        "force_mean",
+        "gap_max",
+        "gap_min",
+        "gap_cos",
+        "gap_sin",
+        "open_fraction",
+    ] {
+        assert!(s.get(key).is_some(), "saddle {key}");
+    }
+    // The static saddle forces (per pile) carry one pile's weight.
+    let total: f64 = v["static"]["saddles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["force"].as_f64().unwrap())
+        .sum();
+    let weight = 7850.0 * std::f64::consts::PI * (16.0 - 3.92f64 * 3.92) * 74.0 * 9.81;
+    assert!((total / weight - 1.0).abs() < 1e-9, "{total} vs {weight}");
+    assert!(v["hull"]["heave_cos"].as_array().unwrap().len() == h + 1);
+    assert!(v["cargo"][0]["max_bending_stress"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn linear_variant_allows_tension_where_the_contact_opens() {
+    let args = [
+        "run",
+        SCENARIO,
+        "--omega",
+        "0.65",
+        "--amplitude",
+        "6",
+        "--json",
+    ];
+    let (code, out, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    let nl = json(&out);
+    let (code, out, _) = run(&[&args[..], &["--linear"]].concat());
+    assert_eq!(code, 0);
+    let li = json(&out);
+    assert_eq!(li["linear"], true);
+    let (fn_min, fl_min) = (
+        nl["saddles"][1]["force_min"].as_f64().unwrap(),
+        li["saddles"][1]["force_min"].as_f64().unwrap(),
+    );
+    assert!(fn_min.abs() < 1.0, "the contact only pushes: {fn_min}");
+    assert!(fl_min < -1e5, "the linear saddle pulls: {fl_min}");
+    assert!(nl["saddles"][1]["open_fraction"].as_f64().unwrap() > 0.1);
+}
+
+#[test]
+fn run_writes_hdf5_and_modes_print_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let h5 = dir.path().join("r.h5");
+    let (code, _, err) = run(&["run", SCENARIO, "--out", h5.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(std::fs::metadata(&h5).unwrap().len() > 1000);
+    let (code, out, err) = run(&["modes", SCENARIO, "--modes", "4", "--dry", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let m = json(&out);
+    let f = m["modes"][0]["hull_energy_fraction"].as_f64().unwrap();
+    assert!(f > 0.0 && f <= 1.0);
+}
+
+#[test]
+fn bad_scenarios_name_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = std::fs::read_to_string(common::root().join(SCENARIO))
+        .unwrap()
+        .replace(
+            "../../reference-vessel",
+            &common::root()
+                .join("data/reference-vessel")
+                .display()
+                .to_string(),
+        );
+    for (from, to, names) in [
+        (
+            "cargo = \"pile\"\nat = 37.0",
+            "cargo = \"pole\"\nat = 37.0",
+            vec!["saddle 'S2'.cargo", "pole"],
+        ),
+        ("at = 59.2", "at = 80.0", vec!["saddle 'S3'.at", "80"]),
+        (
+            "position = 48.5",
+            "position = 140.0",
+            vec!["position", "140"],
+        ),
+        (
+            "stiffness = 1.1e9\n\n[[saddle]]\nname = \"S3\"",
+            "stiffness = -1.0\n\n[[saddle]]\nname = \"S3\"",
+            vec!["saddle 'S2'.stiffness", "-1"],
+        ),
+        (
+            "gravity = 9.81",
+            "gravity = 9.81\nmode = \"one-way\"",
+            vec!["mode", "one-way"],
+        ),
+    ] {
+        assert!(base.contains(from), "{from}");
+        let p = dir.path().join("s.toml");
+        std::fs::write(&p, base.replace(from, to)).unwrap();
+        let (code, _, err) = run(&["run", p.to_str().unwrap()]);
+        assert_eq!(code, 2, "{to}: {err}");
+        let line = err.lines().find(|l| l.starts_with("error")).unwrap();
+        for n in names {
+            assert!(line.contains(n), "'{n}' not in {line}");
+        }
+    }
+}
