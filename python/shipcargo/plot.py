@@ -218,7 +218,28 @@ def bending_moment(
     return ax
 
 
+def saddle_forces(run: Any, linear: Any = None, ax: Any = None, samples: int = 400) -> Any:
+    """Saddle forces per item over one wave period (thesis fig. 6.12): the run solid, ``linear`` (the
+    same scenario's linear variant) dashed in the same colour; MN against t / T."""
+    ax = _axes(ax)
+    t = np.linspace(0.0, run.period, samples)
+    f = run.saddle_force(t) / 1e6
+    fl = linear.saddle_force(t) / 1e6 if linear is not None else None
+    for i, name in enumerate(run.saddle_names):
+        (line,) = ax.plot(t / run.period, f[i], "-", label=f"{name}")
+        if fl is not None:
+            ax.plot(t / run.period, fl[i], "--", color=line.get_color(), label=f"{name}, linear")
+    ax.axhline(0.0, color="0.6", lw=0.8)
+    ax.set_xlabel("time over the wave period t / T [-]")
+    ax.set_ylabel("saddle force per item [MN] (compression +)")
+    ax.set_title(f"ω = {run['omega']:g} rad/s, wave amplitude {run['amplitude']:g} m")
+    ax.grid(True, alpha=0.3)
+    ax.legend(ncol=2, fontsize=8)
+    return ax
+
+
 __all__ = [
+    "saddle_forces",
     "frequency_response",
     "hydro_coefficient",
     "rao",

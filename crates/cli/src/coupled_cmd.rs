@@ -4,12 +4,11 @@
 use crate::output::emit;
 use crate::{outln, CliError};
 use clap::{Args, ValueEnum};
-use serde_json::{json, Value};
-use shipcargo_coupled::{BeamResult, ContactResult, CoupledModel, RunResult};
-use shipcargo_store::ndarray::{Array1, Array2};
-use shipcargo_store::{AttrValue, Record, SolutionRecord};
-use shipcargo_vessel::{ModeKind, ScenarioText, VesselError};
-use std::collections::BTreeMap;
+use serde_json::json;
+use shipcargo_coupled::output::{solution_record, summary_json};
+use shipcargo_coupled::{CoupledModel, Mode};
+use shipcargo_store::Record;
+use shipcargo_vessel::{ModeKind, VesselError};
 use std::path::PathBuf;
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -75,125 +74,16 @@ fn build(
     mode: Option<ModeArg>,
     linear: bool,
 ) -> Result<CoupledModel, CliError> {
-    let mut s = ScenarioText::from_path(path).map_err(|e| err(path, e))?;
-    if let Some(m) = mode {
-        let v = match m {
-            ModeArg::TwoWay => "two-way",
-            ModeArg::OneWay => "one-way",
-        };
-        s.scenario
-            .insert("mode".into(), toml::Value::String(v.into()));
-    }
-    if linear {
-        s.scenario
-            .insert("linear".into(), toml::Value::Boolean(true));
-    }
-    let m = CoupledModel::from_scenario(&s).map_err(|e| err(path, e))?;
+    let mode = mode.map(|m| match m {
+        ModeArg::TwoWay => Mode::TwoWay,
+        ModeArg::OneWay => Mode::OneWay,
+    });
+    let m = CoupledModel::from_path_with(path, mode, linear.then_some(true))
+        .map_err(|e| err(path, e))?;
     for n in &m.vessel.notes {
         eprintln!("note: {n}");
     }
     Ok(m)
-}
-
-fn contact_json(c: &ContactResult) -> Value {
-    json!({
-        "name": c.name, "force_max": c.force_max, "force_min": c.force_min, "force_mean": c.force_mean,
-        "force_cos": c.force_cos, "force_sin": c.force_sin, "gap_max": c.gap_max, "gap_min": c.gap_min,
-        "gap_cos": c.gap_cos, "gap_sin": c.gap_sin, "open_fraction": c.open_fraction,
-    })
-}
-
-fn beam_json(b: &BeamResult) -> Value {
-    json!({
-        "name": b.name, "max_abs_moment": b.max_abs_moment, "max_abs_moment_at": b.max_abs_moment_at,
-        "max_bending_stress": b.max_bending_stress, "max_deflection": b.max_deflection,
-    })
-}
-
-/// The JSON summary of one run (docs/coupled.md, "Output").
-pub fn run_json(m: &CoupledModel, r: &RunResult) -> Value {
-    json!({
-        "mode": "two-way",
-        "linear": r.linear,
-        "omega": r.omega,
-        "amplitude": r.amplitude,
-        "harmonics": r.harmonics,
-        "stable": Value::Null,
-        "static": {"saddles": r.static_saddles.iter().map(|(n, f)| json!({"name": n, "force": f})).collect::<Vec<_>>()},
-        "saddles": r.saddles.iter().map(contact_json).collect::<Vec<_>>(),
-        "lashings": r.lashings.iter().map(contact_json).collect::<Vec<_>>(),
-        "cargo": r.cargo.iter().map(beam_json).collect::<Vec<_>>(),
-        "hull": {
-            "heave_cos": r.heave_cos, "heave_sin": r.heave_sin,
-            "pitch_cos": r.pitch_cos, "pitch_sin": r.pitch_sin,
-            "max_abs_moment": r.hull.max_abs_moment,
-            "max_abs_moment_at": r.hull.max_abs_moment_at - m.vessel.settings.origin,
-        },
-        "newton": match &r.newton {
-            Some(n) => json!({"iterations": n.iterations, "residual_norm": n.residual_norm, "last_step_norm": n.last_step_norm}),
-            None => json!({"iterations": 0, "residual_norm": 0.0, "direct": true}),
-        },
-    })
-}
-
-fn save(path: &std::path::Path, m: &CoupledModel, r: &RunResult) -> Result<(), CliError> {
-    let n = m.vessel.assembly.dofs.len();
-    let nb = 2 * r.harmonics + 1;
-    let coef = Array2::from_shape_fn((n, nb), |(i, b)| r.coefficients[b * n + i]);
-    let amplitude = Array1::from_shape_fn(n, |i| coef[(i, 1)].hypot(coef[(i, 2)]));
-    let ns = 64 * nb;
-    let peak = Array1::from_shape_fn(n, |i| {
-        (0..ns)
-            .map(|j| {
-                let t = std::f64::consts::TAU * j as f64 / ns as f64;
-                let v = coef[(i, 0)]
-                    + (1..=r.harmonics)
-                        .map(|k| {
-                            coef[(i, 2 * k - 1)] * (k as f64 * t).cos()
-                                + coef[(i, 2 * k)] * (k as f64 * t).sin()
-                        })
-                        .sum::<f64>();
-                v.abs()
-            })
-            .fold(0.0, f64::max)
-    });
-    let dofs = &m.vessel.assembly.dofs;
-    let names = (0..n)
-        .map(|g| match dofs.describe(g) {
-            Some((b, node, d)) => format!(
-                "{}:{:.6}:{}",
-                dofs.beams[b].name,
-                dofs.beams[b].x[node],
-                d.name()
-            ),
-            None => format!("dof{g}"),
-        })
-        .collect();
-    let mut settings = BTreeMap::new();
-    settings.insert("mode".into(), AttrValue::Text("two-way".into()));
-    settings.insert("linear".into(), AttrValue::Bool(r.linear));
-    settings.insert("wave_amplitude".into(), AttrValue::Float(r.amplitude));
-    settings.insert(
-        "summary_json".into(),
-        AttrValue::Text(run_json(m, r).to_string()),
-    );
-    let rec = SolutionRecord {
-        omega: r.omega,
-        coefficients: coef,
-        amplitude,
-        peak,
-        converged: true,
-        newton_iterations: r.newton.map_or(0, |n| n.iterations as u32),
-        residual_norm: r.newton.map_or(0.0, |n| n.residual_norm),
-        stable: None,
-        floquet_exponents: None,
-        harmonics: r.harmonics as u32,
-        samples: 0,
-        dof_names: Some(names),
-        settings,
-    };
-    rec.save(path)
-        .map_err(|e| CliError::failed(format!("--out {}: {e}", path.display())))
 }
 
 pub fn run(a: &RunArgs) -> Result<(), CliError> {
@@ -216,10 +106,12 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
     }
     let r = m.run(omega, amplitude).map_err(|e| err(&a.scenario, e))?;
     if let Some(p) = &a.out {
-        save(p, &m, &r)?;
+        solution_record(&m, &r)
+            .save(p)
+            .map_err(|e| CliError::failed(format!("--out {}: {e}", p.display())))?;
     }
     if a.json {
-        return emit(&(run_json(&m, &r).to_string() + "\n"));
+        return emit(&(summary_json(&m, &r).to_string() + "\n"));
     }
     let mut out = String::new();
     outln!(

@@ -14,6 +14,7 @@
 pub mod config;
 pub mod model;
 pub mod modes;
+pub mod output;
 pub mod run;
 
 pub use config::{Mode, ScenarioTables};

@@ -100,6 +100,27 @@ impl CoupledModel {
         Self::from_scenario(&s)
     }
 
+    /// Builds the scenario of a file with the file's `mode` and `linear` overridden where given.
+    pub fn from_path_with(
+        path: &std::path::Path,
+        mode: Option<Mode>,
+        linear: Option<bool>,
+    ) -> Result<Self> {
+        let mut s = ScenarioText::from_path(path)?;
+        if let Some(m) = mode {
+            let v = match m {
+                Mode::TwoWay => "two-way",
+                Mode::OneWay => "one-way",
+            };
+            s.scenario
+                .insert("mode".into(), toml::Value::String(v.into()));
+        }
+        if let Some(l) = linear {
+            s.scenario.insert("linear".into(), toml::Value::Boolean(l));
+        }
+        Self::from_scenario(&s)
+    }
+
     pub fn from_scenario(s: &ScenarioText) -> Result<Self> {
         let tables = ScenarioTables::from_scenario(s)?;
         let vf = s

@@ -9,6 +9,7 @@ mod beam;
 mod errors;
 mod hbm;
 mod hydro;
+mod scenario;
 mod vessel;
 
 use pyo3::prelude::*;
@@ -32,5 +33,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<beam::PyModal>()?;
     m.add_function(wrap_pyfunction!(vessel::vessel_load, m)?)?;
     m.add_class::<vessel::PyVessel>()?;
+    m.add_function(wrap_pyfunction!(scenario::scenario_load, m)?)?;
+    m.add_class::<scenario::PyScenario>()?;
+    m.add_class::<scenario::PyRun>()?;
     Ok(())
 }
