@@ -170,3 +170,41 @@ fn coupled_modes_share_energy_between_hull_and_cargo() {
         .iter()
         .any(|m| m.omega > 15.0 && m.omega < 35.0 && m.hull_energy_fraction < 0.6));
 }
+
+#[test]
+fn a_vanishing_cargo_leaves_the_hull_alone() {
+    // Pile density and stiffness scaled down by 1e6: the two-way hull response tends to the hull's own RAO.
+    let dir = tempfile::tempdir().unwrap();
+    let r = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/reference-vessel");
+    let body = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../data/examples/coupled/monopile-two-way.toml"),
+    )
+    .unwrap()
+    .replace("../../reference-vessel", &r.display().to_string())
+    .replace(
+        "youngs_modulus = 205e9, poisson = 0.3, density = 7850",
+        "youngs_modulus = 205e3, poisson = 0.3, density = 7.85e-3",
+    )
+    .replace("stiffness = 1.1e9", "stiffness = 1.1e3");
+    let p = dir.path().join("tiny.toml");
+    std::fs::write(&p, body).unwrap();
+    let m = CoupledModel::from_path(&p).unwrap();
+    let run = m.run(0.6, 2.0).unwrap();
+    let hull = shipcargo_vessel::Vessel::from_path(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../data/examples/vessel/reference-vessel.toml"),
+    )
+    .unwrap();
+    let rao = hull.rao(&[0.6]).unwrap()[0];
+    let heave = num_complex::Complex64::new(run.heave_cos[1], -run.heave_sin[1]) / 2.0;
+    let pitch = num_complex::Complex64::new(run.pitch_cos[1], -run.pitch_sin[1]) / 2.0;
+    let (eh, ep) = (
+        (heave - rao.heave).norm() / rao.heave.norm(),
+        (pitch - rao.pitch).norm() / rao.pitch.norm(),
+    );
+    println!(
+        "two-way hull with a vanishing cargo vs the hull alone: heave {eh:.2e}, pitch {ep:.2e}"
+    );
+    assert!(eh < 1e-4 && ep < 1e-4);
+}
