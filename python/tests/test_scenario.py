@@ -54,9 +54,8 @@ def test_hdf5_and_modes(tmp_path, steep):
 def test_bad_input():
     with pytest.raises(shipcargo.InputError):
         scenario.load(PATH, mode="sideways")
-    with pytest.raises(shipcargo.InputError) as e:
-        scenario.load(PATH, mode="one-way")
-    assert e.value.argument == "mode"
+    ow = scenario.load(PATH, mode="one-way").run()
+    assert ow["mode"] == "one-way"
     with pytest.raises(shipcargo.InputError) as e:
         scenario.load(PATH).run(omega=-1.0, amplitude=1.0)
     assert e.value.argument == "waves.omega"

@@ -80,7 +80,7 @@ fn build(
     });
     let m = CoupledModel::from_path_with(path, mode, linear.then_some(true))
         .map_err(|e| err(path, e))?;
-    for n in &m.vessel.notes {
+    for n in &m.notes() {
         eprintln!("note: {n}");
     }
     Ok(m)
@@ -111,12 +111,13 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
             .map_err(|e| CliError::failed(format!("--out {}: {e}", p.display())))?;
     }
     if a.json {
-        return emit(&(summary_json(&m, &r).to_string() + "\n"));
+        return emit(&(summary_json(&r).to_string() + "\n"));
     }
     let mut out = String::new();
     outln!(
         out,
-        "two-way{}, omega {omega} rad/s, wave amplitude {amplitude} m, H = {}",
+        "{}{}, omega {omega} rad/s, wave amplitude {amplitude} m, H = {}",
+        if r.one_way { "one-way" } else { "two-way" },
         if r.linear { " linear" } else { "" },
         r.harmonics
     );
@@ -154,7 +155,14 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
             1e3 * c.max_deflection
         );
     }
-    outln!(out, "hull: max |M| {:.4} MN m", r.hull.max_abs_moment / 1e6);
+    if let Some(h) = &r.hull {
+        outln!(
+            out,
+            "hull: max |M| {:.4} MN m at x = {:.2} m",
+            h.max_abs_moment / 1e6,
+            h.max_abs_moment_at
+        );
+    }
     if let Some(p) = &a.out {
         outln!(out, "written: {}", p.display());
     }
@@ -172,7 +180,8 @@ pub fn modes(a: &ModesArgs) -> Result<(), CliError> {
             )));
         }
     }
-    let m = build(&a.scenario, None, false)?;
+    // the coupled modes are the two-way system's, whatever the file's mode
+    let m = build(&a.scenario, Some(ModeArg::TwoWay), false)?;
     let kind = match (a.dry, a.omega) {
         (true, _) => ModeKind::Dry,
         (false, Some(w)) => ModeKind::Frozen(w),

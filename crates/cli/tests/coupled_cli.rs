@@ -85,6 +85,24 @@ fn linear_variant_allows_tension_where_the_contact_opens() {
 }
 
 #[test]
+fn one_way_mode_moves_the_bases_with_the_hull() {
+    let (code, out, err) = run(&["run", SCENARIO, "--mode", "one-way", "--json"]);
+    assert_eq!(code, 0, "{err}");
+    let v = json(&out);
+    assert_eq!(v["mode"], "one-way");
+    // static equilibrium of the cargo holds in one-way mode too
+    let total: f64 = v["static"]["saddles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["force"].as_f64().unwrap())
+        .sum();
+    let weight = 7850.0 * std::f64::consts::PI * (16.0 - 3.92f64 * 3.92) * 74.0 * 9.81;
+    assert!((total / weight - 1.0).abs() < 1e-9);
+    assert!(v["hull"]["max_abs_moment"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
 fn run_writes_hdf5_and_modes_print_json() {
     let dir = tempfile::tempdir().unwrap();
     let h5 = dir.path().join("r.h5");
@@ -129,8 +147,8 @@ fn bad_scenarios_name_the_field() {
         ),
         (
             "gravity = 9.81",
-            "gravity = 9.81\nmode = \"one-way\"",
-            vec!["mode", "one-way"],
+            "gravity = 9.81\n[[deck_motion]]\nsaddle = \"S1\"\ncos = 0.1",
+            vec!["deck_motion", "one-way"],
         ),
     ] {
         assert!(base.contains(from), "{from}");

@@ -97,6 +97,25 @@ pub struct LashingFile {
     pub law: LashingLaw,
 }
 
+/// Imposed vertical motion of one saddle's (or lashing's) base in one-way mode without a vessel:
+/// w(t) = cos cos(k w t) + sin sin(k w t), t = 0 where cos(w t) = 1. Harmonic 0 is a static offset
+/// (`cos`); harmonic 1 scales with the wave amplitude (the given values are per metre of amplitude).
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DeckMotionFile {
+    pub saddle: String,
+    #[serde(default = "one_usize")]
+    pub harmonic: usize,
+    #[serde(default)]
+    pub cos: f64,
+    #[serde(default)]
+    pub sin: f64,
+}
+
+fn one_usize() -> usize {
+    1
+}
+
 #[derive(Debug, Clone, Copy, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct WavesFile {
@@ -147,7 +166,7 @@ pub struct ScenarioTables {
     #[serde(default)]
     pub stopper: Vec<toml::Value>,
     #[serde(default)]
-    pub deck_motion: Vec<toml::Value>,
+    pub deck_motion: Vec<DeckMotionFile>,
     pub waves: Option<WavesFile>,
     #[serde(default)]
     pub analysis: AnalysisFile,

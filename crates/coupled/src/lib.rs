@@ -14,10 +14,11 @@
 pub mod config;
 pub mod model;
 pub mod modes;
+pub mod oneway;
 pub mod output;
 pub mod run;
 
 pub use config::{Mode, ScenarioTables};
-pub use model::{Contact, CoupledModel};
+pub use model::{Contact, CoupledModel, ModelSystem};
 pub use modes::CoupledMode;
 pub use run::{BeamResult, ContactResult, RunResult};

@@ -11,6 +11,7 @@
 //! gap -gap and stiffness -k (the regularised law is odd in the same way: f_r(u) - k u = f_r(-u)).
 
 use crate::config::{CargoFile, LashingLaw, Mode, SaddleFile, SaddleLaw, ScenarioTables};
+use crate::oneway::{Base, OneWaySystem};
 use shipcargo_beam::{At, Dof, Model};
 use shipcargo_hbm::{Law, NonlinearElement, Regularization};
 use shipcargo_vessel::{ScenarioText, Vessel, VesselError};
@@ -65,14 +66,23 @@ impl Contact {
     }
 }
 
-/// The assembled two-way scenario.
+/// The linear system behind a scenario.
+pub enum ModelSystem {
+    /// Hull and cargo in one linear part (the vessel crate's, with the cargo beams and springs in it).
+    TwoWay(Box<Vessel>),
+    /// The cargo with its bases moved by the hull or by `[[deck_motion]]`.
+    OneWay(Box<OneWaySystem>),
+}
+
+/// An assembled scenario.
 pub struct CoupledModel {
     pub tables: ScenarioTables,
-    pub vessel: Vessel,
+    pub system: ModelSystem,
     pub saddles: Vec<Contact>,
     pub lashings: Vec<Contact>,
     pub elements: Vec<NonlinearElement>,
-    /// Static load (all DOFs): gravity, buoyancy, pretension and the clearance terms of the closed springs.
+    /// Static load (all DOFs of the system): gravity, buoyancy, pretension and the clearance terms of the
+    /// closed springs.
     pub static_load: Vec<f64>,
     pub cargo: Vec<CargoFile>,
 }
@@ -91,6 +101,204 @@ fn non_negative(field: &str, v: f64) -> Result<()> {
     } else {
         Err(input(field, format!("{v} must be >= 0")))
     }
+}
+
+/// Checks the cargo and sea-fastening tables against the beam model; `hull` = (name, length) when there is
+/// a hull to put the cargo on.
+fn check_tables(model: &Model, t: &ScenarioTables, hull: Option<(&str, f64)>) -> Result<()> {
+    if t.cargo.is_empty() {
+        return Err(input("cargo", "the scenario has no [[cargo]]"));
+    }
+    let cargo_len = |beam: &str| model.beam(beam).map(|b| b.length);
+    for (i, c) in t.cargo.iter().enumerate() {
+        let f = format!("cargo[{i}]");
+        if hull.is_some_and(|h| h.0 == c.beam) {
+            return Err(input(
+                format!("{f}.beam"),
+                format!("'{}' is the hull", c.beam),
+            ));
+        }
+        if t.cargo[..i].iter().any(|o| o.beam == c.beam) {
+            return Err(input(
+                format!("{f}.beam"),
+                format!("'{}' is listed twice", c.beam),
+            ));
+        }
+        if c.count == 0 {
+            return Err(input(format!("{f}.count"), "must be at least 1"));
+        }
+        let len = cargo_len(&c.beam).ok_or_else(|| {
+            input(
+                format!("{f}.beam"),
+                format!("'{}' is not a [[beam]] of the file", c.beam),
+            )
+        })?;
+        if let Some((_, hl)) = hull {
+            if !(c.position.is_finite() && c.position >= 0.0 && c.position + len <= hl + 1e-9) {
+                return Err(input(
+                    format!("{f}.position"),
+                    format!(
+                        "{} m puts the cargo ({len} m long) off the hull (0 to {hl} m)",
+                        c.position
+                    ),
+                ));
+            }
+        }
+        if !t.saddle.iter().any(|s| s.cargo == c.beam) {
+            return Err(input(
+                "saddle",
+                format!("cargo '{}' has no [[saddle]]", c.beam),
+            ));
+        }
+    }
+    let on_cargo = |f: &str, beam: &str, at: f64| -> Result<()> {
+        if !t.cargo.iter().any(|c| c.beam == beam) {
+            return Err(input(
+                format!("{f}.cargo"),
+                format!("'{beam}' is not a [[cargo]] beam"),
+            ));
+        }
+        let len = cargo_len(beam).unwrap_or(0.0);
+        if !(at >= 0.0 && at <= len) {
+            return Err(input(
+                format!("{f}.at"),
+                format!("{at} m is off cargo '{beam}' (0 to {len} m)"),
+            ));
+        }
+        Ok(())
+    };
+    for (i, sd) in t.saddle.iter().enumerate() {
+        let f = format!("saddle '{}'", sd.name);
+        if t.saddle[..i].iter().any(|o| o.name == sd.name) {
+            return Err(input(
+                format!("saddle[{i}].name"),
+                format!("'{}' is used twice", sd.name),
+            ));
+        }
+        check_saddle(sd, &f)?;
+        on_cargo(&f, &sd.cargo, sd.at)?;
+    }
+    for (i, l) in t.lashing.iter().enumerate() {
+        let f = format!("lashing '{}'", l.name);
+        if t.lashing[..i].iter().any(|o| o.name == l.name)
+            || t.saddle.iter().any(|o| o.name == l.name)
+        {
+            return Err(input(
+                format!("lashing[{i}].name"),
+                format!("'{}' is used twice", l.name),
+            ));
+        }
+        positive(&format!("{f}.stiffness"), l.stiffness)?;
+        non_negative(&format!("{f}.pretension"), l.pretension)?;
+        on_cargo(&f, &l.cargo, l.at)?;
+        if let Some((_, hl)) = hull {
+            if !(l.hull_at >= 0.0 && l.hull_at <= hl) {
+                return Err(input(
+                    format!("{f}.hull_at"),
+                    format!("{} m is off the hull (0 to {hl} m)", l.hull_at),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `count` identical items moving together: one beam with count times the section and mass.
+pub(crate) fn scale_counts(model: &mut Model, t: &ScenarioTables) {
+    for c in &t.cargo {
+        if let Some(b) = model.beams.iter_mut().find(|b| b.name == c.beam) {
+            let n = c.count as f64;
+            for seg in &mut b.segments {
+                let p = &mut seg.properties;
+                p.section.area *= n;
+                p.section.inertia *= n;
+                p.section.shear_area = p.section.shear_area.map(|a| a * n);
+                p.nonstructural_mass *= n;
+            }
+        }
+    }
+}
+
+/// The contacts of the tables; `base(i, saddle)` gives the deck-side DOF of saddle/lashing i,
+/// `cargo_w(beam, x)` the cargo's w DOF. Adds the clearance and pretension terms to `static_load` and, unless
+/// linear, the nonlinear corrections to `elements`.
+fn contacts(
+    t: &ScenarioTables,
+    cargo_w: impl Fn(&str, f64) -> usize,
+    base: impl Fn(usize, bool) -> usize,
+    static_load: &mut [f64],
+    elements: &mut Vec<NonlinearElement>,
+) -> (Vec<Contact>, Vec<Contact>) {
+    let n = static_load.len();
+    let count = |beam: &str| {
+        t.cargo
+            .iter()
+            .find(|c| c.beam == beam)
+            .map_or(1, |c| c.count)
+    };
+    let mut saddles = Vec::new();
+    for (i, sd) in t.saddle.iter().enumerate() {
+        let cnt = count(&sd.cargo);
+        let k = cnt as f64 * sd.stiffness;
+        let law = match sd.law {
+            SaddleLaw::Linear => None,
+            SaddleLaw::Unilateral => Some(Law::Unilateral { stiffness: k }),
+            SaddleLaw::Regularized => Some(Law::RegularizedUnilateral {
+                stiffness: k,
+                form: Regularization::Tanh,
+                parameter: sd.regularization.expect("checked"),
+            }),
+        };
+        let mut c = Contact {
+            name: sd.name.clone(),
+            cargo_w: cargo_w(&sd.cargo, sd.at),
+            hull_w: base(i, true),
+            stiffness: k,
+            parallel: cnt as f64 * sd.linear_stiffness.unwrap_or(0.0),
+            gap: sd.gap,
+            law,
+            element: None,
+            count: cnt,
+            saddle: true,
+        };
+        // The closed spring k (g - gap): its clearance term k gap along W is a static load.
+        static_load[c.hull_w] += k * sd.gap;
+        static_load[c.cargo_w] -= k * sd.gap;
+        if !t.linear {
+            c.element = push_complement(elements, &c, n);
+        }
+        saddles.push(c);
+    }
+    let mut lashings = Vec::new();
+    for (i, l) in t.lashing.iter().enumerate() {
+        let cnt = count(&l.cargo);
+        let k = cnt as f64 * l.stiffness;
+        let t0 = cnt as f64 * l.pretension;
+        let mut c = Contact {
+            name: l.name.clone(),
+            cargo_w: cargo_w(&l.cargo, l.at),
+            hull_w: base(i, false),
+            stiffness: k,
+            parallel: 0.0,
+            // tension k (g + t0 / k): the pretension stretch is a negative gap
+            gap: -t0 / k,
+            law: match l.law {
+                LashingLaw::Linear => None,
+                LashingLaw::TensionOnly => Some(Law::Unilateral { stiffness: k }),
+            },
+            element: None,
+            count: cnt,
+            saddle: false,
+        };
+        // Pretension pulls the cargo down and the deck up.
+        static_load[c.cargo_w] -= t0;
+        static_load[c.hull_w] += t0;
+        if !t.linear {
+            c.element = push_complement(elements, &c, n);
+        }
+        lashings.push(c);
+    }
+    (saddles, lashings)
 }
 
 impl CoupledModel {
@@ -123,123 +331,111 @@ impl CoupledModel {
 
     pub fn from_scenario(s: &ScenarioText) -> Result<Self> {
         let tables = ScenarioTables::from_scenario(s)?;
-        let vf = s
-            .vessel()?
-            .ok_or_else(|| input("vessel", "the two-way model needs a [vessel] table"))?;
-        if tables.mode == Mode::OneWay {
+        if !tables.stopper.is_empty() {
             return Err(input(
-                "mode",
-                "\"one-way\" is not available in this version; use \"two-way\"",
+                "stopper",
+                "[[stopper]] is not available in this version",
             ));
         }
-        for (key, n) in [
-            ("stopper", tables.stopper.len()),
-            ("deck_motion", tables.deck_motion.len()),
-        ] {
-            if n > 0 {
-                return Err(input(
-                    key,
-                    format!("[[{key}]] is not available in this version"),
-                ));
+        let vf = s.vessel()?;
+        match tables.mode {
+            Mode::TwoWay => {
+                let vf =
+                    vf.ok_or_else(|| input("vessel", "the two-way model needs a [vessel] table"))?;
+                if !tables.deck_motion.is_empty() {
+                    return Err(input(
+                        "deck_motion",
+                        "[[deck_motion]] drives the one-way mode only",
+                    ));
+                }
+                Self::two_way(s, tables, vf)
+            }
+            Mode::OneWay => Self::one_way(s, tables, vf),
+        }
+    }
+
+    /// The vessel: the coupled system's own (two-way) or the one that moves the bases (one-way).
+    pub fn vessel(&self) -> Option<&Vessel> {
+        match &self.system {
+            ModelSystem::TwoWay(v) => Some(v),
+            ModelSystem::OneWay(o) => o.vessel.as_ref(),
+        }
+    }
+
+    /// The assembly that holds the cargo beams (with DOF numbers of the system).
+    pub fn cargo_assembly(&self) -> &shipcargo_beam::Assembly {
+        match &self.system {
+            ModelSystem::TwoWay(v) => &v.assembly,
+            ModelSystem::OneWay(o) => &o.cargo_assembly,
+        }
+    }
+
+    /// Remarks of the vessel build.
+    pub fn notes(&self) -> Vec<String> {
+        self.vessel().map(|v| v.notes.clone()).unwrap_or_default()
+    }
+
+    /// Name of global DOF `g` of the system: `beam:x:dof`, or `base NAME:w|theta` for a one-way base.
+    pub fn dof_name(&self, g: usize) -> String {
+        let dofs = &self.cargo_assembly().dofs;
+        if let Some((b, node, d)) = dofs.describe(g) {
+            return format!(
+                "{}:{:.6}:{}",
+                dofs.beams[b].name,
+                dofs.beams[b].x[node],
+                d.name()
+            );
+        }
+        if let ModelSystem::OneWay(o) = &self.system {
+            for b in &o.bases {
+                if b.w == g {
+                    return format!("base {}:w", b.name);
+                }
+                if b.theta == Some(g) {
+                    return format!("base {}:theta", b.name);
+                }
             }
         }
-        if tables.cargo.is_empty() {
-            return Err(input("cargo", "the scenario has no [[cargo]]"));
-        }
+        format!("dof{g}")
+    }
+
+    fn two_way(
+        s: &ScenarioText,
+        tables: ScenarioTables,
+        vf: shipcargo_vessel::VesselFile,
+    ) -> Result<Self> {
         let hull_name = vf
             .beam
             .clone()
             .or(vf.name.clone())
             .unwrap_or_else(|| "hull".into());
-        let cargo = tables.cargo.clone();
-        let saddles_in = tables.saddle.clone();
-        let lashings_in = tables.lashing.clone();
-        let count_of = |beam: &str| cargo.iter().find(|c| c.beam == beam).map(|c| c.count);
-        let position_of = |beam: &str| cargo.iter().find(|c| c.beam == beam).map(|c| c.position);
-        // Checks that need the model come inside `extend`, before assembly.
+        let t = &tables;
+        let position_of = |beam: &str| {
+            t.cargo
+                .iter()
+                .find(|c| c.beam == beam)
+                .map_or(0.0, |c| c.position)
+        };
+        let count_of = |beam: &str| {
+            t.cargo
+                .iter()
+                .find(|c| c.beam == beam)
+                .map_or(1.0, |c| c.count as f64)
+        };
         let extend = |model: &mut Model| -> Result<()> {
             let hull_len = model.beam(&hull_name).map(|b| b.length).expect("hull");
-            for (i, c) in cargo.iter().enumerate() {
-                let f = format!("cargo[{i}]");
-                if c.beam == hull_name {
-                    return Err(input(
-                        format!("{f}.beam"),
-                        format!("'{}' is the hull", c.beam),
-                    ));
-                }
-                if cargo[..i].iter().any(|o| o.beam == c.beam) {
-                    return Err(input(
-                        format!("{f}.beam"),
-                        format!("'{}' is listed twice", c.beam),
-                    ));
-                }
-                if c.count == 0 {
-                    return Err(input(format!("{f}.count"), "must be at least 1"));
-                }
-                let b = model
-                    .beams
-                    .iter_mut()
-                    .find(|b| b.name == c.beam)
-                    .ok_or_else(|| {
-                        input(
-                            format!("{f}.beam"),
-                            format!("'{}' is not a [[beam]] of the file", c.beam),
-                        )
-                    })?;
-                if !(c.position.is_finite()
-                    && c.position >= 0.0
-                    && c.position + b.length <= hull_len + 1e-9)
-                {
-                    return Err(input(
-                        format!("{f}.position"),
-                        format!(
-                            "{} m puts the cargo ({} m long) off the hull (0 to {hull_len} m)",
-                            c.position, b.length
-                        ),
-                    ));
-                }
-                // `count` identical items moving together: one beam with count times the section.
-                let n = c.count as f64;
-                for seg in &mut b.segments {
-                    let p = &mut seg.properties;
-                    p.section.area *= n;
-                    p.section.inertia *= n;
-                    p.section.shear_area = p.section.shear_area.map(|a| a * n);
-                    p.nonstructural_mass *= n;
-                }
-            }
-            let mut names: Vec<&str> = Vec::new();
-            for (i, sd) in saddles_in.iter().enumerate() {
-                let f = format!("saddle '{}'", sd.name);
-                if names.contains(&sd.name.as_str()) {
-                    return Err(input(
-                        format!("saddle[{i}].name"),
-                        format!("'{}' is used twice", sd.name),
-                    ));
-                }
-                names.push(&sd.name);
-                check_saddle(sd, &f)?;
-                let (n, pos) = match (count_of(&sd.cargo), position_of(&sd.cargo)) {
-                    (Some(n), Some(p)) => (n as f64, p),
-                    _ => {
-                        return Err(input(
-                            format!("{f}.cargo"),
-                            format!("'{}' is not a [[cargo]] beam", sd.cargo),
-                        ))
-                    }
-                };
-                let len = model.beam(&sd.cargo).map(|b| b.length).unwrap_or(0.0);
-                if !(sd.at >= 0.0 && sd.at <= len) {
-                    return Err(input(
-                        format!("{f}.at"),
-                        format!("{} m is off cargo '{}' (0 to {len} m)", sd.at, sd.cargo),
-                    ));
-                }
-                let (c, h) = (At::new(&sd.cargo, sd.at), At::new(&hull_name, pos + sd.at));
+            check_tables(model, t, Some((&hull_name, hull_len)))?;
+            scale_counts(model, t);
+            for (i, sd) in t.saddle.iter().enumerate() {
+                let n = count_of(&sd.cargo);
+                let (c, h) = (
+                    At::new(&sd.cargo, sd.at),
+                    At::new(&hull_name, position_of(&sd.cargo) + sd.at),
+                );
                 model.add_mesh_point(c.clone());
                 model.add_mesh_point(h.clone());
-                // The contact spring closed (see the module documentation), the parallel k_z, k_theta.
-                let k = n * sd.stiffness + n * sd.linear_stiffness.unwrap_or(0.0);
+                // The contact spring closed (module documentation) with the parallel k_z; k_theta; dashpot.
+                let k = n * (sd.stiffness + sd.linear_stiffness.unwrap_or(0.0));
                 model.add_link_spring(
                     format!("{} contact", sd.name),
                     h.clone(),
@@ -265,7 +461,7 @@ impl CoupledModel {
                         n * d,
                     );
                 }
-                if i == first_saddle_of(&saddles_in, &sd.cargo) {
+                if i == first_saddle_of(&t.saddle, &sd.cargo) {
                     // The cargo's surge: held to the deck at its first saddle (friction and stoppers are not
                     // modelled; the axial DOFs carry no load in head seas on a straight beam).
                     model.add_link_spring(
@@ -277,132 +473,188 @@ impl CoupledModel {
                     );
                 }
             }
-            for c in &cargo {
-                if !saddles_in.iter().any(|s| s.cargo == c.beam) {
-                    return Err(input(
-                        "saddle",
-                        format!("cargo '{}' has no [[saddle]]", c.beam),
-                    ));
-                }
-            }
-            for (i, l) in lashings_in.iter().enumerate() {
-                let f = format!("lashing '{}'", l.name);
-                if lashings_in[..i].iter().any(|o| o.name == l.name) {
-                    return Err(input(
-                        format!("lashing[{i}].name"),
-                        format!("'{}' is used twice", l.name),
-                    ));
-                }
-                positive(&format!("{f}.stiffness"), l.stiffness)?;
-                non_negative(&format!("{f}.pretension"), l.pretension)?;
-                let n = count_of(&l.cargo).ok_or_else(|| {
-                    input(
-                        format!("{f}.cargo"),
-                        format!("'{}' is not a [[cargo]] beam", l.cargo),
-                    )
-                })? as f64;
-                let len = model.beam(&l.cargo).map(|b| b.length).unwrap_or(0.0);
-                if !(l.at >= 0.0 && l.at <= len) {
-                    return Err(input(
-                        format!("{f}.at"),
-                        format!("{} m is off cargo '{}' (0 to {len} m)", l.at, l.cargo),
-                    ));
-                }
-                if !(l.hull_at >= 0.0 && l.hull_at <= hull_len) {
-                    return Err(input(
-                        format!("{f}.hull_at"),
-                        format!("{} m is off the hull (0 to {hull_len} m)", l.hull_at),
-                    ));
-                }
+            for l in &t.lashing {
                 let (c, h) = (At::new(&l.cargo, l.at), At::new(&hull_name, l.hull_at));
                 model.add_mesh_point(c.clone());
                 model.add_mesh_point(h.clone());
-                model.add_link_spring(format!("{} lashing", l.name), h, c, Dof::W, n * l.stiffness);
+                model.add_link_spring(
+                    format!("{} lashing", l.name),
+                    h,
+                    c,
+                    Dof::W,
+                    count_of(&l.cargo) * l.stiffness,
+                );
             }
             Ok(())
         };
         let vessel = Vessel::build(s, vf, extend)?;
         let dofs = &vessel.assembly.dofs;
         let w_at = |beam: &str, x: f64| dofs.dof_at(beam, x, Dof::W).expect("mesh point");
-        let n = dofs.len();
         let mut static_load = vessel.assembly.load.clone();
         let mut elements = Vec::new();
-        let mut saddles = Vec::new();
-        for sd in &tables.saddle {
-            let c = tables
-                .cargo
-                .iter()
-                .find(|c| c.beam == sd.cargo)
-                .expect("checked");
-            let cnt = c.count as f64;
-            let k = cnt * sd.stiffness;
-            let law = match sd.law {
-                SaddleLaw::Linear => None,
-                SaddleLaw::Unilateral => Some(Law::Unilateral { stiffness: k }),
-                SaddleLaw::Regularized => Some(Law::RegularizedUnilateral {
-                    stiffness: k,
-                    form: Regularization::Tanh,
-                    parameter: sd.regularization.expect("checked"),
-                }),
-            };
-            let mut contact = Contact {
-                name: sd.name.clone(),
-                cargo_w: w_at(&sd.cargo, sd.at),
-                hull_w: w_at(&vessel.hull_name, c.position + sd.at),
-                stiffness: k,
-                parallel: cnt * sd.linear_stiffness.unwrap_or(0.0),
-                gap: sd.gap,
-                law,
-                element: None,
-                count: c.count,
-                saddle: true,
-            };
-            // The closed spring k (g - gap): its clearance term k gap along W is a static load.
-            static_load[contact.hull_w] += k * sd.gap;
-            static_load[contact.cargo_w] -= k * sd.gap;
-            if !tables.linear {
-                contact.element = push_complement(&mut elements, &contact, n);
+        let base = |i: usize, saddle: bool| {
+            if saddle {
+                let sd = &t.saddle[i];
+                w_at(&vessel.hull_name, position_of(&sd.cargo) + sd.at)
+            } else {
+                w_at(&vessel.hull_name, t.lashing[i].hull_at)
             }
-            saddles.push(contact);
-        }
-        let mut lashings = Vec::new();
-        for l in &tables.lashing {
-            let c = tables
-                .cargo
-                .iter()
-                .find(|c| c.beam == l.cargo)
-                .expect("checked");
-            let cnt = c.count as f64;
-            let k = cnt * l.stiffness;
-            let t0 = cnt * l.pretension;
-            let mut contact = Contact {
-                name: l.name.clone(),
-                cargo_w: w_at(&l.cargo, l.at),
-                hull_w: w_at(&vessel.hull_name, l.hull_at),
-                stiffness: k,
-                parallel: 0.0,
-                // tension k (g + t0 / k): the pretension stretch is a negative gap
-                gap: -t0 / k,
-                law: match l.law {
-                    LashingLaw::Linear => None,
-                    LashingLaw::TensionOnly => Some(Law::Unilateral { stiffness: k }),
-                },
-                element: None,
-                count: c.count,
-                saddle: false,
-            };
-            // Pretension pulls the cargo down and the deck up.
-            static_load[contact.cargo_w] -= t0;
-            static_load[contact.hull_w] += t0;
-            if !tables.linear {
-                contact.element = push_complement(&mut elements, &contact, n);
-            }
-            lashings.push(contact);
-        }
+        };
+        let (saddles, lashings) = contacts(t, w_at, base, &mut static_load, &mut elements);
         Ok(CoupledModel {
             cargo: tables.cargo.clone(),
+            system: ModelSystem::TwoWay(Box::new(vessel)),
             tables,
-            vessel,
+            saddles,
+            lashings,
+            elements,
+            static_load,
+        })
+    }
+
+    fn one_way(
+        s: &ScenarioText,
+        tables: ScenarioTables,
+        vf: Option<shipcargo_vessel::VesselFile>,
+    ) -> Result<Self> {
+        let t = &tables;
+        if vf.is_none() && t.deck_motion.is_empty() {
+            return Err(input(
+                "mode",
+                "\"one-way\" needs a [vessel] table or [[deck_motion]] to move the saddle bases",
+            ));
+        }
+        let hull_name = vf.as_ref().map(|v| {
+            v.beam
+                .clone()
+                .or(v.name.clone())
+                .unwrap_or_else(|| "hull".into())
+        });
+        let mut table = s.model.clone();
+        if !table.contains_key("beam") {
+            table.insert("beam".into(), toml::Value::Array(vec![]));
+        }
+        let file: shipcargo_beam::schema::ModelFile = toml::Value::Table(table)
+            .try_into()
+            .map_err(|e: toml::de::Error| input("model", e.message().replace('\n', " ")))?;
+        let mut model = file.into_model().map_err(|e| input("model", e.message))?;
+        if !s.has_gravity {
+            model.gravity = 9.81;
+        }
+        check_tables(&model, t, None)?;
+        let mut cm = crate::oneway::cargo_model(&model, t, hull_name.as_deref());
+        scale_counts(&mut cm, t);
+        let cargo_asm = cm.assemble().map_err(|e| input("model", e.message))?;
+        let nc = cargo_asm.dofs.len();
+        let cdofs = cargo_asm.dofs.clone();
+        let w_at = |beam: &str, x: f64| cdofs.dof_at(beam, x, Dof::W).expect("mesh point");
+        let th_at = |beam: &str, x: f64| cdofs.dof_at(beam, x, Dof::Theta).expect("mesh point");
+        let position_of = |beam: &str| {
+            t.cargo
+                .iter()
+                .find(|c| c.beam == beam)
+                .map_or(0.0, |c| c.position)
+        };
+        let count_of = |beam: &str| {
+            t.cargo
+                .iter()
+                .find(|c| c.beam == beam)
+                .map_or(1.0, |c| c.count as f64)
+        };
+        // Bases: a deck w DOF per saddle and lashing (and theta for k_theta), numbered after the cargo's.
+        let mut bases = Vec::new();
+        let mut next = nc;
+        let mut springs = Vec::new();
+        for sd in &t.saddle {
+            let w = next;
+            next += 1;
+            let theta = sd.rotational_stiffness.filter(|&v| v > 0.0).map(|_| {
+                next += 1;
+                next - 1
+            });
+            let b = Base {
+                name: sd.name.clone(),
+                hull_x: position_of(&sd.cargo) + sd.at,
+                w,
+                theta,
+            };
+            let n = count_of(&sd.cargo);
+            springs.push((
+                w_at(&sd.cargo, sd.at),
+                b.w,
+                n * (sd.stiffness + sd.linear_stiffness.unwrap_or(0.0)),
+                n * sd.damping.unwrap_or(0.0),
+            ));
+            if let (Some(kt), Some(bt)) = (sd.rotational_stiffness, b.theta) {
+                springs.push((th_at(&sd.cargo, sd.at), bt, n * kt, 0.0));
+            }
+            bases.push(b);
+        }
+        for l in &t.lashing {
+            let b = Base {
+                name: l.name.clone(),
+                hull_x: l.hull_at,
+                w: next,
+                theta: None,
+            };
+            next += 1;
+            springs.push((
+                w_at(&l.cargo, l.at),
+                b.w,
+                count_of(&l.cargo) * l.stiffness,
+                0.0,
+            ));
+            bases.push(b);
+        }
+        let n = next;
+        let mut static_load = cargo_asm.load.clone();
+        static_load.resize(n, 0.0);
+        let mut elements = Vec::new();
+        let ns = t.saddle.len();
+        let base_of = |i: usize, saddle: bool| if saddle { bases[i].w } else { bases[ns + i].w };
+        let (saddles, lashings) = contacts(t, w_at, base_of, &mut static_load, &mut elements);
+        let vessel = match vf {
+            None => None,
+            Some(vf) => {
+                // The cargo's mass on the hull: at each saddle's deck point, the share its static reaction
+                // on a rigid deck carries (contacts closed).
+                let r = crate::oneway::rigid_deck_reactions(&cargo_asm, &saddles, &cargo_asm.load)?;
+                let g = if model.gravity > 0.0 {
+                    model.gravity
+                } else {
+                    9.81
+                };
+                let hull = hull_name.clone().expect("vessel");
+                let masses: Vec<(f64, f64)> = t
+                    .saddle
+                    .iter()
+                    .zip(&r)
+                    .map(|(sd, f)| (position_of(&sd.cargo) + sd.at, f / g))
+                    .collect();
+                let lash: Vec<f64> = t.lashing.iter().map(|l| l.hull_at).collect();
+                let cargo_beams: Vec<String> = t.cargo.iter().map(|c| c.beam.clone()).collect();
+                let v = Vessel::build(s, vf, |m: &mut Model| {
+                    // The hull alone: the cargo beams are the one-way cargo model's.
+                    crate::oneway::retain_beams(m, |b| !cargo_beams.iter().any(|c| c == b));
+                    let hl = m.beam(&hull).map(|b| b.length).expect("hull");
+                    check_tables(&model, t, Some((&hull, hl)))?;
+                    for &(x, mass) in &masses {
+                        m.add_mass(At::new(&hull, x), mass.max(0.0), 0.0);
+                    }
+                    for &x in &lash {
+                        m.add_mesh_point(At::new(&hull, x));
+                    }
+                    Ok(())
+                })?;
+                Some(v)
+            }
+        };
+        let deck_motion = t.deck_motion.clone();
+        let sys = OneWaySystem::new(cargo_asm, bases, &springs, vessel, deck_motion)?;
+        Ok(CoupledModel {
+            cargo: tables.cargo.clone(),
+            system: ModelSystem::OneWay(Box::new(sys)),
+            tables,
             saddles,
             lashings,
             elements,

@@ -2,7 +2,7 @@
 //! wet with the added mass frozen at a frequency, or wet self-consistent, with the share of each mode's
 //! kinetic energy that is in the hull (hull beam DOFs, its added mass included).
 
-use crate::model::CoupledModel;
+use crate::model::{CoupledModel, ModelSystem};
 use shipcargo_hbm::LinearPart;
 use shipcargo_vessel::{ModeKind, VesselError};
 
@@ -19,7 +19,13 @@ pub struct CoupledMode {
 
 impl CoupledModel {
     pub fn modes(&self, n: usize, kind: ModeKind) -> Result<Vec<CoupledMode>, VesselError> {
-        let v = &self.vessel;
+        // Coupled modes are those of the two-way system (every contact closed).
+        let ModelSystem::TwoWay(v) = &self.system else {
+            return Err(VesselError::input(
+                "mode",
+                "coupled modes need the two-way model (mode = \"two-way\")",
+            ));
+        };
         let modes = v.modes(n, kind)?;
         let mut hull = vec![false; v.assembly.dofs.len()];
         for (w, t, _) in v.hull_nodes() {

@@ -24,9 +24,9 @@ fn beam_json(b: &BeamResult) -> Value {
 }
 
 /// The JSON summary of one run (docs/coupled.md, "Output").
-pub fn summary_json(m: &CoupledModel, r: &RunResult) -> Value {
+pub fn summary_json(r: &RunResult) -> Value {
     json!({
-        "mode": "two-way",
+        "mode": if r.one_way { "one-way" } else { "two-way" },
         "linear": r.linear,
         "omega": r.omega,
         "amplitude": r.amplitude,
@@ -36,11 +36,14 @@ pub fn summary_json(m: &CoupledModel, r: &RunResult) -> Value {
         "saddles": r.saddles.iter().map(contact_json).collect::<Vec<_>>(),
         "lashings": r.lashings.iter().map(contact_json).collect::<Vec<_>>(),
         "cargo": r.cargo.iter().map(beam_json).collect::<Vec<_>>(),
-        "hull": {
-            "heave_cos": r.heave_cos, "heave_sin": r.heave_sin,
-            "pitch_cos": r.pitch_cos, "pitch_sin": r.pitch_sin,
-            "max_abs_moment": r.hull.max_abs_moment,
-            "max_abs_moment_at": r.hull.max_abs_moment_at - m.vessel.settings.origin,
+        "hull": match &r.hull {
+            Some(h) => json!({
+                "heave_cos": r.heave_cos, "heave_sin": r.heave_sin,
+                "pitch_cos": r.pitch_cos, "pitch_sin": r.pitch_sin,
+                "max_abs_moment": h.max_abs_moment,
+                "max_abs_moment_at": h.max_abs_moment_at,
+            }),
+            None => Value::Null,
         },
         "newton": match &r.newton {
             Some(n) => json!({"iterations": n.iterations, "residual_norm": n.residual_norm, "last_step_norm": n.last_step_norm}),
@@ -51,7 +54,7 @@ pub fn summary_json(m: &CoupledModel, r: &RunResult) -> Value {
 
 /// The run as the store's HDF5 solution record (all DOF harmonics, DOF names, the summary as an attribute).
 pub fn solution_record(m: &CoupledModel, r: &RunResult) -> SolutionRecord {
-    let n = m.vessel.assembly.dofs.len();
+    let n = r.coefficients.len() / (2 * r.harmonics + 1);
     let nb = 2 * r.harmonics + 1;
     let coef = Array2::from_shape_fn((n, nb), |(i, b)| r.coefficients[b * n + i]);
     let amplitude = Array1::from_shape_fn(n, |i| coef[(i, 1)].hypot(coef[(i, 2)]));
@@ -71,25 +74,17 @@ pub fn solution_record(m: &CoupledModel, r: &RunResult) -> SolutionRecord {
             })
             .fold(0.0, f64::max)
     });
-    let dofs = &m.vessel.assembly.dofs;
-    let names = (0..n)
-        .map(|g| match dofs.describe(g) {
-            Some((b, node, d)) => format!(
-                "{}:{:.6}:{}",
-                dofs.beams[b].name,
-                dofs.beams[b].x[node],
-                d.name()
-            ),
-            None => format!("dof{g}"),
-        })
-        .collect();
+    let names = (0..n).map(|g| m.dof_name(g)).collect();
     let mut settings = BTreeMap::new();
-    settings.insert("mode".into(), AttrValue::Text("two-way".into()));
+    settings.insert(
+        "mode".into(),
+        AttrValue::Text(if r.one_way { "one-way" } else { "two-way" }.into()),
+    );
     settings.insert("linear".into(), AttrValue::Bool(r.linear));
     settings.insert("wave_amplitude".into(), AttrValue::Float(r.amplitude));
     settings.insert(
         "summary_json".into(),
-        AttrValue::Text(summary_json(m, r).to_string()),
+        AttrValue::Text(summary_json(r).to_string()),
     );
     SolutionRecord {
         omega: r.omega,

@@ -1,11 +1,15 @@
 //! One sea state: the static state with contact, the periodic response by harmonic balance, and the
 //! summaries a naval architect reads (saddle forces over a period, detachment, cargo and hull moments).
 
-use crate::model::{Contact, CoupledModel};
+use crate::model::{Contact, CoupledModel, ModelSystem};
 use num_complex::Complex64 as C64;
 use shipcargo_beam::Dof;
+use shipcargo_hbm::faer::Mat;
+use shipcargo_hbm::linear::LinearSolver;
+use shipcargo_hbm::LinearPart;
 use shipcargo_hbm::{Excitation, HbmProblem, HbmSettings, NewtonReport};
 use shipcargo_vessel::hull::pitch_from_theta;
+use shipcargo_vessel::Vessel;
 use shipcargo_vessel::VesselError;
 use std::sync::Arc;
 
@@ -55,13 +59,17 @@ pub struct RunResult {
     pub static_saddles: Vec<(String, f64)>,
     pub saddles: Vec<ContactResult>,
     pub lashings: Vec<ContactResult>,
-    /// Heave (m) and pitch (rad, bow down) at the database reference point, per harmonic k = 0..H.
+    /// Heave (m) and pitch (rad, bow down) at the database reference point, per harmonic k = 0..H (empty
+    /// without a vessel).
     pub heave_cos: Vec<f64>,
     pub heave_sin: Vec<f64>,
     pub pitch_cos: Vec<f64>,
     pub pitch_sin: Vec<f64>,
+    /// One-way (bases moved by the hull or by the deck motion) or two-way.
+    pub one_way: bool,
     pub cargo: Vec<BeamResult>,
-    pub hull: BeamResult,
+    /// Bending of the hull (None in one-way mode without a vessel); `max_abs_moment_at` in database axes.
+    pub hull: Option<BeamResult>,
     /// Newton report of the periodic solve (None for the linear variant, solved directly).
     pub newton: Option<NewtonReport>,
     /// All DOF coefficients, harmonic-major [Q0; Qc1; Qs1; ...] over n DOFs.
@@ -242,23 +250,95 @@ impl CoupledModel {
         s
     }
 
+    /// The linear system, loads and imposed motions at wave frequency `omega` for a wave of `amplitude` m.
+    fn system(&self, omega: f64, amplitude: f64) -> Result<System> {
+        match &self.system {
+            ModelSystem::TwoWay(v) => {
+                let load = v.wave_load(omega)?;
+                let m = self.fixed_motion(v.fixed.len());
+                Ok(System {
+                    linear: Arc::new(v.linear.clone()),
+                    imposed: v.fixed.clone(),
+                    f0: self.static_load.iter().map(|&f| C64::new(f, 0.0)).collect(),
+                    f1: load.nodal.iter().map(|f| f * amplitude).collect(),
+                    q0: m.clone(),
+                    q1: m,
+                    hull: None,
+                })
+            }
+            ModelSystem::OneWay(o) => {
+                let ([q0, q1], hull) = o.base_motion(omega)?;
+                let n = o.n();
+                Ok(System {
+                    linear: Arc::new(o.linear.clone()),
+                    imposed: o.imposed.clone(),
+                    f0: self.static_load.iter().map(|&f| C64::new(f, 0.0)).collect(),
+                    f1: vec![C64::new(0.0, 0.0); n],
+                    q0,
+                    q1: q1.iter().map(|q| q * amplitude).collect(),
+                    hull: hull.map(|(sw, q1)| (sw, q1.iter().map(|q| q * amplitude).collect())),
+                })
+            }
+        }
+    }
+
+    fn fixed_motion(&self, n: usize) -> Vec<C64> {
+        vec![C64::new(0.0, 0.0); n]
+    }
+
     /// The harmonic balance problem at wave frequency `omega` for a wave of `amplitude` metres.
     pub fn problem(&self, omega: f64, amplitude: f64) -> Result<HbmProblem> {
-        let load = self.vessel.wave_load(omega)?;
-        let f1: Vec<C64> = load.nodal.iter().map(|f| f * amplitude).collect();
-        let f0: Vec<C64> = self.static_load.iter().map(|&f| C64::new(f, 0.0)).collect();
+        let sys = self.system(omega, amplitude)?;
+        self.problem_of(&sys)
+    }
+
+    fn problem_of(&self, sys: &System) -> Result<HbmProblem> {
         let excitation = Excitation {
-            force: vec![(0, f0), (1, f1)],
-            imposed_dofs: self.vessel.fixed.clone(),
-            imposed: vec![],
+            force: vec![(0, sys.f0.clone()), (1, sys.f1.clone())],
+            imposed_dofs: sys.imposed.clone(),
+            imposed: vec![(0, sys.q0.clone()), (1, sys.q1.clone())],
         };
         HbmProblem::new(
-            Arc::new(self.vessel.linear.clone()),
+            sys.linear.clone(),
             self.elements.clone(),
             &excitation,
             self.settings(),
         )
         .map_err(|e| VesselError::input("analysis", e.to_string()))
+    }
+
+    /// Z_k q = f on the free DOFs with the imposed DOFs at `qo` (in the order of `imposed`).
+    fn direct(
+        &self,
+        sys: &System,
+        k: usize,
+        omega: f64,
+        f: &[C64],
+        qo: &[C64],
+    ) -> Result<Vec<C64>> {
+        let solver = LinearSolver::new(sys.linear.as_ref(), &sys.imposed)
+            .map_err(|e| VesselError::solve("linear part", e))?;
+        let fac = solver
+            .factor(sys.linear.as_ref(), k, omega)
+            .map_err(|e| VesselError::solve(format!("linear part at {omega} rad/s"), e))?;
+        let free = solver.free().to_vec();
+        let mut zq = vec![C64::new(0.0, 0.0); free.len()];
+        solver.apply_co(&fac, false, qo, &mut zq);
+        let mut rhs = Mat::<C64>::zeros(free.len(), 1);
+        for (i, &g) in free.iter().enumerate() {
+            rhs[(i, 0)] = f[g] - zq[i];
+        }
+        solver
+            .solve(&fac, &mut rhs)
+            .map_err(|e| VesselError::solve(format!("linear part at {omega} rad/s"), e))?;
+        let mut q = vec![C64::new(0.0, 0.0); f.len()];
+        for (i, &g) in free.iter().enumerate() {
+            q[g] = rhs[(i, 0)];
+        }
+        for (i, &g) in solver.imposed().iter().enumerate() {
+            q[g] = qo[i];
+        }
+        Ok(q)
     }
 
     /// The response at one sea state (`omega` rad/s, wave `amplitude` m). The static state (gravity,
@@ -277,18 +357,13 @@ impl CoupledModel {
             ));
         }
         let h = self.settings().harmonics;
-        let n = self.vessel.assembly.dofs.len();
+        let sys = self.system(omega, amplitude)?;
+        let n = sys.linear.n_dof();
         let linear = self.elements.is_empty();
         let (coef, stat, newton) = if linear {
             // No contact corrections: Z_0 q_0 = f_0 and Z_1 q_1 = f_1 directly.
-            let solver =
-                shipcargo_hbm::linear::LinearSolver::new(&self.vessel.linear, &self.vessel.fixed)
-                    .map_err(|e| VesselError::solve("coupled linear part", e))?;
-            let f0: Vec<C64> = self.static_load.iter().map(|&f| C64::new(f, 0.0)).collect();
-            let q0 = self.vessel.solve_harmonic(&solver, 0, omega, &f0)?;
-            let load = self.vessel.wave_load(omega)?;
-            let f1: Vec<C64> = load.nodal.iter().map(|f| f * amplitude).collect();
-            let q1 = self.vessel.solve_harmonic(&solver, 1, omega, &f1)?;
+            let q0 = self.direct(&sys, 0, omega, &sys.f0, &sys.q0)?;
+            let q1 = self.direct(&sys, 1, omega, &sys.f1, &sys.q1)?;
             let mut coef = vec![0.0; n * (2 * h + 1)];
             for i in 0..n {
                 coef[i] = q0[i].re;
@@ -298,7 +373,7 @@ impl CoupledModel {
             let stat = coef[..n].to_vec();
             (coef, stat, None)
         } else {
-            let p = self.problem(omega, amplitude)?;
+            let p = self.problem_of(&sys)?;
             let err = |e: shipcargo_hbm::HbmError| match e {
                 shipcargo_hbm::HbmError::Input { .. } => {
                     VesselError::input("analysis", e.to_string())
@@ -322,21 +397,51 @@ impl CoupledModel {
                 (c.name.clone(), c.force(g, linear) / c.count as f64)
             })
             .collect();
-        let v = &self.vessel;
-        let node = v
-            .assembly
-            .dofs
-            .node_at(v.hull, v.settings.origin)
-            .expect("reference node");
-        let w_ref = v.assembly.dofs.index(v.hull, node, Dof::W);
-        let t_ref = v.assembly.dofs.index(v.hull, node, Dof::Theta);
-        let (heave_cos, heave_sin) = dof_series(&coef, n, h, w_ref);
-        let (tc, ts) = dof_series(&coef, n, h, t_ref);
+        // The hull: the coupled system's own DOFs (two-way) or the hull that moved the bases (one-way).
+        let hull_coef: Option<(&Vessel, Vec<f64>)> = match (&self.system, &sys.hull) {
+            (ModelSystem::TwoWay(v), _) => Some((v.as_ref(), coef.clone())),
+            (ModelSystem::OneWay(o), Some((sw, q1))) => {
+                let v = o
+                    .vessel
+                    .as_ref()
+                    .expect("hull motion comes from the vessel");
+                let nv = sw.len();
+                let mut c = vec![0.0; nv * (2 * h + 1)];
+                for i in 0..nv {
+                    c[i] = sw[i];
+                    c[nv + i] = q1[i].re;
+                    c[2 * nv + i] = -q1[i].im;
+                }
+                Some((v, c))
+            }
+            _ => None,
+        };
+        let (mut heave_cos, mut heave_sin, mut pitch_cos, mut pitch_sin, mut hull) =
+            (vec![], vec![], vec![], vec![], None);
+        if let Some((v, hc)) = &hull_coef {
+            let nv = v.assembly.dofs.len();
+            let node = v
+                .assembly
+                .dofs
+                .node_at(v.hull, v.settings.origin)
+                .expect("reference node");
+            let w_ref = v.assembly.dofs.index(v.hull, node, Dof::W);
+            let t_ref = v.assembly.dofs.index(v.hull, node, Dof::Theta);
+            (heave_cos, heave_sin) = dof_series(hc, nv, h, w_ref);
+            let (tc, ts) = dof_series(hc, nv, h, t_ref);
+            pitch_cos = tc.into_iter().map(pitch_from_theta).collect();
+            pitch_sin = ts.into_iter().map(pitch_from_theta).collect();
+            let mut b = beam_result(&v.assembly, v.hull, hc, nv, h, 1.0);
+            b.max_abs_moment_at -= v.settings.origin;
+            hull = Some(b);
+        }
+        let cargo_asm = self.cargo_assembly();
         Ok(RunResult {
             omega,
             amplitude,
             harmonics: h,
             linear,
+            one_way: matches!(self.system, ModelSystem::OneWay(_)),
             static_saddles,
             saddles: self
                 .saddles
@@ -350,19 +455,32 @@ impl CoupledModel {
                 .collect(),
             heave_cos,
             heave_sin,
-            pitch_cos: tc.into_iter().map(pitch_from_theta).collect(),
-            pitch_sin: ts.into_iter().map(pitch_from_theta).collect(),
+            pitch_cos,
+            pitch_sin,
             cargo: self
                 .cargo
                 .iter()
                 .map(|c| {
-                    let b = v.assembly.dofs.beam_index(&c.beam).expect("cargo beam");
-                    beam_result(&v.assembly, b, &coef, n, h, c.count as f64)
+                    let b = cargo_asm.dofs.beam_index(&c.beam).expect("cargo beam");
+                    beam_result(cargo_asm, b, &coef, n, h, c.count as f64)
                 })
                 .collect(),
-            hull: beam_result(&v.assembly, v.hull, &coef, n, h, 1.0),
+            hull,
             newton,
             coefficients: coef,
         })
     }
+}
+
+/// A linear part with its loads and imposed motions at one sea state.
+struct System {
+    linear: Arc<dyn LinearPart>,
+    imposed: Vec<usize>,
+    f0: Vec<C64>,
+    f1: Vec<C64>,
+    /// Imposed motion per harmonic 0 and 1, over `imposed`.
+    q0: Vec<C64>,
+    q1: Vec<C64>,
+    /// One-way with a vessel: its still-water displacement and wave response (times the amplitude).
+    hull: Option<(Vec<f64>, Vec<C64>)>,
 }

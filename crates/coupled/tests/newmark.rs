@@ -118,9 +118,10 @@ fn harmonic_balance_orbit_is_kept_by_newmark() {
     );
 
     // The same equations in the time domain on the free DOFs (frozen A, B: constant M, D, K).
-    let lin = &model.vessel.linear;
+    let vessel = model.vessel().unwrap();
+    let lin = &vessel.linear;
     let n = lin.n_dof();
-    let free: Vec<usize> = (0..n).filter(|i| !model.vessel.fixed.contains(i)).collect();
+    let free: Vec<usize> = (0..n).filter(|i| !vessel.fixed.contains(i)).collect();
     let local: Vec<Option<usize>> = (0..n).map(|i| free.iter().position(|&f| f == i)).collect();
     let nf = free.len();
     let (mv, dv) = lin.harmonic_mass_damping(1, OMEGA);
@@ -156,7 +157,7 @@ fn harmonic_balance_orbit_is_kept_by_newmark() {
         stiffness: km,
         elements,
     };
-    let wave = model.vessel.wave_load(OMEGA).unwrap();
+    let wave = vessel.wave_load(OMEGA).unwrap();
     let load = HarmonicLoad {
         omega: OMEGA,
         mean: free.iter().map(|&i| model.static_load[i]).collect(),

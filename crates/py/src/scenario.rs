@@ -59,7 +59,7 @@ impl PyScenario {
     }
     #[getter]
     fn notes(&self) -> Vec<String> {
-        self.model.vessel.notes.clone()
+        self.model.notes()
     }
 
     /// The response at one sea state.
@@ -145,7 +145,7 @@ pub struct PyRun {
 impl PyRun {
     /// The summary of `shipcargo run --json` (text; the Python side parses it).
     fn summary_json(&self) -> String {
-        summary_json(&self.model, &self.result).to_string()
+        summary_json(&self.result).to_string()
     }
 
     #[getter]
@@ -197,7 +197,7 @@ impl PyRun {
 impl PyRun {
     fn series<'py>(&self, py: Python<'py>, t: &[f64], force: bool) -> Bound<'py, PyArray2<f64>> {
         let r = &self.result;
-        let n = self.model.vessel.assembly.dofs.len();
+        let n = r.coefficients.len() / (2 * r.harmonics + 1);
         let h = r.harmonics;
         let at = |dof: usize, tt: f64| {
             let c = &r.coefficients;

@@ -1,0 +1,249 @@
+//! One-way mode (thesis eq. 5.4/5.7): the hull's motion, computed without the cargo's stiffness, is imposed
+//! at the saddle and lashing bases of a cargo model. The cargo model is the cargo beams plus one deck DOF per
+//! base (w, and theta where a saddle has k_theta), whose motion is imposed per harmonic; the contacts are the
+//! same closed springs with nonlinear corrections as in the two-way model (model.rs), now between a cargo
+//! node and a deck DOF.
+//!
+//! Deck motion: with a `[vessel]`, the hull alone carries the cargo's weight as point masses at the saddle
+//! deck points (each saddle the share of the cargo mass that its static reaction on a rigid deck carries);
+//! harmonic 0 is its still-water deflection, harmonic 1 its response to the wave per metre of amplitude.
+//! Without a vessel, `[[deck_motion]]` gives the motion of each base.
+
+use crate::config::{DeckMotionFile, ScenarioTables};
+use crate::model::Contact;
+use faer::sparse::SparseColMat;
+use num_complex::Complex64 as C64;
+use shipcargo_beam::{Assembly, At, Dof, Model};
+use shipcargo_hbm::linear::sparse_from_triplets;
+use shipcargo_hbm::ConstantMdk;
+use shipcargo_vessel::{Vessel, VesselError};
+
+/// A base (deck point) of the one-way cargo model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Base {
+    /// Saddle or lashing name.
+    pub name: String,
+    /// Position on the hull beam, m (with a vessel).
+    pub hull_x: f64,
+    /// Deck DOFs in the one-way system: w, and theta when a rotational spring is attached.
+    pub w: usize,
+    pub theta: Option<usize>,
+}
+
+/// The cargo model of one-way mode.
+pub struct OneWaySystem {
+    pub linear: ConstantMdk,
+    /// The cargo beams alone (for bending results), DOFs 0..n_cargo of the system.
+    pub cargo_assembly: Assembly,
+    pub bases: Vec<Base>,
+    /// Imposed DOFs (deck DOFs and the cargo's fixed DOFs), sorted.
+    pub imposed: Vec<usize>,
+    /// The hull that moves the bases (None: `[[deck_motion]]`).
+    pub vessel: Option<Vessel>,
+    pub deck_motion: Vec<DeckMotionFile>,
+}
+
+fn input(f: impl Into<String>, m: impl Into<String>) -> VesselError {
+    VesselError::input(f, m)
+}
+
+pub(crate) fn matrix_triplets(a: &SparseColMat<usize, f64>, out: &mut Vec<(usize, usize, f64)>) {
+    shipcargo_beam::assembly::for_each_entry(a, |i, j, v| out.push((i, j, v)));
+}
+
+impl OneWaySystem {
+    /// Number of DOFs of the system.
+    pub fn n(&self) -> usize {
+        shipcargo_hbm::LinearPart::n_dof(&self.linear)
+    }
+
+    /// Builds the cargo system from the cargo-only beam model (already scaled by `count`, with mesh points),
+    /// the contacts' springs and the bases. `springs`: (cargo DOF, base DOF, stiffness, damping).
+    pub(crate) fn new(
+        cargo_assembly: Assembly,
+        bases: Vec<Base>,
+        springs: &[(usize, usize, f64, f64)],
+        vessel: Option<Vessel>,
+        deck_motion: Vec<DeckMotionFile>,
+    ) -> Result<Self, VesselError> {
+        let nc = cargo_assembly.dofs.len();
+        let n = nc
+            + bases
+                .iter()
+                .map(|b| 1 + b.theta.is_some() as usize)
+                .sum::<usize>();
+        let (mut k, mut m, mut d) = (Vec::new(), Vec::new(), Vec::new());
+        matrix_triplets(&cargo_assembly.stiffness, &mut k);
+        matrix_triplets(&cargo_assembly.mass, &mut m);
+        matrix_triplets(&cargo_assembly.damping, &mut d);
+        for &(a, b, ks, ds) in springs {
+            for (t, v) in [(&mut k, ks), (&mut d, ds)] {
+                if v != 0.0 {
+                    t.extend([(a, a, v), (b, b, v), (a, b, -v), (b, a, -v)]);
+                }
+            }
+        }
+        let sp = |t: &[(usize, usize, f64)]| {
+            sparse_from_triplets(n, t).map_err(|e| VesselError::solve("one-way cargo model", e))
+        };
+        let linear = ConstantMdk::from_sparse(&sp(&m)?, &sp(&d)?, &sp(&k)?)
+            .map_err(|e| VesselError::solve("one-way cargo model", e))?;
+        let mut imposed: Vec<usize> = cargo_assembly.constraints.iter().map(|c| c.0).collect();
+        for b in &bases {
+            imposed.push(b.w);
+            imposed.extend(b.theta);
+        }
+        imposed.sort_unstable();
+        Ok(OneWaySystem {
+            linear,
+            cargo_assembly,
+            bases,
+            imposed,
+            vessel,
+            deck_motion,
+        })
+    }
+
+    /// Imposed displacement harmonics over `imposed` for k = 0 and k = 1 (per metre of wave amplitude) at
+    /// `omega`, and the vessel's own coefficients (static, unit-wave response) when there is a vessel.
+    #[allow(clippy::type_complexity)]
+    pub fn base_motion(
+        &self,
+        omega: f64,
+    ) -> Result<([Vec<C64>; 2], Option<(Vec<f64>, Vec<C64>)>), VesselError> {
+        let pos = |dof: usize| {
+            self.imposed
+                .iter()
+                .position(|&i| i == dof)
+                .expect("imposed")
+        };
+        let mut q = [
+            vec![C64::new(0.0, 0.0); self.imposed.len()],
+            vec![C64::new(0.0, 0.0); self.imposed.len()],
+        ];
+        match &self.vessel {
+            Some(v) => {
+                let sw = v
+                    .assembly
+                    .solve_static()
+                    .map_err(|e| VesselError::solve("one-way: hull still water", e))?
+                    .displacement;
+                let (q1, _) = v.response(omega)?;
+                for b in &self.bases {
+                    let dw = v
+                        .assembly
+                        .dofs
+                        .dof_at(&v.hull_name, b.hull_x, Dof::W)
+                        .expect("deck node");
+                    let dt = v
+                        .assembly
+                        .dofs
+                        .dof_at(&v.hull_name, b.hull_x, Dof::Theta)
+                        .expect("deck node");
+                    q[0][pos(b.w)] = C64::new(sw[dw], 0.0);
+                    q[1][pos(b.w)] = q1[dw];
+                    if let Some(t) = b.theta {
+                        q[0][pos(t)] = C64::new(sw[dt], 0.0);
+                        q[1][pos(t)] = q1[dt];
+                    }
+                }
+                Ok((q, Some((sw, q1))))
+            }
+            None => {
+                for (i, dm) in self.deck_motion.iter().enumerate() {
+                    let b = self
+                        .bases
+                        .iter()
+                        .find(|b| b.name == dm.saddle)
+                        .ok_or_else(|| {
+                            input(
+                                format!("deck_motion[{i}].saddle"),
+                                format!(
+                                    "'{}' is not a saddle or lashing of the scenario",
+                                    dm.saddle
+                                ),
+                            )
+                        })?;
+                    let z = C64::new(dm.cos, -dm.sin);
+                    match dm.harmonic {
+                        0 => q[0][pos(b.w)] += C64::new(dm.cos, 0.0),
+                        1 => q[1][pos(b.w)] += z,
+                        k => {
+                            return Err(input(
+                                format!("deck_motion[{i}].harmonic"),
+                                format!("{k}: harmonics 0 (static) and 1 (the wave frequency) are supported"),
+                            ))
+                        }
+                    }
+                }
+                Ok((q, None))
+            }
+        }
+    }
+}
+
+/// The cargo-only beam model: the file's beams without the hull, with mesh points at
+/// the saddle and lashing points and the cargo's surge held at its first saddle.
+pub(crate) fn cargo_model(model: &Model, tables: &ScenarioTables, hull: Option<&str>) -> Model {
+    let mut m = model.clone();
+    if let Some(h) = hull {
+        retain_beams(&mut m, |b| b != h);
+    }
+    for s in &tables.saddle {
+        m.add_mesh_point(At::new(&s.cargo, s.at));
+    }
+    for l in &tables.lashing {
+        m.add_mesh_point(At::new(&l.cargo, l.at));
+    }
+    for c in &tables.cargo {
+        if let Some(s) = tables.saddle.iter().find(|s| s.cargo == c.beam) {
+            m.add_prescribed(At::new(&c.beam, s.at), Dof::U, 0.0);
+        }
+    }
+    m
+}
+
+/// Keeps the beams whose name passes `keep`, and every spring, mass, load, support, ... that refers only to them.
+pub(crate) fn retain_beams(m: &mut Model, keep: impl Fn(&str) -> bool) {
+    m.beams.retain(|b| keep(&b.name));
+    m.masses.retain(|x| keep(&x.at.beam));
+    m.loads.retain(|x| keep(&x.at.beam));
+    m.springs
+        .retain(|s| keep(&s.a.beam) && s.b.as_ref().is_none_or(|b| keep(&b.beam)));
+    m.dampers
+        .retain(|s| keep(&s.a.beam) && s.b.as_ref().is_none_or(|b| keep(&b.beam)));
+    m.distributed_loads.retain(|x| keep(&x.beam));
+    m.foundations.retain(|x| keep(&x.beam));
+    m.supports.retain(|x| keep(&x.at.beam));
+    m.prescribed.retain(|x| keep(&x.at.beam));
+    m.mesh_points.retain(|x| keep(&x.beam));
+}
+
+/// Total vertical force of each contact on a rigid, fixed deck under the cargo's weight (contacts closed):
+/// the shares in which the cargo's mass is put on the hull.
+pub(crate) fn rigid_deck_reactions(
+    cargo: &Assembly,
+    contacts: &[Contact],
+    load: &[f64],
+) -> Result<Vec<f64>, VesselError> {
+    let mut asm = cargo.clone();
+    let n = asm.dofs.len();
+    let mut trip = Vec::new();
+    matrix_triplets(&asm.stiffness, &mut trip);
+    for c in contacts {
+        trip.push((c.cargo_w, c.cargo_w, c.stiffness + c.parallel));
+    }
+    let t: Vec<faer::sparse::Triplet<usize, usize, f64>> = trip
+        .iter()
+        .map(|&(i, j, v)| faer::sparse::Triplet::new(i, j, v))
+        .collect();
+    asm.stiffness = shipcargo_beam::assembly::sparse_from_triplets(n, &t);
+    asm.restraint_stiffness = asm.stiffness.clone();
+    let sol = asm
+        .solve_static_with_load(load)
+        .map_err(|e| VesselError::solve("one-way: cargo on a rigid deck", e))?;
+    Ok(contacts
+        .iter()
+        .map(|c| -(c.stiffness + c.parallel) * sol.displacement[c.cargo_w])
+        .collect())
+}

@@ -1,0 +1,155 @@
+//! One-way mode: bases moved by [[deck_motion]] (no vessel) against rigid-body dynamics, and one-way against
+//! two-way on a hull that is made stiffer and stiffer.
+
+use num_complex::Complex64 as C64;
+use shipcargo_coupled::CoupledModel;
+use std::path::Path;
+
+fn root() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+const PILE: &str = r#"
+gravity = 9.81
+[[beam]]
+name = "pile"
+length = 74.0
+element_size = 1.0
+material = { youngs_modulus = 205e9, poisson = 0.3, density = 7850 }
+section = { kind = "tube", diameter = 8.0, thickness = 0.08 }
+
+[[cargo]]
+beam = "pile"
+position = 48.5
+count = 4
+
+[[saddle]]
+name = "S1"
+cargo = "pile"
+at = 14.8
+stiffness = 1.1e9
+linear_stiffness = 6.5e3
+rotational_stiffness = 1.46e6
+
+[[saddle]]
+name = "S2"
+cargo = "pile"
+at = 37.0
+stiffness = 1.1e9
+
+[[saddle]]
+name = "S3"
+cargo = "pile"
+at = 59.2
+stiffness = 1.1e9
+linear_stiffness = 6.5e3
+rotational_stiffness = 1.46e6
+
+[analysis]
+harmonics = 8
+"#;
+
+#[test]
+fn heaving_deck_accelerates_the_cargo_as_a_rigid_body() {
+    // Every base heaves by Z cos(w t): far below the pile's first mode the saddles carry m w^2 Z in total.
+    let dir = tempfile::tempdir().unwrap();
+    let z = 0.5;
+    let mut body = format!("mode = \"one-way\"\n{PILE}");
+    for s in ["S1", "S2", "S3"] {
+        body += &format!("\n[[deck_motion]]\nsaddle = \"{s}\"\ncos = {z}\n");
+    }
+    let p = dir.path().join("d.toml");
+    std::fs::write(&p, body).unwrap();
+    let m = CoupledModel::from_path(&p).unwrap();
+    let omega = 0.6;
+    let r = m.run(omega, 1.0).unwrap();
+    let total: C64 = r
+        .saddles
+        .iter()
+        .map(|s| C64::new(s.force_cos[1], -s.force_sin[1]))
+        .sum::<C64>()
+        * 4.0;
+    let mass = 4.0 * 7850.0 * std::f64::consts::PI * (16.0 - 3.92f64 * 3.92) * 74.0;
+    // deck up by Z at t = 0: the cargo accelerates downwards, the saddles unload: -m w^2 Z on the cargo's
+    // support force (compression positive)
+    let want = -mass * omega * omega * z;
+    println!("sum of dynamic saddle forces {total:.6e} N vs -m w^2 Z = {want:.6e} N");
+    assert!((total.re / want - 1.0).abs() < 2e-3 && total.im.abs() < 1e-3 * want.abs());
+    // the static forces still carry the weight
+    let s: f64 = r.static_saddles.iter().map(|s| s.1 * 4.0).sum();
+    assert!((s / (mass * 9.81) - 1.0).abs() < 1e-9);
+}
+
+fn stiffened(dir: &Path, factor: f64) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(root().join("data/reference-vessel/stations.csv")).unwrap();
+    let mut header: Vec<String> = vec![];
+    let mut out = String::new();
+    for line in text.lines() {
+        if line.starts_with('#') {
+            out += line;
+        } else if header.is_empty() {
+            header = line.split(',').map(|s| s.trim().into()).collect();
+            out += line;
+        } else {
+            let v: Vec<String> = line
+                .split(',')
+                .zip(&header)
+                .map(|(v, h)| {
+                    if h == "ei_n_m2" || h == "ga_n" {
+                        format!("{:e}", v.parse::<f64>().unwrap() * factor)
+                    } else {
+                        v.into()
+                    }
+                })
+                .collect();
+            out += &v.join(",");
+        }
+        out.push('\n');
+    }
+    let p = dir.join(format!("st{factor}.csv"));
+    std::fs::write(&p, out).unwrap();
+    p
+}
+
+#[test]
+fn one_way_and_two_way_converge_as_the_hull_stiffens() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut diffs = vec![];
+    for factor in [1.0, 30.0, 1000.0] {
+        let st = stiffened(dir.path(), factor);
+        let body = format!(
+            "{PILE}\n[vessel]\nstations = {:?}\nhydro = {:?}\n",
+            st.display().to_string(),
+            root()
+                .join("data/reference-vessel/mc_like")
+                .display()
+                .to_string()
+        );
+        let p = dir.path().join("s.toml");
+        std::fs::write(&p, body).unwrap();
+        let two = CoupledModel::from_path_with(&p, None, Some(true))
+            .unwrap()
+            .run(0.6, 1.0)
+            .unwrap();
+        let one =
+            CoupledModel::from_path_with(&p, Some(shipcargo_coupled::Mode::OneWay), Some(true))
+                .unwrap()
+                .run(0.6, 1.0)
+                .unwrap();
+        // first-harmonic saddle forces (linear variants: no contact loss to blur the comparison)
+        let mut d: f64 = 0.0;
+        let mut scale: f64 = 0.0;
+        for (a, b) in two.saddles.iter().zip(&one.saddles) {
+            let (za, zb) = (
+                C64::new(a.force_cos[1], -a.force_sin[1]),
+                C64::new(b.force_cos[1], -b.force_sin[1]),
+            );
+            d = d.max((za - zb).norm());
+            scale = scale.max(za.norm());
+        }
+        println!("hull EI x {factor}: one-way vs two-way dynamic saddle forces differ by {:.2e} of the largest", d / scale);
+        diffs.push(d / scale);
+    }
+    assert!(diffs[1] < diffs[0] && diffs[2] < diffs[1], "{diffs:?}");
+    assert!(diffs[2] < 0.02, "{diffs:?}");
+}
