@@ -2,8 +2,8 @@
 //! saddles and lashings as linear springs with nonlinear contact corrections, solved at a sea state by
 //! harmonic balance (two-way), and the linear variant (every contact a linear spring, tension allowed).
 //!
-//! This version: two-way and linear two-way at one sea state with the static contact state, and coupled
-//! modes. One-way mode, stoppers, deck motion, saddle DOFs and sweeps are not here yet (they are rejected with a
+//! This version: two-way, one-way (oneway.rs) and their linear variants at one sea state with the static
+//! contact state, and coupled modes. Stoppers, saddle DOFs and sweeps are not here yet (they are rejected with a
 //! message naming the key). Equations: docs/coupled.md.
 
 // `!(x > 0.0)` is how a check that also rejects NaN reads most plainly.
