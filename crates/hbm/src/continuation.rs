@@ -6,6 +6,8 @@
 use crate::error::{HbmError, NewtonFailure};
 use crate::newton::{dense_solve, inf_norm_scaled, two_norm_scaled};
 use crate::problem::{Formulation, FrequencyData, HbmProblem, HbmSettings};
+use crate::profile::{self, Part, Timer, Timings};
+use crate::reduced::{BasisInfo, ReducedModel, ReductionSettings, StabilityMethod};
 use crate::stability::{self, Bifurcation};
 use faer::Mat;
 use serde::{Deserialize, Serialize};
@@ -41,8 +43,15 @@ pub struct ContinuationSettings {
     pub omega: Option<f64>,
     /// Fixed amplitude scale for frequency continuation (default 1).
     pub lambda: f64,
-    /// Compute Hill stability at every point.
+    /// Compute the stability of every point.
     pub stability: bool,
+    /// `shift_invert` (default: Hill's method on a reduced basis, exponents near the imaginary axis by
+    /// shift-invert Arnoldi; any model size) or `hill` (dense Hill matrix on all free DOFs, small models;
+    /// the reference).
+    pub stability_method: StabilityMethod,
+    /// Number of vibration modes of the reduced basis for `shift_invert` (default: the modes up to 3 times the
+    /// highest frequency of the sweep, 4 to 40; models up to 40 free DOFs use all DOFs).
+    pub stability_modes: Option<usize>,
     /// Corrector iterations before the step is halved.
     pub max_corrector_iterations: usize,
     /// Corrector tolerance on the scaled residual (default 1e-8: stiff contact models with hundreds of DOFs
@@ -70,6 +79,8 @@ impl Default for ContinuationSettings {
             omega: None,
             lambda: 1.0,
             stability: true,
+            stability_method: StabilityMethod::ShiftInvert,
+            stability_modes: None,
             max_corrector_iterations: 15,
             tolerance: 1e-8,
             fold_resolution: None,
@@ -209,6 +220,12 @@ pub struct Branch {
     pub termination: Termination,
     /// Why stability is missing, if it was asked for and could not be computed.
     pub stability_note: Option<String>,
+    /// The reduced basis of the `shift_invert` stability (None for dense Hill or without stability).
+    #[serde(default)]
+    pub stability_basis: Option<BasisInfo>,
+    /// Wall time per part of the computation (this thread).
+    #[serde(default)]
+    pub timings: Timings,
     pub wall_time_s: f64,
     pub total_newton_iterations: usize,
     /// Tangent reversals narrower than `continuation.fold_resolution`, left out of `folds`.
@@ -259,6 +276,13 @@ pub fn amplitudes_and_peaks(problem: &HbmProblem, coefficients: &[f64]) -> (Vec<
         peak[i] = s.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     }
     (amp, peak)
+}
+
+/// Stability method prepared for a branch.
+enum Engine {
+    /// The problem in the full formulation (dense Hill).
+    Hill(Box<HbmProblem>),
+    Reduced(Box<ReducedModel>),
 }
 
 struct Continuer<'a> {
@@ -347,6 +371,7 @@ pub fn continue_branch(
 ) -> Result<Branch, HbmError> {
     settings.validate()?;
     let t0 = Instant::now();
+    let prof0 = profile::snapshot();
     let par = settings.parameter;
     let fixed_omega = settings.omega.unwrap_or(0.0);
     let mut c = Continuer {
@@ -379,12 +404,38 @@ pub fn continue_branch(
     );
     let span = hi - lo;
 
-    let full = if settings.stability {
-        Some(problem.with_formulation(Formulation::Full)?)
+    let mut stability_note: Option<String> = None;
+    let mut stability_basis = None;
+    let engine = if settings.stability {
+        match settings.stability_method {
+            StabilityMethod::Hill => Some(Engine::Hill(Box::new(
+                problem.with_formulation(Formulation::Full)?,
+            ))),
+            StabilityMethod::ShiftInvert => {
+                let omega_max = match par {
+                    Parameter::Frequency => 1.1 * hi,
+                    Parameter::Amplitude => fixed_omega,
+                };
+                let red = ReductionSettings {
+                    modes: settings.stability_modes,
+                    ..Default::default()
+                };
+                let _t = Timer::start(Part::Stability);
+                match ReducedModel::new(problem, omega0, omega_max, &red) {
+                    Ok(m) => {
+                        stability_basis = Some(m.info().clone());
+                        Some(Engine::Reduced(Box::new(m)))
+                    }
+                    Err(e) => {
+                        stability_note = Some(format!("no stability: {e}"));
+                        None
+                    }
+                }
+            }
+        }
     } else {
         None
     };
-    let mut stability_note: Option<String> = None;
 
     let n = problem.n_unknowns();
     let mut y: Vec<f64> = first
@@ -407,6 +458,8 @@ pub fn continue_branch(
         stability_changes: Vec::new(),
         termination: Termination::MaxPoints,
         stability_note: None,
+        stability_basis: None,
+        timings: Timings::default(),
         wall_time_s: 0.0,
         total_newton_iterations: 0,
         minor_reversals: 0,
@@ -426,14 +479,25 @@ pub fn continue_branch(
         let (omega, lambda) = c.omega_lambda(p);
         let x: Vec<f64> = y[..n].iter().map(|v| v * c.xs).collect();
         let fd = c.fd(omega)?;
-        let coefficients = problem.recover(fd, &x, lambda);
-        let (amplitude, peak) = amplitudes_and_peaks(problem, &coefficients);
+        let (coefficients, amplitude, peak) = {
+            let _t = Timer::start(Part::Output);
+            let coefficients = problem.recover(fd, &x, lambda);
+            let (amplitude, peak) = amplitudes_and_peaks(problem, &coefficients);
+            (coefficients, amplitude, peak)
+        };
         let (mut stable, mut floquet) = (None, None);
         let mut stab_obj = None;
-        if let Some(full) = &full {
+        if let Some(engine) = &engine {
             if note.is_none() {
-                let q = problem.to_full_unknowns(fd, &x, lambda);
-                match stability::hill(full, fd, &q, lambda) {
+                let _t = Timer::start(Part::Stability);
+                let result = match engine {
+                    Engine::Hill(full) => {
+                        let q = problem.to_full_unknowns(fd, &x, lambda);
+                        stability::hill(full, fd, &q, lambda)
+                    }
+                    Engine::Reduced(m) => m.stability(problem, omega, &x, lambda),
+                };
+                match result {
                     Ok(s) => {
                         stable = Some(s.stable);
                         floquet = Some(s.exponents.clone());
@@ -491,6 +555,7 @@ pub fn continue_branch(
                             stable: false,
                             exponents: vec![],
                             critical: crit,
+                            search_radius: None,
                         }
                         .classify(prev.omega)
                     } else {
@@ -528,7 +593,9 @@ pub fn continue_branch(
     )? {
         branch.termination = Termination::Cancelled;
         branch.wall_time_s = t0.elapsed().as_secs_f64();
+        branch.timings = Timings::since(prof0, branch.wall_time_s);
         branch.stability_note = stability_note;
+        branch.stability_basis = stability_basis;
         keep_significant_folds(&mut branch);
         return Ok(branch);
     }
@@ -666,7 +733,9 @@ pub fn continue_branch(
         t = t_new;
     }
     branch.wall_time_s = t0.elapsed().as_secs_f64();
+    branch.timings = Timings::since(prof0, branch.wall_time_s);
     branch.stability_note = stability_note;
+    branch.stability_basis = stability_basis;
     keep_significant_folds(&mut branch);
     Ok(branch)
 }

@@ -31,6 +31,12 @@ pub trait LinearPart: Send + Sync {
     fn damping_values(&self) -> Option<Vec<f64>> {
         None
     }
+    /// Mass and viscous damping values on the pattern as seen by harmonic k at fundamental omega
+    /// (frequency-dependent parts: M + A(k omega), D + B(k omega)); None when the part has no such split.
+    fn mass_damping_at(&self, k: usize, omega: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+        let _ = (k, omega);
+        Some((self.mass_values()?, self.damping_values()?))
+    }
 }
 
 /// Constant M, D, K: Z_k = K - (k w)^2 M + i k w D.
@@ -294,6 +300,14 @@ impl LinearSolver {
     }
     pub fn imposed(&self) -> &[usize] {
         &self.imposed
+    }
+    /// Pattern of Z^cc (free DOFs, local indices).
+    pub fn cc_pattern(&self) -> &SymbolicSparseColMat<usize> {
+        &self.cc_pattern
+    }
+    /// For every entry of the Z^cc pattern, its index in the full values.
+    pub fn cc_map(&self) -> &[usize] {
+        &self.cc_map
     }
 
     /// Factorise Z_k^cc(omega).

@@ -78,6 +78,7 @@ pub(crate) fn is_well_conditioned(pivot: f64, threshold: f64) -> bool {
 }
 
 pub(crate) fn dense_solve(a: &Mat<f64>, b: &[f64]) -> Option<Vec<f64>> {
+    let _t = crate::profile::Timer::start(crate::profile::Part::LinearSolve);
     let n = b.len();
     // Column equilibration keeps the pivot test meaningful when unknowns have different units.
     let mut cs = vec![1.0; n];

@@ -10,6 +10,7 @@ use crate::error::HbmError;
 use crate::fourier::{default_samples, FourierBasis};
 use crate::linear::{HarmonicFactor, LinearPart, LinearSolver};
 use crate::newton::{self, NewtonReport, NewtonSettings};
+use crate::profile::{Part, Timer};
 use faer::Mat;
 use num_complex::Complex64 as C64;
 use serde::{Deserialize, Serialize};
@@ -308,6 +309,7 @@ impl HbmProblem {
                 format!("must be positive and finite, got {omega}"),
             ));
         }
+        let _t = Timer::start(Part::FrequencyData);
         let (nc, ne, no) = (
             self.n_free(),
             self.elements.len(),
@@ -421,6 +423,7 @@ impl HbmProblem {
 
     /// AFT of element `e` for its coordinate coefficients `g` (2H+1, including any base motion).
     pub fn element_aft(&self, e: usize, g: &[f64], omega: f64, jacobian: bool) -> ElementAft {
+        let _t = Timer::start(Part::Aft);
         let b = &self.basis;
         let (nn, nco) = (b.samples(), b.n_coef());
         let el = &self.elements[e];

@@ -34,6 +34,10 @@ pub struct Stability {
     pub exponents: Vec<(f64, f64)>,
     /// The exponent with the largest real part.
     pub critical: (f64, f64),
+    /// Shift-invert only: exponents were searched within this distance of the shift (all of them for the
+    /// dense method, None).
+    #[serde(default)]
+    pub search_radius: Option<f64>,
 }
 
 impl Stability {
@@ -61,15 +65,7 @@ pub fn hill(
     lambda: f64,
 ) -> Result<Stability, HbmError> {
     let lin = full.linear();
-    let (Some(mv), Some(dv)) = (lin.mass_values(), lin.damping_values()) else {
-        return Err(HbmError::input(
-            "stability",
-            "the linear part provides no constant mass/damping matrices for Hill's method",
-        ));
-    };
     let solver = full.linear_solver();
-    let m = solver.dense_cc_real(&mv);
-    let d = solver.dense_cc_real(&dv);
     let nc = full.n_free();
     let nco = full.basis().n_coef();
     let nx = nc * nco;
@@ -83,13 +79,30 @@ pub fn hill(
         ));
     }
     let omega = fd.omega;
+    // Harmonic block k uses M + A(k w) and D + B(k w) (frozen coefficients: the perturbation content
+    // near k w sees the hydrodynamic coefficients of k w; exact for constant M, D).
+    let h = full.harmonics();
+    let mut mk = Vec::with_capacity(h + 1);
+    let mut dk = Vec::with_capacity(h + 1);
+    for k in 0..=h {
+        let Some((mv, dv)) = lin.mass_damping_at(k, omega) else {
+            return Err(HbmError::input(
+                "stability",
+                "the linear part provides no mass/damping split (LinearPart::mass_damping_at) for Hill's method",
+            ));
+        };
+        mk.push(solver.dense_cc_real(&mv));
+        dk.push(solver.dense_cc_real(&dv));
+    }
+    let harmonic_of = |b: usize| b.div_ceil(2);
     let ev = full.eval_full(fd, q, lambda, true);
     let j = ev.jacobian.expect("requested");
     let afts = full.element_afts_full(q, omega, lambda);
-    // Ct = 2 Nabla (x) M + I (x) D + W A_v W^T
+    // Ct = 2 Nabla (x) M_k + I (x) D_k + W A_v W^T (Nabla couples only the cos/sin pair of one harmonic)
     let nab = full.basis().derivative_matrix(omega);
     let mut ct = Mat::<f64>::zeros(nx, nx);
     for b in 0..nco {
+        let (m, d) = (&mk[harmonic_of(b)], &dk[harmonic_of(b)]);
         for i in 0..nc {
             for jj in 0..nc {
                 ct[(b * nc + i, b * nc + jj)] += d[(i, jj)];
@@ -120,21 +133,25 @@ pub fn hill(
             }
         }
     }
-    // Mt^-1 applied blockwise: solve M X_b = rhs_b for every harmonic block b.
-    let lu = m.partial_piv_lu();
-    let u = lu.U();
-    let maxd = (0..nc).map(|i| u[(i, i)].abs()).fold(0.0, f64::max);
-    let mind = (0..nc)
-        .map(|i| u[(i, i)].abs())
-        .fold(f64::INFINITY, f64::min);
-    if !is_well_conditioned(mind, 1e-13 * maxd) {
-        return Err(HbmError::input("stability", "mass matrix of the free DOFs is singular (massless DOFs); Hill's method needs M invertible"));
+    // Mt^-1 applied blockwise: solve M_k X_b = rhs_b for every harmonic block b.
+    let mut lus = Vec::with_capacity(h + 1);
+    for m in &mk {
+        let lu = m.partial_piv_lu();
+        let u = lu.U();
+        let maxd = (0..nc).map(|i| u[(i, i)].abs()).fold(0.0, f64::max);
+        let mind = (0..nc)
+            .map(|i| u[(i, i)].abs())
+            .fold(f64::INFINITY, f64::min);
+        if !is_well_conditioned(mind, 1e-13 * maxd) {
+            return Err(HbmError::input("stability", "mass matrix of the free DOFs is singular (massless DOFs); Hill's method needs M invertible"));
+        }
+        lus.push(lu);
     }
     let minv_apply = |a: &Mat<f64>| -> Mat<f64> {
         let mut out = Mat::<f64>::zeros(nx, nx);
         for b in 0..nco {
             let mut blk = a.subrows(b * nc, nc).to_owned();
-            lu.solve_in_place(blk.as_mut());
+            lus[harmonic_of(b)].solve_in_place(blk.as_mut());
             out.subrows_mut(b * nc, nc).copy_from(&blk);
         }
         out
@@ -169,5 +186,6 @@ pub fn hill(
         stable: critical.re < tol,
         exponents: sel.iter().map(|z| (z.re, z.im)).collect(),
         critical: (critical.re, critical.im),
+        search_radius: None,
     })
 }

@@ -1,0 +1,635 @@
+//! Fast Hill stability for models of any size: Hill's method (Krack & Gross ch. 5.2; Lazarus & Thomas
+//! 2010) on a reduced basis of the free DOFs, with only the Floquet exponents nearest the imaginary axis
+//! computed by shift-invert Arnoldi instead of the dense eigenvalues of the whole Hill matrix.
+//!
+//! Why Hill and not a time-domain monodromy: the Hill exponents are the exact linearisation of the
+//! *truncated* harmonic balance, so they change sign where the HBM branch itself folds, and harmonic block
+//! k can use A(k w), B(k w) of a frequency-dependent linear part. A monodromy matrix of the variational
+//! equations along the reconstructed HBM orbit was tried and rejected: on the NLvib unilateral example
+//! (H = 21) the HBM orbit is ~2 % from the exact periodic orbit in velocity, the contact durations along it
+//! are off, and the multipliers contradict shooting at 40 of 162 points while Hill (H = 21) agrees with
+//! shooting (docs/hbm.md, "Stability").
+//!
+//! Hill pencil: `Q(lambda) = lambda^2 Mt + lambda Ct + J` on the harmonic-major coefficients (r per block)
+//! with `Mt = blockdiag(M_k)`, `Ct = 2 Nabla (x) M_k + blockdiag(D_k) + W A_v W^T` and J the harmonic
+//! balance Jacobian (block k uses `Z_k(w)` and `mass_damping_at(k, w)`). Its first-order form H has the
+//! shift-invert `(H - s)^-1 [v1; v2] = [x1; v1 + s x1]` with `Q(s) x1 = -Mt v2 - (Ct + s Mt) v1`, so one LU
+//! of the real matrix Q(s) (s = 0 unless J is singular, i.e. at an exact fold) serves all Arnoldi steps.
+//! Arnoldi (full re-orthogonalisation) converges to the eigenvalues nearest s first; those within the
+//! converged radius R that lie in the fundamental strip |Im| <= w/2 are the Floquet exponents (one per
+//! family lambda + i k w, selected by |Im| as in the dense method). The Krylov space grows until 2r
+//! exponents are found or R >= 2 w: an unstable exponent is missed only if |lambda| > R (its multiplier
+//! would exceed e^(2 pi R / w)); R is reported as `Stability::search_radius`.
+//!
+//! Reduced basis (only when the free DOFs exceed [`FULL_BASIS_LIMIT`]): the lowest modes of (K, M) plus the
+//! static modes `(K + sigma M)^-1 W` of the contact coordinates (residual flexibility, MacNeal/Rubin; the
+//! Craig-Bampton idea with free-interface modes), M-orthonormalised. The contact coordinates are
+//! reproduced exactly at zero frequency, so the stiffening of a closed contact is represented; modes above
+//! the cut-off enter quasi-statically. The shift sigma = omega_ref^2 makes the static modes exist for
+//! floating bodies (singular K). Models up to [`FULL_BASIS_LIMIT`] free DOFs use all DOFs: there the
+//! exponents are those of the dense Hill matrix.
+
+use crate::error::HbmError;
+use crate::linear::LinearSolver;
+use crate::newton::is_well_conditioned;
+use crate::problem::HbmProblem;
+use crate::stability::Stability;
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::{Lu as SparseLu, SymbolicLu};
+use faer::sparse::SparseColMatRef;
+use faer::{Mat, Side};
+use num_complex::Complex64 as C64;
+use serde::{Deserialize, Serialize};
+
+/// Up to this many free DOFs the fast Hill method uses all of them (no reduction: the dense Hill exponents).
+pub const FULL_BASIS_LIMIT: usize = 40;
+
+/// Which stability method the continuation uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum StabilityMethod {
+    /// Hill's method on a reduced basis, exponents near the imaginary axis by shift-invert Arnoldi
+    /// ([`ReducedModel`]); any model size.
+    #[default]
+    ShiftInvert,
+    /// Dense Hill matrix on all free DOFs (reference for small models, size 2 n (2H+1) <= 3000).
+    Hill,
+}
+
+/// How the reduced basis was built (reported on the branch).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BasisInfo {
+    /// Free DOFs of the model.
+    pub free_dofs: usize,
+    /// Size r of the basis (2r Floquet exponents).
+    pub size: usize,
+    /// Retained vibration modes (0 when the basis is all free DOFs).
+    pub modes: usize,
+    /// Static modes of the contact coordinates (after removing dependent ones).
+    pub static_modes: usize,
+    /// Highest retained natural frequency [rad/s] (0 without reduction).
+    pub highest_mode: f64,
+    /// Frequency cut-off used to choose the modes [rad/s] (0 without reduction).
+    pub cutoff: f64,
+}
+
+/// Options of the reduced basis.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ReductionSettings {
+    /// Keep the modes with natural frequency up to `cutoff_factor` times the highest excitation frequency.
+    pub cutoff_factor: f64,
+    /// Keep at least this many modes (if the model has them).
+    pub min_modes: usize,
+    /// Keep at most this many modes.
+    pub max_modes: usize,
+    /// Fixed number of modes (overrides the cut-off).
+    pub modes: Option<usize>,
+}
+
+impl Default for ReductionSettings {
+    fn default() -> Self {
+        Self {
+            cutoff_factor: 3.0,
+            min_modes: 4,
+            max_modes: 40,
+            modes: None,
+        }
+    }
+}
+
+/// Reduced linear model for Hill's method: basis T (free DOFs x r), reduced stiffness and contact
+/// directions. Z_k, mass and damping are projected per frequency and harmonic.
+pub struct ReducedModel {
+    /// None: the identity (all free DOFs).
+    basis: Option<Mat<f64>>,
+    k_r: Mat<f64>,
+    /// T^T W_c, r x n_elements.
+    w_r: Mat<f64>,
+    info: BasisInfo,
+}
+
+fn cc_real(solver: &LinearSolver, full: &[f64]) -> Vec<f64> {
+    solver.cc_map().iter().map(|&p| full[p]).collect()
+}
+
+/// y = A x for the cc pattern (column-compressed) with real values, x and y n x m.
+fn spmm(solver: &LinearSolver, vals: &[f64], x: &Mat<f64>) -> Mat<f64> {
+    let pat = solver.cc_pattern();
+    let (cp, ri) = (pat.col_ptr(), pat.row_idx());
+    let n = pat.nrows();
+    let mut y = Mat::<f64>::zeros(n, x.ncols());
+    for c in 0..x.ncols() {
+        for j in 0..n {
+            let xj = x[(j, c)];
+            if xj == 0.0 {
+                continue;
+            }
+            for p in cp[j]..cp[j + 1] {
+                y[(ri[p], c)] += vals[p] * xj;
+            }
+        }
+    }
+    y
+}
+
+/// M-orthonormalise the columns of `y` (with `my` = M y): returns T = y V S^-1/2, dropping directions with
+/// S below 1e-10 of the largest (dependent columns).
+fn m_orthonormal(y: &Mat<f64>, my: &Mat<f64>) -> Result<Mat<f64>, HbmError> {
+    let g = y.transpose() * my;
+    let g = Mat::<f64>::from_fn(g.nrows(), g.ncols(), |i, j| 0.5 * (g[(i, j)] + g[(j, i)]));
+    let e = g
+        .self_adjoint_eigen(Side::Lower)
+        .map_err(|e| HbmError::Linear(format!("reduced basis Gram matrix: {e:?}")))?;
+    let s = e.S();
+    let smax = (0..g.nrows()).map(|i| s[i]).fold(0.0, f64::max);
+    let keep: Vec<usize> = (0..g.nrows()).filter(|&i| s[i] > 1e-10 * smax).collect();
+    let u = e.U();
+    let b = Mat::<f64>::from_fn(g.nrows(), keep.len(), |i, c| {
+        u[(i, keep[c])] / s[keep[c]].sqrt()
+    });
+    Ok(y * &b)
+}
+
+impl ReducedModel {
+    /// Build the basis for stability of `problem` at frequencies up to `omega_max`, with the modes of
+    /// (K, M(omega_ref)).
+    pub fn new(
+        problem: &HbmProblem,
+        omega_ref: f64,
+        omega_max: f64,
+        settings: &ReductionSettings,
+    ) -> Result<Self, HbmError> {
+        let lin = problem.linear();
+        let solver = problem.linear_solver();
+        let nc = problem.n_free();
+        let ne = problem.n_elements();
+        if !(omega_ref > 0.0 && omega_ref.is_finite() && omega_max.is_finite()) {
+            return Err(HbmError::input(
+                "stability",
+                format!("reference frequency must be positive, got {omega_ref}"),
+            ));
+        }
+        let nnz = lin.pattern().row_idx().len();
+        let mut z0 = vec![num_complex::Complex64::new(0.0, 0.0); nnz];
+        lin.values(0, omega_ref, &mut z0);
+        let kfull: Vec<f64> = z0.iter().map(|z| z.re).collect();
+        let kcc = cc_real(solver, &kfull);
+        let Some((mfull, _)) = lin.mass_damping_at(1, omega_ref) else {
+            return Err(HbmError::input(
+                "stability",
+                "the linear part provides no mass/damping split (LinearPart::mass_damping_at) for the variational equations",
+            ));
+        };
+        let mcc = cc_real(solver, &mfull);
+        let mut wc = Mat::<f64>::zeros(nc, ne);
+        for (e, w) in problem.wc().iter().enumerate() {
+            for &(i, v) in w {
+                wc[(i, e)] += v;
+            }
+        }
+        let requested = settings.modes;
+        let full_basis = match requested {
+            Some(m) => m + ne >= nc,
+            None => nc <= FULL_BASIS_LIMIT,
+        };
+        if full_basis {
+            let k_r = solver.dense_cc_real(&kfull);
+            return Ok(Self {
+                basis: None,
+                k_r,
+                w_r: wc,
+                info: BasisInfo {
+                    free_dofs: nc,
+                    size: nc,
+                    modes: 0,
+                    static_modes: 0,
+                    highest_mode: 0.0,
+                    cutoff: 0.0,
+                },
+            });
+        }
+        // Shifted stiffness K + sigma M (positive definite for K >= 0, M > 0), sparse LU once.
+        let sigma = omega_ref * omega_ref;
+        let ks: Vec<f64> = kcc
+            .iter()
+            .zip(mcc.iter())
+            .map(|(k, m)| k + sigma * m)
+            .collect();
+        let pat = solver.cc_pattern();
+        let sym = SymbolicLu::try_new(pat.as_ref())
+            .map_err(|e| HbmError::Linear(format!("symbolic LU (reduced basis): {e:?}")))?;
+        let lu = SparseLu::try_new_with_symbolic(sym, SparseColMatRef::new(pat.as_ref(), &ks))
+            .map_err(|e| HbmError::Linear(format!("LU of K + sigma M (reduced basis): {e:?}")))?;
+        let solve = |x: &mut Mat<f64>| -> Result<(), HbmError> {
+            lu.solve_in_place(x.as_mut());
+            if (0..x.ncols()).any(|c| (0..x.nrows()).any(|i| !x[(i, c)].is_finite())) {
+                return Err(HbmError::Linear(
+                    "K + sigma M is singular (reduced basis)".into(),
+                ));
+            }
+            Ok(())
+        };
+        let max_modes = requested.unwrap_or(settings.max_modes).min(nc - ne.min(nc));
+        let p = (max_modes + 8).min(nc);
+        // Subspace iteration (Bathe) on (K + sigma M)^-1 M with Rayleigh-Ritz; deterministic start.
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut x = Mat::<f64>::from_fn(nc, p, |_, _| {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        });
+        let mut lam_prev = vec![f64::INFINITY; p];
+        let mut lam = vec![0.0; p];
+        let mut xr = x.clone();
+        for _ in 0..60 {
+            let mx = spmm(solver, &mcc, &x);
+            let mut y = mx.clone();
+            solve(&mut y)?;
+            let my = spmm(solver, &mcc, &y);
+            let t = m_orthonormal(&y, &my)?;
+            // Ritz problem in the M-orthonormal basis: (T^T Ks T) z = lambda z.
+            let kst = spmm(solver, &ks, &t);
+            let kh = t.transpose() * &kst;
+            let kh = Mat::<f64>::from_fn(kh.nrows(), kh.ncols(), |i, j| {
+                0.5 * (kh[(i, j)] + kh[(j, i)])
+            });
+            let e = kh
+                .self_adjoint_eigen(Side::Lower)
+                .map_err(|e| HbmError::Linear(format!("Ritz eigenproblem: {e:?}")))?;
+            xr = &t * e.U();
+            let np = kh.nrows();
+            lam = (0..np).map(|i| e.S()[i]).collect();
+            let conv = (0..max_modes.min(np))
+                .all(|i| (lam[i] - lam_prev[i]).abs() <= 1e-9 * lam[i].abs().max(sigma));
+            lam_prev = lam.clone();
+            x = xr.clone();
+            if conv {
+                break;
+            }
+        }
+        let omegas: Vec<f64> = lam.iter().map(|l| (l - sigma).max(0.0).sqrt()).collect();
+        let cutoff = settings.cutoff_factor * omega_max;
+        let m = match requested {
+            Some(m) => m.min(omegas.len()),
+            None => omegas
+                .iter()
+                .take(max_modes)
+                .filter(|&&w| w <= cutoff)
+                .count()
+                .max(settings.min_modes.min(max_modes))
+                .min(omegas.len()),
+        };
+        let mut stat = wc.clone();
+        solve(&mut stat)?;
+        let mut y = Mat::<f64>::zeros(nc, m + ne);
+        for c in 0..m {
+            for i in 0..nc {
+                y[(i, c)] = xr[(i, c)];
+            }
+        }
+        for c in 0..ne {
+            for i in 0..nc {
+                y[(i, m + c)] = stat[(i, c)];
+            }
+        }
+        let my = spmm(solver, &mcc, &y);
+        let t = m_orthonormal(&y, &my)?;
+        let kt = spmm(solver, &kcc, &t);
+        let k_r = t.transpose() * &kt;
+        let w_r = t.transpose() * &wc;
+        let r = t.ncols();
+        Ok(Self {
+            basis: Some(t),
+            k_r,
+            w_r,
+            info: BasisInfo {
+                free_dofs: nc,
+                size: r,
+                modes: m,
+                static_modes: r - m.min(r),
+                highest_mode: if m > 0 { omegas[m - 1] } else { 0.0 },
+                cutoff: if requested.is_some() { 0.0 } else { cutoff },
+            },
+        })
+    }
+
+    pub fn info(&self) -> &BasisInfo {
+        &self.info
+    }
+
+    /// Project real values on the full pattern onto the basis (dense r x r).
+    fn project_real(&self, solver: &LinearSolver, full: &[f64]) -> Mat<f64> {
+        match &self.basis {
+            None => solver.dense_cc_real(full),
+            Some(t) => {
+                let at = spmm(solver, &cc_real(solver, full), t);
+                t.transpose() * &at
+            }
+        }
+    }
+
+    /// Project complex values on the full pattern onto the basis: (Re, Im) parts, r x r each.
+    fn project_complex(&self, solver: &LinearSolver, full: &[C64]) -> (Mat<f64>, Mat<f64>) {
+        let re: Vec<f64> = full.iter().map(|z| z.re).collect();
+        let im: Vec<f64> = full.iter().map(|z| z.im).collect();
+        (
+            self.project_real(solver, &re),
+            self.project_real(solver, &im),
+        )
+    }
+
+    /// Hill stability of the orbit with unknowns `x` (of `problem`'s configured formulation) at `omega`,
+    /// `lambda`; see the module documentation.
+    pub fn stability(
+        &self,
+        problem: &HbmProblem,
+        omega: f64,
+        x: &[f64],
+        lambda: f64,
+    ) -> Result<Stability, HbmError> {
+        let lin = problem.linear();
+        let solver = problem.linear_solver();
+        let h = problem.harmonics();
+        let nco = 2 * h + 1;
+        let r = self.k_r.nrows();
+        let ne = problem.n_elements();
+        let nr = r * nco;
+        let harmonic_of = |b: usize| b.div_ceil(2);
+        // per-harmonic reduced Z_k, M_k, D_k (re-projected only when they change with k)
+        let nnz = lin.pattern().row_idx().len();
+        let mut zbuf = vec![C64::new(0.0, 0.0); nnz];
+        let mut zk = Vec::with_capacity(h + 1);
+        let mut mk: Vec<Mat<f64>> = Vec::with_capacity(h + 1);
+        let mut dk: Vec<Mat<f64>> = Vec::with_capacity(h + 1);
+        let mut last: Option<(Vec<f64>, Vec<f64>)> = None;
+        for k in 0..=h {
+            lin.values(k, omega, &mut zbuf);
+            zk.push(self.project_complex(solver, &zbuf));
+            let Some(md) = lin.mass_damping_at(k, omega) else {
+                return Err(HbmError::input(
+                    "stability",
+                    "the linear part provides no mass/damping split (LinearPart::mass_damping_at) for Hill's method",
+                ));
+            };
+            if last.as_ref() == Some(&md) {
+                mk.push(mk[k - 1].clone());
+                dk.push(dk[k - 1].clone());
+            } else {
+                mk.push(self.project_real(solver, &md.0));
+                dk.push(self.project_real(solver, &md.1));
+                last = Some(md);
+            }
+        }
+        let coords = problem.element_coordinates(x, lambda);
+        let afts: Vec<_> = (0..ne)
+            .map(|e| problem.element_aft(e, &coords[e], omega, true))
+            .collect();
+        let velocity: Vec<bool> = problem
+            .elements()
+            .iter()
+            .map(|el| el.law.velocity_dependent())
+            .collect();
+        // Dense Mt, Ct and J (nr x nr, harmonic-major blocks of r).
+        let mut mt = Mat::<f64>::zeros(nr, nr);
+        let mut ct = Mat::<f64>::zeros(nr, nr);
+        let mut j = Mat::<f64>::zeros(nr, nr);
+        for k in 0..=h {
+            let (zr, zi) = &zk[k];
+            let (m, d) = (&mk[k], &dk[k]);
+            let kw = k as f64 * omega;
+            let blocks: &[usize] = if k == 0 { &[0] } else { &[2 * k - 1, 2 * k] };
+            for &b in blocks {
+                for i in 0..r {
+                    for c in 0..r {
+                        mt[(b * r + i, b * r + c)] = m[(i, c)];
+                        ct[(b * r + i, b * r + c)] = d[(i, c)];
+                        j[(b * r + i, b * r + c)] = zr[(i, c)];
+                    }
+                }
+            }
+            if k > 0 {
+                let (bc, bs) = (2 * k - 1, 2 * k);
+                for i in 0..r {
+                    for c in 0..r {
+                        // [Re; -Im] rows of Z (c - i s): [[Zr, Zi], [-Zi, Zr]]
+                        j[(bc * r + i, bs * r + c)] = zi[(i, c)];
+                        j[(bs * r + i, bc * r + c)] = -zi[(i, c)];
+                        // 2 Nabla M: Nabla (c, s) -> k w (s, -c)
+                        ct[(bc * r + i, bs * r + c)] += 2.0 * kw * m[(i, c)];
+                        ct[(bs * r + i, bc * r + c)] -= 2.0 * kw * m[(i, c)];
+                    }
+                }
+            }
+        }
+        for (e, a) in afts.iter().enumerate() {
+            let w: Vec<f64> = (0..r).map(|i| self.w_r[(i, e)]).collect();
+            for rb in 0..nco {
+                for cb in 0..nco {
+                    let v = a.jac[rb * nco + cb];
+                    let vv = if velocity[e] {
+                        a.jac_velocity[rb * nco + cb]
+                    } else {
+                        0.0
+                    };
+                    if v == 0.0 && vv == 0.0 {
+                        continue;
+                    }
+                    for i in 0..r {
+                        if w[i] == 0.0 {
+                            continue;
+                        }
+                        for c in 0..r {
+                            j[(rb * r + i, cb * r + c)] += w[i] * w[c] * v;
+                            ct[(rb * r + i, cb * r + c)] += w[i] * w[c] * vv;
+                        }
+                    }
+                }
+            }
+        }
+        let _ = harmonic_of;
+        // LU of Q(s), s = 0 unless J is numerically singular (an exact fold).
+        let scale = (0..nr)
+            .fold(0.0f64, |m, i| m.max(j[(i, i)].abs()))
+            .max(1e-300);
+        let mut shift = 0.0;
+        let mut lu = None;
+        for s in [0.0, -1e-3 * omega, 1e-3 * omega] {
+            let q = Mat::<f64>::from_fn(nr, nr, |a, b| {
+                j[(a, b)] + s * ct[(a, b)] + s * s * mt[(a, b)]
+            });
+            let f = q.partial_piv_lu();
+            let u = f.U();
+            let maxd = (0..nr).map(|i| u[(i, i)].abs()).fold(0.0, f64::max);
+            let mind = (0..nr)
+                .map(|i| u[(i, i)].abs())
+                .fold(f64::INFINITY, f64::min);
+            if is_well_conditioned(mind, 1e-13 * maxd.max(scale * 1e-3)) {
+                shift = s;
+                lu = Some(f);
+                break;
+            }
+        }
+        let Some(lu) = lu else {
+            return Err(HbmError::Linear(
+                "Hill matrix: J + s Ct + s^2 Mt singular for every trial shift".into(),
+            ));
+        };
+        let dim = 2 * nr;
+        let op = |v: &[f64], out: &mut [f64]| {
+            let (v1, v2) = v.split_at(nr);
+            let mut rhs = Mat::<f64>::zeros(nr, 1);
+            for a in 0..nr {
+                let mut s = 0.0;
+                for b in 0..nr {
+                    let (m, c) = (mt[(a, b)], ct[(a, b)]);
+                    if m != 0.0 || c != 0.0 {
+                        s -= m * v2[b] + (c + shift * m) * v1[b];
+                    }
+                }
+                rhs[(a, 0)] = s;
+            }
+            lu.solve_in_place(rhs.as_mut());
+            for a in 0..nr {
+                out[a] = rhs[(a, 0)];
+                out[nr + a] = v1[a] + shift * rhs[(a, 0)];
+            }
+        };
+        let target = 2.0 * omega;
+        let wanted = 2 * r;
+        let mut arnoldi = Arnoldi::new(dim);
+        let mut m = dim.min(wanted.max(12) * 3);
+        loop {
+            arnoldi.extend_to(m, &op);
+            let (sel, radius, in_strip) = arnoldi.exponents(shift, omega)?;
+            let done = in_strip >= wanted || radius >= target || arnoldi.len() >= dim;
+            if done || arnoldi.exhausted() {
+                let mut sel = sel;
+                sel.truncate(wanted);
+                let critical = sel
+                    .iter()
+                    .copied()
+                    .max_by(|a, b| a.0.total_cmp(&b.0))
+                    .unwrap_or((f64::NEG_INFINITY, 0.0));
+                let tol = 1e-7 * omega.max(1e-12);
+                return Ok(Stability {
+                    stable: critical.0 < tol,
+                    exponents: sel,
+                    critical,
+                    search_radius: Some(radius),
+                });
+            }
+            m = dim.min(2 * m);
+        }
+    }
+}
+
+/// Arnoldi factorisation A V_m = V_{m+1} H_m with full (twice iterated Gram-Schmidt) re-orthogonalisation.
+struct Arnoldi {
+    dim: usize,
+    v: Vec<Vec<f64>>,
+    /// columns of the Hessenberg matrix, h[j] has j + 2 entries
+    h: Vec<Vec<f64>>,
+    exhausted: bool,
+}
+
+impl Arnoldi {
+    fn new(dim: usize) -> Self {
+        // deterministic start vector
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut v0: Vec<f64> = (0..dim)
+            .map(|_| {
+                seed = seed
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+            })
+            .collect();
+        let n = v0.iter().map(|x| x * x).sum::<f64>().sqrt();
+        v0.iter_mut().for_each(|x| *x /= n);
+        Self {
+            dim,
+            v: vec![v0],
+            h: Vec::new(),
+            exhausted: false,
+        }
+    }
+    fn len(&self) -> usize {
+        self.h.len()
+    }
+    fn exhausted(&self) -> bool {
+        self.exhausted
+    }
+    fn extend_to(&mut self, m: usize, op: &dyn Fn(&[f64], &mut [f64])) {
+        let mut w = vec![0.0; self.dim];
+        while self.h.len() < m && !self.exhausted {
+            let jj = self.h.len();
+            op(&self.v[jj], &mut w);
+            let wn0 = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let mut hc = vec![0.0; jj + 2];
+            for _ in 0..2 {
+                for (i, vi) in self.v.iter().enumerate() {
+                    let d: f64 = vi.iter().zip(w.iter()).map(|(a, b)| a * b).sum();
+                    hc[i] += d;
+                    for (x, a) in w.iter_mut().zip(vi.iter()) {
+                        *x -= d * a;
+                    }
+                }
+            }
+            let wn = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+            hc[jj + 1] = wn;
+            self.h.push(hc);
+            if wn <= 1e-13 * wn0.max(1e-300) || self.v.len() == self.dim {
+                // invariant subspace: the Ritz values are exact
+                self.exhausted = true;
+                self.h.last_mut().expect("pushed")[jj + 1] = 0.0;
+                break;
+            }
+            self.v.push(w.iter().map(|x| x / wn).collect());
+        }
+    }
+    /// Converged Ritz values within the converged radius R mapped back (lambda = s + 1/theta) sorted by |Im|
+    /// (then Re, descending), R, and how many lie in the strip |Im| <= 0.55 omega.
+    fn exponents(&self, shift: f64, omega: f64) -> Result<(Vec<(f64, f64)>, f64, usize), HbmError> {
+        let m = self.h.len();
+        let hm = Mat::<f64>::from_fn(m, m, |i, c| {
+            if i < self.h[c].len() {
+                self.h[c][i]
+            } else {
+                0.0
+            }
+        });
+        let beta = self.h[m - 1][m];
+        let e = hm
+            .eigen()
+            .map_err(|e| HbmError::Linear(format!("Arnoldi Ritz values: {e:?}")))?;
+        let (s, u) = (e.S(), e.U());
+        let mut conv = Vec::new();
+        let mut radius = f64::INFINITY;
+        for i in 0..m {
+            let theta = s[i];
+            let ynorm = (0..m).map(|k| u[(k, i)].norm_sqr()).sum::<f64>().sqrt();
+            let res = beta * u[(m - 1, i)].norm() / ynorm.max(1e-300);
+            let lam = if theta.norm() > 0.0 {
+                C64::new(shift, 0.0) + theta.inv()
+            } else {
+                C64::new(f64::INFINITY, 0.0)
+            };
+            if res <= 1e-9 * theta.norm() {
+                conv.push(lam);
+            } else {
+                radius = radius.min((lam - C64::new(shift, 0.0)).norm());
+            }
+        }
+        // As the dense method: the exponents with the smallest |Im| (the truncated Hill matrix puts the
+        // pair of a period-doubling multiplier slightly outside |Im| = w/2, so the strip is not cut sharply).
+        let mut sel: Vec<(f64, f64)> = conv
+            .iter()
+            .filter(|l| (**l - C64::new(shift, 0.0)).norm() < radius)
+            .map(|l| (l.re, l.im))
+            .collect();
+        sel.sort_by(|a, b| a.1.abs().total_cmp(&b.1.abs()).then(b.0.total_cmp(&a.0)));
+        let in_strip = sel.iter().filter(|l| l.1.abs() <= 0.55 * omega).count();
+        Ok((sel, radius, in_strip))
+    }
+}
