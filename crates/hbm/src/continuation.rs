@@ -49,8 +49,8 @@ pub struct ContinuationSettings {
     /// shift-invert Arnoldi; any model size) or `hill` (dense Hill matrix on all free DOFs, small models;
     /// the reference).
     pub stability_method: StabilityMethod,
-    /// Number of vibration modes of the reduced basis for `shift_invert` (default: the modes up to 3 times the
-    /// highest frequency of the sweep, 4 to 40; models up to 40 free DOFs use all DOFs).
+    /// Number of vibration modes of the reduced basis for `shift_invert` (default: the modes up to 2 (H + 1)
+    /// times the highest frequency of the sweep, 4 to 40; models up to 40 free DOFs use all DOFs).
     pub stability_modes: Option<usize>,
     /// Corrector iterations before the step is halved.
     pub max_corrector_iterations: usize,

@@ -76,8 +76,12 @@ pub struct BasisInfo {
 /// Options of the reduced basis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReductionSettings {
-    /// Keep the modes with natural frequency up to `cutoff_factor` times the highest excitation frequency.
-    pub cutoff_factor: f64,
+    /// Keep the modes with natural frequency up to `cutoff_factor` times the highest excitation frequency;
+    /// default 2 (H + 1): the truncated Hill eigenvectors carry harmonics up to H around an exponent of the
+    /// strip, so modes up to about (H + 1/2) w take part in the perturbation dynamics; the factor 2 is
+    /// margin for the local stiffening of closed contacts (45-DOF chain with three contacts, H = 4: modes
+    /// up to (H + 1) w changed 3 of 60 verdicts, up to 2 (H + 1) w none).
+    pub cutoff_factor: Option<f64>,
     /// Keep at least this many modes (if the model has them).
     pub min_modes: usize,
     /// Keep at most this many modes.
@@ -89,7 +93,7 @@ pub struct ReductionSettings {
 impl Default for ReductionSettings {
     fn default() -> Self {
         Self {
-            cutoff_factor: 3.0,
+            cutoff_factor: None,
             min_modes: 4,
             max_modes: 40,
             modes: None,
@@ -269,7 +273,10 @@ impl ReducedModel {
             }
         }
         let omegas: Vec<f64> = lam.iter().map(|l| (l - sigma).max(0.0).sqrt()).collect();
-        let cutoff = settings.cutoff_factor * omega_max;
+        let cutoff = settings
+            .cutoff_factor
+            .unwrap_or(2.0 * (problem.harmonics() as f64 + 1.0))
+            * omega_max;
         let m = match requested {
             Some(m) => m.min(omegas.len()),
             None => omegas

@@ -200,3 +200,63 @@ pub fn state0(n: usize, h: usize, omega: f64, coef: &[f64]) -> Vec<f64> {
     }
     y
 }
+
+/// Fast Hill verdicts against shooting at every 8th point of a branch; returns (compared, agreeing, clear
+/// disagreements) where "clear" means the shooting multiplier is more than 5 % from the unit circle, and
+/// the frequencies of the disagreements.
+fn compare_with_shooting(name: &str) -> (usize, usize, usize, Vec<f64>) {
+    let path = format!("{}/../../data/examples/{name}", env!("CARGO_MANIFEST_DIR"));
+    let spec = SystemSpec::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let b = spec.run(&mut |_| true).unwrap();
+    assert_eq!(
+        b.continuation.stability_method,
+        StabilityMethod::ShiftInvert
+    );
+    let dense = dense_of(&spec);
+    let (n, h) = (spec.n_dof(), b.hbm.harmonics);
+    let (mut compared, mut agree, mut clear_bad) = (0, 0, 0);
+    let mut bad = Vec::new();
+    for p in b.points.iter().step_by(8) {
+        let y0 = state0(n, h, p.omega, &p.coefficients);
+        let (_, mu, res) = dense.shoot(p.omega, &y0, 20000);
+        assert!(res < 1e-9, "shooting did not converge at {}", p.omega);
+        let mmax = mu.iter().fold(0.0f64, |m, z| m.max(z.norm()));
+        let shoot_stable = mmax < 1.0;
+        compared += 1;
+        if Some(shoot_stable) == p.stable {
+            agree += 1;
+        } else {
+            println!(
+                "{name}: omega {:.5} HBM/Hill {:?}, shooting max |mu| {mmax:.4}",
+                p.omega, p.stable
+            );
+            if (mmax.ln()).abs() > 0.05 {
+                clear_bad += 1;
+            }
+            bad.push(p.omega);
+        }
+    }
+    println!("{name}: {agree} of {compared} verdicts agree with shooting, {clear_bad} clear disagreements");
+    (compared, agree, clear_bad, bad)
+}
+
+#[test]
+fn verdicts_agree_with_shooting_on_the_contact_example() {
+    // Outside the bent peak every verdict agrees. On the peak (1.22 < omega < 1.27) the AFT-sampled exact
+    // penalty makes the discretised branch piecewise smooth and Hill's verdict toggles at its kinks
+    // (docs/hbm.md, "Folds on contact branches"): there 4 of the compared points disagree (dense Hill gives
+    // the same exponents to 1e-13, tests/stability_fast.rs).
+    let (compared, agree, _, bad) = compare_with_shooting("hbm-2dof-unilateral-contact.toml");
+    assert!(compared >= 35);
+    assert!(bad.iter().all(|&w| w > 1.22 && w < 1.27), "{bad:?}");
+    assert!(agree + 5 >= compared, "{agree} of {compared}");
+}
+
+#[test]
+fn verdicts_against_shooting_on_the_nlvib_example() {
+    // H = 21 leaves this orbit ~2 % from the exact one in velocity (shooting from the HBM state moves it
+    // that far), so Hill's verdict is that of the truncated harmonic balance; count how often it agrees.
+    let (compared, agree, _, _) = compare_with_shooting("hbm-2dof-nlvib-unilateral.toml");
+    assert!(compared >= 20);
+    assert!(agree * 10 >= compared * 8, "{agree} of {compared}");
+}
