@@ -4,25 +4,106 @@
 //!    variant (gap 0.5, w 1.5 -> 0.7), with and without Hill stability;
 //! 2. a 101-node Euler-Bernoulli beam (202 DOFs, banded) with three unilateral supports: one frequency with
 //!    H = 5, and a 200-point frequency sweep with H = 20.
+use shipcargo_hbm::fourier::default_samples;
 use shipcargo_hbm::linear::sparse_from_triplets;
 use shipcargo_hbm::*;
 use std::sync::Arc;
 use std::time::Instant;
 
-fn sweep(name: &str, path: &str, stability: bool) {
+/// Per-part breakdown of a branch's wall time, plus the I/O of writing it (JSON to a temporary file).
+fn breakdown(b: &Branch, io_s: f64) -> String {
+    let t = &b.timings;
+    let rest =
+        t.total_s - t.aft_s - t.frequency_data_s - t.linear_solve_s - t.stability_s - t.output_s;
+    format!(
+        "      AFT {:.3} s, frequency data {:.3} s, linear solves {:.3} s, stability {:.3} s, output {:.3} s, rest {:.3} s, I/O {:.3} s",
+        t.aft_s, t.frequency_data_s, t.linear_solve_s, t.stability_s, t.output_s, rest, io_s
+    )
+}
+
+fn write_out(b: &Branch) -> f64 {
+    let t = Instant::now();
+    let path = std::env::temp_dir().join("hbm_bench_branch.json");
+    std::fs::write(&path, serde_json::to_string(b).unwrap()).unwrap();
+    let _ = std::fs::remove_file(&path);
+    t.elapsed().as_secs_f64()
+}
+
+fn sweep(name: &str, path: &str, stability: Option<StabilityMethod>) {
     let text = std::fs::read_to_string(path).unwrap();
     let mut spec = SystemSpec::from_toml_str(&text).unwrap();
-    spec.continuation.as_mut().unwrap().stability = stability;
+    let c = spec.continuation.as_mut().unwrap();
+    c.stability = stability.is_some();
+    if let Some(m) = stability {
+        c.stability_method = m;
+    }
     let t = Instant::now();
     let b = spec.run(&mut |_| true).unwrap();
+    let wall = t.elapsed().as_secs_f64();
+    let io = write_out(&b);
+    let unstable = b.points.iter().filter(|p| p.stable == Some(false)).count();
     println!(
-        "{name:<38} stability={stability:<5}: {:>8.3} s wall, {:>4} points, {:>5} Newton iterations, {} folds, end {:?}",
-        t.elapsed().as_secs_f64(),
+        "{name:<38} stability={:<12}: {:>8.3} s wall, {:>4} points ({unstable} unstable, {} changes), {:>5} Newton iterations, {} folds, end {:?}",
+        format!("{stability:?}"),
+        wall,
         b.points.len(),
+        b.stability_changes.len(),
         b.total_newton_iterations,
         b.folds.len(),
         b.termination
     );
+    println!("{}", breakdown(&b, io));
+}
+
+/// Fixed-fixed chain of `n` unit masses with springs k = ((n+1)/pi)^2 (first mode ~1 rad/s), damping
+/// 0.02 M + 1e-4 K, `nc` unilateral springs (stiffness 2k, gap 0.5) at evenly spaced DOFs, unit force
+/// scaled to reach the gaps, H harmonics.
+fn chain(n: usize, nc: usize, h: usize) -> HbmProblem {
+    let k = ((n + 1) as f64 / std::f64::consts::PI).powi(2);
+    let (mut tm, mut td, mut tk) = (Vec::new(), Vec::new(), Vec::new());
+    for i in 0..n {
+        tm.push((i, i, 1.0));
+        tk.push((i, i, 2.0 * k));
+        td.push((i, i, 0.02 + 1e-4 * 2.0 * k));
+        if i + 1 < n {
+            for (a, b) in [(i, i + 1), (i + 1, i)] {
+                tk.push((a, b, -k));
+                td.push((a, b, -1e-4 * k));
+            }
+        }
+    }
+    let lin = ConstantMdk::from_sparse(
+        &sparse_from_triplets(n, &tm).unwrap(),
+        &sparse_from_triplets(n, &td).unwrap(),
+        &sparse_from_triplets(n, &tk).unwrap(),
+    )
+    .unwrap();
+    let elements = (0..nc)
+        .map(|c| {
+            let mut w = vec![0.0; n];
+            w[(c + 1) * n / (nc + 1)] = 1.0;
+            NonlinearElement {
+                law: Law::Unilateral { stiffness: 2.0 * k },
+                direction: w,
+                gap: 0.5,
+            }
+        })
+        .collect();
+    let mut f = vec![Complex64::new(0.0, 0.0); n];
+    // the static deflection under a load P at mid-span is about P (n+1)/(4k); aim at ~0.05 there
+    f[n / 2] = Complex64::new(0.2 * k / (n + 1) as f64, 0.0);
+    let mut s = HbmSettings::new(h);
+    s.samples = default_samples(h);
+    HbmProblem::new(
+        Arc::new(lin),
+        elements,
+        &Excitation {
+            force: vec![(1, f)],
+            ..Default::default()
+        },
+        s,
+    )
+    .unwrap()
 }
 
 /// Pinned-pinned EB beam, L = 10 m, EI = 1e6 N m^2, rho A = 100 kg/m, 100 elements; Rayleigh damping
@@ -112,17 +193,66 @@ fn beam(h: usize, samples: usize) -> HbmProblem {
 fn main() {
     faer::set_global_parallelism(faer::Par::Seq);
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/examples/");
-    for stab in [false, true] {
-        sweep(
-            "2-DOF unilateral (schema, H21 N1024)",
-            &format!("{root}hbm-2dof-unilateral.toml"),
-            stab,
-        );
-        sweep(
-            "2-DOF unilateral contact variant",
-            &format!("{root}hbm-2dof-unilateral-contact.toml"),
-            stab,
-        );
+    let only = std::env::var("HBM_BENCH").unwrap_or_default();
+    if only.is_empty() || only == "2dof" {
+        for stab in [
+            None,
+            Some(StabilityMethod::ShiftInvert),
+            Some(StabilityMethod::Hill),
+        ] {
+            for (name, file) in [
+                (
+                    "2-DOF NLvib unilateral (H21 N1024)",
+                    "hbm-2dof-nlvib-unilateral.toml",
+                ),
+                (
+                    "2-DOF unilateral (schema, H21 N1024)",
+                    "hbm-2dof-unilateral.toml",
+                ),
+                (
+                    "2-DOF unilateral contact variant",
+                    "hbm-2dof-unilateral-contact.toml",
+                ),
+            ] {
+                sweep(name, &format!("{root}{file}"), stab);
+            }
+        }
+    }
+    if only.is_empty() || only == "chain" {
+        // n-DOF chain, 12 contacts, H = 15: one point with stability (solve, then basis setup once per
+        // branch and the stability of the point)
+        for n in [250usize, 1000, 4000] {
+            let p = chain(n, 12, 15);
+            let omega = 1.1;
+            let t = Instant::now();
+            let sol = p.solve(omega, 1.0, None).unwrap();
+            let t_solve = t.elapsed().as_secs_f64();
+            let t = Instant::now();
+            let red = ReducedModel::new(&p, omega, omega, &ReductionSettings::default()).unwrap();
+            let t_basis = t.elapsed().as_secs_f64();
+            let t = Instant::now();
+            let st = red.stability(&p, omega, &sol.unknowns, 1.0).unwrap();
+            let t_stab = t.elapsed().as_secs_f64();
+            let contact = p
+                .element_coordinates(&sol.unknowns, 1.0)
+                .iter()
+                .filter(|g| g[0] + g[1].hypot(g[2]) > 0.5)
+                .count();
+            println!(
+                "chain {n:>5} DOFs, 12 contacts ({contact} closing), H 15: solve {:.1} ms ({} Newton it.), basis {:.1} ms ({:?}), stability {:.1} ms (stable {}, critical {:.3e}, radius {:.2?})",
+                1e3 * t_solve,
+                sol.newton.iterations,
+                1e3 * t_basis,
+                red.info(),
+                1e3 * t_stab,
+                st.stable,
+                st.critical.0,
+                st.search_radius
+            );
+        }
+    }
+    if !only.is_empty() && only != "beam" {
+        return;
     }
 
     // 101-node beam, one frequency, H = 5
@@ -169,17 +299,26 @@ fn main() {
             .unwrap_or(1e-8),
         ..Default::default()
     };
-    let t = Instant::now();
+    for stab in [false, true] {
+        let mut settings = settings.clone();
+        settings.stability = stab;
+        let t = Instant::now();
+        let b = continue_branch(&p20, &settings, &mut |_| true).unwrap();
+        let wall = t.elapsed().as_secs_f64();
+        println!(
+            "101-node beam, H 20, N 512, sweep 6 -> 14 rad/s, stability {stab}: {:.3} s wall for {} points ({:.2} ms/point), {} Newton iterations, {} folds, {} unstable, end {:?}, basis {:?}",
+            wall,
+            b.points.len(),
+            1e3 * wall / b.points.len() as f64,
+            b.total_newton_iterations,
+            b.folds.len(),
+            b.points.iter().filter(|p| p.stable == Some(false)).count(),
+            b.termination,
+            b.stability_basis
+        );
+        println!("{}", breakdown(&b, write_out(&b)));
+    }
     let b = continue_branch(&p20, &settings, &mut |_| true).unwrap();
-    println!(
-        "101-node beam, H 20, N 512, sweep 6 -> 14 rad/s: {:.3} s wall for {} points ({:.2} ms/point), {} Newton iterations, {} folds, end {:?}",
-        t.elapsed().as_secs_f64(),
-        b.points.len(),
-        1e3 * t.elapsed().as_secs_f64() / b.points.len() as f64,
-        b.total_newton_iterations,
-        b.folds.len(),
-        b.termination
-    );
     println!(
         "   last omega {:.4}, corrector max {mc}",
         b.points.last().unwrap().omega

@@ -8,7 +8,14 @@
 use crate::error::HbmError;
 use num_complex::Complex64 as C64;
 use rustfft::{Fft, FftPlanner};
+use std::cell::RefCell;
 use std::sync::Arc;
+
+thread_local! {
+    static SPECTRUM: RefCell<Vec<C64>> = const { RefCell::new(Vec::new()) };
+    /// FFT work arrays reused by every transform on this thread (no allocation per AFT call).
+    static FFT_WORK: RefCell<(Vec<C64>, Vec<C64>)> = const { RefCell::new((Vec::new(), Vec::new())) };
+}
 
 /// Fourier basis with cached FFT plans.
 #[derive(Clone)]
@@ -71,18 +78,23 @@ impl FourierBasis {
     /// Samples x_j = x(tau_j) of the signal with coefficients `coef` (length 2H+1), by one inverse FFT.
     pub fn synthesize(&self, coef: &[f64], out: &mut [f64]) {
         let n = self.samples;
-        let mut buf = vec![C64::new(0.0, 0.0); n];
-        buf[0] = C64::new(coef[0], 0.0);
-        for k in 1..=self.harmonics {
-            // x = Re sum X_k e^{ik tau} = sum (X_k e^{ik tau} + conj) / 2 with X_k = c - i s.
-            let half = C64::new(coef[2 * k - 1], -coef[2 * k]) * 0.5;
-            buf[k] += half;
-            buf[n - k] += half.conj();
-        }
-        self.inverse.process(&mut buf);
-        for (o, b) in out.iter_mut().zip(buf.iter()) {
-            *o = b.re;
-        }
+        FFT_WORK.with(|w| {
+            let (buf, scratch) = &mut *w.borrow_mut();
+            buf.clear();
+            buf.resize(n, C64::new(0.0, 0.0));
+            buf[0] = C64::new(coef[0], 0.0);
+            for k in 1..=self.harmonics {
+                // x = Re sum X_k e^{ik tau} = sum (X_k e^{ik tau} + conj) / 2 with X_k = c - i s.
+                let half = C64::new(coef[2 * k - 1], -coef[2 * k]) * 0.5;
+                buf[k] += half;
+                buf[n - k] += half.conj();
+            }
+            scratch.resize(self.inverse.get_inplace_scratch_len(), C64::new(0.0, 0.0));
+            self.inverse.process_with_scratch(buf, scratch);
+            for (o, b) in out.iter_mut().zip(buf.iter()) {
+                *o = b.re;
+            }
+        })
     }
 
     /// Coefficients of the time derivative d/dt of the signal (`Nabla`): per harmonic (c, s) -> k w (s, -c).
@@ -97,16 +109,30 @@ impl FourierBasis {
 
     /// Discrete spectrum S_m = (1/N) sum_j x_j e^{-i m tau_j}, m = 0..N-1 (one forward FFT).
     pub fn spectrum(&self, samples: &[f64]) -> Vec<C64> {
-        let scale = 1.0 / self.samples as f64;
-        let mut buf: Vec<C64> = samples.iter().map(|&x| C64::new(x * scale, 0.0)).collect();
-        self.forward.process(&mut buf);
+        let mut buf = Vec::with_capacity(self.samples);
+        self.spectrum_into(samples, &mut buf);
         buf
+    }
+
+    /// [`Self::spectrum`] into a reused buffer.
+    pub fn spectrum_into(&self, samples: &[f64], buf: &mut Vec<C64>) {
+        let scale = 1.0 / self.samples as f64;
+        buf.clear();
+        buf.extend(samples.iter().map(|&x| C64::new(x * scale, 0.0)));
+        FFT_WORK.with(|w| {
+            let (_, scratch) = &mut *w.borrow_mut();
+            scratch.resize(self.forward.get_inplace_scratch_len(), C64::new(0.0, 0.0));
+            self.forward.process_with_scratch(buf, scratch);
+        })
     }
 
     /// Projection of samples onto the basis (the discrete Fourier coefficients up to H).
     pub fn analyze(&self, samples: &[f64], out: &mut [f64]) {
-        let s = self.spectrum(samples);
-        self.analyze_from_spectrum(&s, out);
+        SPECTRUM.with(|s| {
+            let s = &mut *s.borrow_mut();
+            self.spectrum_into(samples, s);
+            self.analyze_from_spectrum(s, out);
+        })
     }
 
     /// Coefficients from a spectrum returned by [`Self::spectrum`].

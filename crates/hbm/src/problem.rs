@@ -128,6 +128,23 @@ pub struct HbmProblem {
     settings: HbmSettings,
 }
 
+/// Per-thread AFT work arrays (samples of g, g', f, df/dg, df/dg' and a spectrum), reused by every
+/// [`HbmProblem::element_aft`] call instead of being allocated per Newton iteration.
+#[derive(Default)]
+struct AftWork {
+    gs: Vec<f64>,
+    vs: Vec<f64>,
+    gd: Vec<f64>,
+    fs: Vec<f64>,
+    dg: Vec<f64>,
+    dv: Vec<f64>,
+    spec: Vec<C64>,
+}
+
+thread_local! {
+    static AFT_WORK: std::cell::RefCell<AftWork> = std::cell::RefCell::new(AftWork::default());
+}
+
 fn czero() -> C64 {
     C64::new(0.0, 0.0)
 }
@@ -427,44 +444,55 @@ impl HbmProblem {
         let b = &self.basis;
         let (nn, nco) = (b.samples(), b.n_coef());
         let el = &self.elements[e];
-        let mut gs = vec![0.0; nn];
-        let mut vs = vec![0.0; nn];
-        let mut gd = vec![0.0; nco];
-        b.synthesize(g, &mut gs);
-        b.derivative(g, omega, &mut gd);
-        b.synthesize(&gd, &mut vs);
-        let mut fs = vec![0.0; nn];
-        let mut dg = vec![0.0; nn];
-        let mut dv = vec![0.0; nn];
-        for j in 0..nn {
-            let ev = el.eval(gs[j], vs[j]);
-            fs[j] = ev.force;
-            dg[j] = ev.dfdg;
-            dv[j] = ev.dfdgdot;
-        }
         let mut force = vec![0.0; nco];
-        b.analyze(&fs, &mut force);
         let mut jac = vec![0.0; nco * nco];
         let mut jac_velocity = vec![0.0; nco * nco];
         let mut domega = vec![0.0; nco];
-        if jacobian {
-            b.product_matrix(&b.spectrum(&dg), &mut jac);
-            if el.law.velocity_dependent() {
-                b.product_matrix(&b.spectrum(&dv), &mut jac_velocity);
-                // dF/dG += A_v Nabla(omega); dF/domega = A_v Nabla(1) G
-                let nab = b.derivative_matrix(omega);
-                let mut g1 = vec![0.0; nco];
-                b.derivative(g, 1.0, &mut g1);
-                for r in 0..nco {
-                    for c in 0..nco {
-                        let mut s = 0.0;
-                        for m in 0..nco {
-                            s += jac_velocity[r * nco + m] * nab[m * nco + c];
-                        }
-                        jac[r * nco + c] += s;
-                    }
-                    domega[r] = (0..nco).map(|m| jac_velocity[r * nco + m] * g1[m]).sum();
+        let velocity = el.law.velocity_dependent();
+        AFT_WORK.with(|w| {
+            let wk = &mut *w.borrow_mut();
+            for v in [&mut wk.gs, &mut wk.vs, &mut wk.fs, &mut wk.dg, &mut wk.dv] {
+                v.resize(nn, 0.0);
+            }
+            wk.gd.resize(nco, 0.0);
+            b.synthesize(g, &mut wk.gs);
+            if velocity {
+                b.derivative(g, omega, &mut wk.gd);
+                b.synthesize(&wk.gd, &mut wk.vs);
+            } else {
+                // velocity-independent laws ignore g'
+                wk.vs.iter_mut().for_each(|v| *v = 0.0);
+            }
+            for j in 0..nn {
+                let ev = el.eval(wk.gs[j], wk.vs[j]);
+                wk.fs[j] = ev.force;
+                wk.dg[j] = ev.dfdg;
+                wk.dv[j] = ev.dfdgdot;
+            }
+            b.analyze(&wk.fs, &mut force);
+            if jacobian {
+                b.spectrum_into(&wk.dg, &mut wk.spec);
+                b.product_matrix(&wk.spec, &mut jac);
+                if velocity {
+                    b.spectrum_into(&wk.dv, &mut wk.spec);
+                    b.product_matrix(&wk.spec, &mut jac_velocity);
                 }
+            }
+        });
+        if jacobian && velocity {
+            // dF/dG += A_v Nabla(omega); dF/domega = A_v Nabla(1) G
+            let nab = b.derivative_matrix(omega);
+            let mut g1 = vec![0.0; nco];
+            b.derivative(g, 1.0, &mut g1);
+            for r in 0..nco {
+                for c in 0..nco {
+                    let mut s = 0.0;
+                    for m in 0..nco {
+                        s += jac_velocity[r * nco + m] * nab[m * nco + c];
+                    }
+                    jac[r * nco + c] += s;
+                }
+                domega[r] = (0..nco).map(|m| jac_velocity[r * nco + m] * g1[m]).sum();
             }
         }
         ElementAft {

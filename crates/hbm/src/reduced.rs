@@ -362,7 +362,6 @@ impl ReducedModel {
         let r = self.k_r.nrows();
         let ne = problem.n_elements();
         let nr = r * nco;
-        let harmonic_of = |b: usize| b.div_ceil(2);
         // per-harmonic reduced Z_k, M_k, D_k (re-projected only when they change with k)
         let nnz = lin.pattern().row_idx().len();
         let mut zbuf = vec![C64::new(0.0, 0.0); nnz];
@@ -397,109 +396,228 @@ impl ReducedModel {
             .iter()
             .map(|el| el.law.velocity_dependent())
             .collect();
-        // Dense Mt, Ct and J (nr x nr, harmonic-major blocks of r).
-        let mut mt = Mat::<f64>::zeros(nr, nr);
-        let mut ct = Mat::<f64>::zeros(nr, nr);
-        let mut j = Mat::<f64>::zeros(nr, nr);
+        // Per harmonic k the rows [off_k, off_k + s_k) (s_0 = r, s_k = 2r): blocks of Mt, Ct (linear part)
+        // and the real form of Z_k; the contact terms are W~ G W~^T with W~ = I (x) W_r.
+        let off = |k: usize| if k == 0 { 0 } else { (2 * k - 1) * r };
+        let size = |k: usize| if k == 0 { r } else { 2 * r };
+        let mut mblk = Vec::with_capacity(h + 1);
+        let mut cblk = Vec::with_capacity(h + 1);
+        let mut zblk = Vec::with_capacity(h + 1);
         for k in 0..=h {
             let (zr, zi) = &zk[k];
             let (m, d) = (&mk[k], &dk[k]);
             let kw = k as f64 * omega;
-            let blocks: &[usize] = if k == 0 { &[0] } else { &[2 * k - 1, 2 * k] };
-            for &b in blocks {
+            let sk = size(k);
+            let mut mb = Mat::<f64>::zeros(sk, sk);
+            let mut cb = Mat::<f64>::zeros(sk, sk);
+            let mut zb = Mat::<f64>::zeros(sk, sk);
+            for blk in 0..sk / r {
                 for i in 0..r {
                     for c in 0..r {
-                        mt[(b * r + i, b * r + c)] = m[(i, c)];
-                        ct[(b * r + i, b * r + c)] = d[(i, c)];
-                        j[(b * r + i, b * r + c)] = zr[(i, c)];
+                        mb[(blk * r + i, blk * r + c)] = m[(i, c)];
+                        cb[(blk * r + i, blk * r + c)] = d[(i, c)];
+                        zb[(blk * r + i, blk * r + c)] = zr[(i, c)];
                     }
                 }
             }
             if k > 0 {
-                let (bc, bs) = (2 * k - 1, 2 * k);
                 for i in 0..r {
                     for c in 0..r {
                         // [Re; -Im] rows of Z (c - i s): [[Zr, Zi], [-Zi, Zr]]
-                        j[(bc * r + i, bs * r + c)] = zi[(i, c)];
-                        j[(bs * r + i, bc * r + c)] = -zi[(i, c)];
+                        zb[(i, r + c)] = zi[(i, c)];
+                        zb[(r + i, c)] = -zi[(i, c)];
                         // 2 Nabla M: Nabla (c, s) -> k w (s, -c)
-                        ct[(bc * r + i, bs * r + c)] += 2.0 * kw * m[(i, c)];
-                        ct[(bs * r + i, bc * r + c)] -= 2.0 * kw * m[(i, c)];
+                        cb[(i, r + c)] += 2.0 * kw * m[(i, c)];
+                        cb[(r + i, c)] -= 2.0 * kw * m[(i, c)];
                     }
                 }
             }
+            mblk.push(mb);
+            cblk.push(cb);
+            zblk.push(zb);
         }
-        for (e, a) in afts.iter().enumerate() {
-            let w: Vec<f64> = (0..r).map(|i| self.w_r[(i, e)]).collect();
-            for rb in 0..nco {
-                for cb in 0..nco {
-                    let v = a.jac[rb * nco + cb];
-                    let vv = if velocity[e] {
-                        a.jac_velocity[rb * nco + cb]
-                    } else {
-                        0.0
-                    };
-                    if v == 0.0 && vv == 0.0 {
-                        continue;
-                    }
-                    for i in 0..r {
-                        if w[i] == 0.0 {
-                            continue;
+        let nq = ne * nco;
+        // index of the contact unknown (block b, element e)
+        let ci = |b: usize, e: usize| b * ne + e;
+        // W~^T v and W~ y
+        let wt = |v: &[f64], out: &mut [f64]| {
+            for b in 0..nco {
+                for e in 0..ne {
+                    out[ci(b, e)] = (0..r).map(|i| self.w_r[(i, e)] * v[b * r + i]).sum();
+                }
+            }
+        };
+        // G(s) = blockdiag_e(dF_e/dG + s dF_e/dG'), contact-index layout
+        let gmat = |s: f64| -> Mat<f64> {
+            let mut g = Mat::<f64>::zeros(nq, nq);
+            for (e, a) in afts.iter().enumerate() {
+                for rb in 0..nco {
+                    for cb in 0..nco {
+                        let mut v = a.jac[rb * nco + cb];
+                        if velocity[e] {
+                            v += s * a.jac_velocity[rb * nco + cb];
                         }
-                        for c in 0..r {
-                            j[(rb * r + i, cb * r + c)] += w[i] * w[c] * v;
-                            ct[(rb * r + i, cb * r + c)] += w[i] * w[c] * vv;
-                        }
+                        g[(ci(rb, e), ci(cb, e))] = v;
                     }
                 }
             }
+            g
+        };
+        // Factor Q(s) = L(s) + W~ G(s) W~^T by Woodbury: LU of every L_k(s) and of C = I + G S,
+        // S = W~^T L^-1 W~ (block diagonal per harmonic); s = 0 unless singular (an exact fold).
+        struct Factored {
+            shift: f64,
+            l: Vec<faer::linalg::solvers::PartialPivLu<f64>>,
+            /// L_k^-1 W_k (s_k x ne nb_k) per harmonic
+            lw: Vec<Mat<f64>>,
+            g: Mat<f64>,
+            c: faer::linalg::solvers::PartialPivLu<f64>,
         }
-        let _ = harmonic_of;
-        // LU of Q(s), s = 0 unless J is numerically singular (an exact fold).
-        let scale = (0..nr)
-            .fold(0.0f64, |m, i| m.max(j[(i, i)].abs()))
-            .max(1e-300);
-        let mut shift = 0.0;
-        let mut lu = None;
-        for s in [0.0, -1e-3 * omega, 1e-3 * omega] {
-            let q = Mat::<f64>::from_fn(nr, nr, |a, b| {
-                j[(a, b)] + s * ct[(a, b)] + s * s * mt[(a, b)]
-            });
-            let f = q.partial_piv_lu();
-            let u = f.U();
-            let maxd = (0..nr).map(|i| u[(i, i)].abs()).fold(0.0, f64::max);
-            let mind = (0..nr)
+        let pivots_ok = |u: faer::MatRef<'_, f64>, tol: f64| {
+            let n = u.nrows();
+            let maxd = (0..n).map(|i| u[(i, i)].abs()).fold(0.0, f64::max);
+            let mind = (0..n)
                 .map(|i| u[(i, i)].abs())
                 .fold(f64::INFINITY, f64::min);
-            if is_well_conditioned(mind, 1e-13 * maxd.max(scale * 1e-3)) {
-                shift = s;
-                lu = Some(f);
-                break;
+            n == 0 || is_well_conditioned(mind, tol * maxd)
+        };
+        let factor = |s: f64| -> Option<Factored> {
+            let mut l = Vec::with_capacity(h + 1);
+            let mut lw = Vec::with_capacity(h + 1);
+            for k in 0..=h {
+                let sk = size(k);
+                let q = Mat::<f64>::from_fn(sk, sk, |a, b| {
+                    zblk[k][(a, b)] + s * cblk[k][(a, b)] + s * s * mblk[k][(a, b)]
+                });
+                let f = q.partial_piv_lu();
+                if !pivots_ok(f.U(), 1e-13) {
+                    return None;
+                }
+                let nb = sk / r;
+                let mut w = Mat::<f64>::zeros(sk, ne * nb);
+                for blk in 0..nb {
+                    for e in 0..ne {
+                        for i in 0..r {
+                            w[(blk * r + i, blk * ne + e)] = self.w_r[(i, e)];
+                        }
+                    }
+                }
+                f.solve_in_place(w.as_mut());
+                l.push(f);
+                lw.push(w);
             }
-        }
-        let Some(lu) = lu else {
+            let g = gmat(s);
+            // S: within harmonic k, S[(b, e), (b', e')] = W_r[:, e] . (L_k^-1 W_k)[rows of b, col (b', e')]
+            let mut sm = Mat::<f64>::zeros(nq, nq);
+            for k in 0..=h {
+                let b0 = if k == 0 { 0 } else { 2 * k - 1 };
+                let nb = size(k) / r;
+                for bl in 0..nb {
+                    for e in 0..ne {
+                        for bc in 0..nb {
+                            for e2 in 0..ne {
+                                let v: f64 = (0..r)
+                                    .map(|i| self.w_r[(i, e)] * lw[k][(bl * r + i, bc * ne + e2)])
+                                    .sum();
+                                sm[(ci(b0 + bl, e), ci(b0 + bc, e2))] = v;
+                            }
+                        }
+                    }
+                }
+            }
+            let mut cm = &g * &sm;
+            for i in 0..nq {
+                cm[(i, i)] += 1.0;
+            }
+            let c = cm.partial_piv_lu();
+            if !pivots_ok(c.U(), 1e-13) {
+                return None;
+            }
+            Some(Factored {
+                shift: s,
+                l,
+                lw,
+                g,
+                c,
+            })
+        };
+        let Some(fac) = [0.0, -1e-3 * omega, 1e-3 * omega]
+            .into_iter()
+            .find_map(|s| factor(s))
+        else {
             return Err(HbmError::Linear(
                 "Hill matrix: J + s Ct + s^2 Mt singular for every trial shift".into(),
             ));
         };
+        let shift = fac.shift;
         let dim = 2 * nr;
+        // y = Ct v (linear blocks plus the contact velocity terms) and Mt v
+        let apply_blocks = |blks: &[Mat<f64>], v: &[f64], out: &mut [f64]| {
+            for k in 0..=h {
+                let (o, sk) = (off(k), size(k));
+                for a in 0..sk {
+                    out[o + a] = (0..sk).map(|c| blks[k][(a, c)] * v[o + c]).sum();
+                }
+            }
+        };
         let op = |v: &[f64], out: &mut [f64]| {
             let (v1, v2) = v.split_at(nr);
-            let mut rhs = Mat::<f64>::zeros(nr, 1);
-            for a in 0..nr {
-                let mut s = 0.0;
-                for b in 0..nr {
-                    let (m, c) = (mt[(a, b)], ct[(a, b)]);
-                    if m != 0.0 || c != 0.0 {
-                        s -= m * v2[b] + (c + shift * m) * v1[b];
+            let mut cv = vec![0.0; nr];
+            let mut mv1 = vec![0.0; nr];
+            let mut mv2 = vec![0.0; nr];
+            apply_blocks(&cblk, v1, &mut cv);
+            apply_blocks(&mblk, v1, &mut mv1);
+            apply_blocks(&mblk, v2, &mut mv2);
+            if velocity.iter().any(|&x| x) {
+                let mut t = vec![0.0; nq];
+                wt(v1, &mut t);
+                for (e, a) in afts.iter().enumerate() {
+                    if !velocity[e] {
+                        continue;
+                    }
+                    for rb in 0..nco {
+                        let f: f64 = (0..nco)
+                            .map(|cb| a.jac_velocity[rb * nco + cb] * t[ci(cb, e)])
+                            .sum();
+                        for i in 0..r {
+                            cv[rb * r + i] += self.w_r[(i, e)] * f;
+                        }
                     }
                 }
-                rhs[(a, 0)] = s;
             }
-            lu.solve_in_place(rhs.as_mut());
+            // rhs = -Mt v2 - (Ct + s Mt) v1; x1 = Q(s)^-1 rhs (Woodbury)
+            let mut z = Mat::<f64>::zeros(nr, 1);
             for a in 0..nr {
-                out[a] = rhs[(a, 0)];
-                out[nr + a] = v1[a] + shift * rhs[(a, 0)];
+                z[(a, 0)] = -mv2[a] - cv[a] - shift * mv1[a];
+            }
+            for k in 0..=h {
+                let (o, sk) = (off(k), size(k));
+                let mut zk = z.subrows_mut(o, sk);
+                fac.l[k].solve_in_place(zk.as_mut());
+            }
+            let zs: Vec<f64> = (0..nr).map(|a| z[(a, 0)]).collect();
+            let mut t = vec![0.0; nq];
+            wt(&zs, &mut t);
+            let mut y = Mat::<f64>::from_fn(nq, 1, |i, _| {
+                (0..nq).map(|c| fac.g[(i, c)] * t[c]).sum::<f64>()
+            });
+            fac.c.solve_in_place(y.as_mut());
+            for k in 0..=h {
+                let (o, sk) = (off(k), size(k));
+                let b0 = if k == 0 { 0 } else { 2 * k - 1 };
+                let nb = sk / r;
+                for a in 0..sk {
+                    let mut s = 0.0;
+                    for bc in 0..nb {
+                        for e in 0..ne {
+                            s += fac.lw[k][(a, bc * ne + e)] * y[(ci(b0 + bc, e), 0)];
+                        }
+                    }
+                    out[o + a] = zs[o + a] - s;
+                }
+            }
+            for a in 0..nr {
+                out[nr + a] = v1[a] + shift * out[a];
             }
         };
         let target = 2.0 * omega;
