@@ -56,8 +56,8 @@ fn sweep(name: &str, path: &str, stability: Option<StabilityMethod>) {
 }
 
 /// Fixed-fixed chain of `n` unit masses with springs k = ((n+1)/pi)^2 (first mode ~1 rad/s), damping
-/// 0.02 M + 1e-4 K, `nc` unilateral springs (stiffness 2k, gap 0.5) at evenly spaced DOFs, unit force
-/// scaled to reach the gaps, H harmonics.
+/// 0.02 M + 1e-4 K, `nc` unilateral springs (stiffness 2k, gap 0.1) at evenly spaced DOFs, a force at
+/// mid-span with static deflection ~0.05 (the contacts near mid-span close at 0.9 rad/s), H harmonics.
 fn chain(n: usize, nc: usize, h: usize) -> HbmProblem {
     let k = ((n + 1) as f64 / std::f64::consts::PI).powi(2);
     let (mut tm, mut td, mut tk) = (Vec::new(), Vec::new(), Vec::new());
@@ -85,7 +85,7 @@ fn chain(n: usize, nc: usize, h: usize) -> HbmProblem {
             NonlinearElement {
                 law: Law::Unilateral { stiffness: 2.0 * k },
                 direction: w,
-                gap: 0.5,
+                gap: 0.1,
             }
         })
         .collect();
@@ -223,7 +223,7 @@ fn main() {
         // branch and the stability of the point)
         for n in [250usize, 1000, 4000] {
             let p = chain(n, 12, 15);
-            let omega = 1.1;
+            let omega = 0.9;
             let t = Instant::now();
             let sol = p.solve(omega, 1.0, None).unwrap();
             let t_solve = t.elapsed().as_secs_f64();
@@ -236,7 +236,11 @@ fn main() {
             let contact = p
                 .element_coordinates(&sol.unknowns, 1.0)
                 .iter()
-                .filter(|g| g[0] + g[1].hypot(g[2]) > 0.5)
+                .filter(|g| {
+                    let mut x = vec![0.0; p.basis().samples()];
+                    p.basis().synthesize(g, &mut x);
+                    x.iter().any(|&v| v > 0.1)
+                })
                 .count();
             println!(
                 "chain {n:>5} DOFs, 12 contacts ({contact} closing), H 15: solve {:.1} ms ({} Newton it.), basis {:.1} ms ({:?}), stability {:.1} ms (stable {}, critical {:.3e}, radius {:.2?})",

@@ -18,8 +18,8 @@
 //! Arnoldi (full re-orthogonalisation) converges to the eigenvalues nearest s first; those within the
 //! converged radius R that lie in the fundamental strip |Im| <= w/2 are the Floquet exponents (one per
 //! family lambda + i k w, selected by |Im| as in the dense method). The Krylov space grows until 2r
-//! exponents are found or R >= 2 w: an unstable exponent is missed only if |lambda| > R (its multiplier
-//! would exceed e^(2 pi R / w)); R is reported as `Stability::search_radius`.
+//! exponents are found or R >= w: an unstable exponent is missed only if |lambda| > R, i.e. with
+//! Re > 0.87 w in the strip (multiplier beyond ~235); R is reported as `Stability::search_radius`.
 //!
 //! Reduced basis (only when the free DOFs exceed [`FULL_BASIS_LIMIT`]): the lowest modes of (K, M) plus the
 //! static modes `(K + sigma M)^-1 W` of the contact coordinates (residual flexibility, MacNeal/Rubin; the
@@ -620,10 +620,12 @@ impl ReducedModel {
                 out[nr + a] = v1[a] + shift * out[a];
             }
         };
-        let target = 2.0 * omega;
+        // R >= w: every exponent of the strip |Im| <= w/2 with Re up to 0.87 w is found (multipliers up to
+        // e^(0.87 2 pi) ~ 235); beyond that an exponent could be missed (module docs).
+        let target = omega;
         let wanted = 2 * r;
         let mut arnoldi = Arnoldi::new(dim);
-        let mut m = dim.min(wanted.max(12) * 3);
+        let mut m = dim.min(wanted + 20);
         loop {
             arnoldi.extend_to(m, &op);
             let (sel, radius, in_strip) = arnoldi.exponents(shift, omega)?;
@@ -644,7 +646,7 @@ impl ReducedModel {
                     search_radius: Some(radius),
                 });
             }
-            m = dim.min(2 * m);
+            m = dim.min(m + m / 2);
         }
     }
 }
