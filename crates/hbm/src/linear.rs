@@ -200,8 +200,109 @@ pub struct LinearSolver {
 }
 
 enum Factor {
-    Dense(faer::linalg::solvers::PartialPivLu<C64>),
+    Dense(SmallLu<C64>),
     Sparse(SparseLu<usize, C64>),
+}
+
+/// Dense LU with partial pivoting in one column-major buffer, for the small systems solved thousands of
+/// times per branch (Z^cc below [`DENSE_LIMIT`] DOFs, condensed Newton matrices): no work-space
+/// allocation per factorisation or solve (a general library LU allocates its scratch on every call, which
+/// dominated the 2-DOF benchmarks).
+pub(crate) struct SmallLu<T> {
+    n: usize,
+    /// L (unit, below the diagonal) and U, column-major
+    lu: Vec<T>,
+    perm: Vec<usize>,
+}
+
+pub(crate) trait Scalar:
+    Copy
+    + std::ops::Sub<Output = Self>
+    + std::ops::Mul<Output = Self>
+    + std::ops::Div<Output = Self>
+    + std::ops::SubAssign
+{
+    fn modulus(self) -> f64;
+}
+impl Scalar for f64 {
+    fn modulus(self) -> f64 {
+        self.abs()
+    }
+}
+impl Scalar for C64 {
+    fn modulus(self) -> f64 {
+        self.norm()
+    }
+}
+
+impl<T: Scalar> SmallLu<T> {
+    /// Factor the column-major n x n matrix `a` (consumed).
+    pub(crate) fn new(n: usize, mut a: Vec<T>) -> Self {
+        let mut perm: Vec<usize> = (0..n).collect();
+        for k in 0..n {
+            let (mut p, mut best) = (k, a[k * n + k].modulus());
+            for i in k + 1..n {
+                let v = a[k * n + i].modulus();
+                if v > best {
+                    best = v;
+                    p = i;
+                }
+            }
+            if p != k {
+                perm.swap(k, p);
+                for j in 0..n {
+                    a.swap(j * n + k, j * n + p);
+                }
+            }
+            let piv = a[k * n + k];
+            if piv.modulus() == 0.0 {
+                continue;
+            }
+            for i in k + 1..n {
+                a[k * n + i] = a[k * n + i] / piv;
+            }
+            for j in k + 1..n {
+                let akj = a[j * n + k];
+                if akj.modulus() == 0.0 {
+                    continue;
+                }
+                for i in k + 1..n {
+                    let l = a[k * n + i];
+                    a[j * n + i] -= l * akj;
+                }
+            }
+        }
+        Self { n, lu: a, perm }
+    }
+    /// Smallest and largest |U_ii|.
+    pub(crate) fn pivot_range(&self) -> (f64, f64) {
+        let n = self.n;
+        (0..n).fold((f64::INFINITY, 0.0f64), |(lo, hi), i| {
+            let v = self.lu[i * n + i].modulus();
+            (lo.min(v), hi.max(v))
+        })
+    }
+    /// x <- A^-1 x for one column (`work` of length n).
+    pub(crate) fn solve_column(&self, x: &mut [T], work: &mut [T]) {
+        let n = self.n;
+        for i in 0..n {
+            work[i] = x[self.perm[i]];
+        }
+        for k in 0..n {
+            let wk = work[k];
+            for i in k + 1..n {
+                work[i] -= self.lu[k * n + i] * wk;
+            }
+        }
+        for k in (0..n).rev() {
+            work[k] = work[k] / self.lu[k * n + k];
+            let wk = work[k];
+            for i in 0..k {
+                work[i] -= self.lu[k * n + i] * wk;
+            }
+        }
+        x[..n].copy_from_slice(&work[..n]);
+    }
 }
 
 /// Z_k(omega) of one harmonic: values, derivative values and the LU of Z^cc.
@@ -337,20 +438,16 @@ impl LinearSolver {
         }
         let factor = match &self.symbolic {
             None => {
-                let mut a = Mat::<C64>::zeros(nc, nc);
+                let mut a = vec![C64::new(0.0, 0.0); nc * nc];
                 let (cp, ri) = (self.cc_pattern.col_ptr(), self.cc_pattern.row_idx());
                 for j in 0..nc {
                     for p in cp[j]..cp[j + 1] {
-                        a[(ri[p], j)] += cc_vals[p];
+                        a[j * nc + ri[p]] += cc_vals[p];
                     }
                 }
-                let lu = a.partial_piv_lu();
+                let lu = SmallLu::new(nc, a);
                 // Partial pivoting does not fail on singular matrices; check the pivots of U.
-                let u = lu.U();
-                let maxd = (0..nc).map(|i| u[(i, i)].norm()).fold(0.0, f64::max);
-                let mind = (0..nc)
-                    .map(|i| u[(i, i)].norm())
-                    .fold(f64::INFINITY, f64::min);
+                let (mind, maxd) = lu.pivot_range();
                 if nc > 0 && !is_well_conditioned(mind, 1e-14 * maxd) {
                     return Err(singular(format!("pivot ratio {:.2e}", mind / maxd)));
                 }
@@ -375,7 +472,20 @@ impl LinearSolver {
     /// rhs <- (Z^cc)^{-1} rhs (columns of an nc x m matrix). Fails on non-finite results (singular Z).
     pub fn solve(&self, f: &HarmonicFactor, rhs: &mut Mat<C64>) -> Result<(), HbmError> {
         match &f.factor {
-            Factor::Dense(lu) => lu.solve_in_place(rhs.as_mut()),
+            Factor::Dense(lu) => {
+                let n = rhs.nrows();
+                let mut col = vec![C64::new(0.0, 0.0); n];
+                let mut work = vec![C64::new(0.0, 0.0); n];
+                for j in 0..rhs.ncols() {
+                    for i in 0..n {
+                        col[i] = rhs[(i, j)];
+                    }
+                    lu.solve_column(&mut col, &mut work);
+                    for i in 0..n {
+                        rhs[(i, j)] = col[i];
+                    }
+                }
+            }
             Factor::Sparse(lu) => lu.solve_in_place(rhs.as_mut()),
         }
         for j in 0..rhs.ncols() {

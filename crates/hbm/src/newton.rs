@@ -77,6 +77,9 @@ pub(crate) fn is_well_conditioned(pivot: f64, threshold: f64) -> bool {
     )
 }
 
+/// Up to this size [`dense_solve`] uses the allocation-free [`crate::linear::SmallLu`].
+const SMALL_DENSE: usize = 96;
+
 pub(crate) fn dense_solve(a: &Mat<f64>, b: &[f64]) -> Option<Vec<f64>> {
     let _t = crate::profile::Timer::start(crate::profile::Part::LinearSolve);
     let n = b.len();
@@ -87,6 +90,30 @@ pub(crate) fn dense_solve(a: &Mat<f64>, b: &[f64]) -> Option<Vec<f64>> {
         if m > 0.0 {
             *c = 1.0 / m;
         }
+    }
+    if n <= SMALL_DENSE {
+        let mut a2 = vec![0.0; n * n];
+        for j in 0..n {
+            for i in 0..n {
+                a2[j * n + i] = a[(i, j)] * cs[j];
+            }
+        }
+        let lu = crate::linear::SmallLu::new(n, a2);
+        let (mind, maxd) = lu.pivot_range();
+        if n > 0 && !is_well_conditioned(mind, 1e-15 * maxd) {
+            return None;
+        }
+        let mut x = b.to_vec();
+        let mut work = vec![0.0; n];
+        lu.solve_column(&mut x, &mut work);
+        for (xi, c) in x.iter_mut().zip(cs.iter()) {
+            *xi *= c;
+        }
+        return if x.iter().all(|v| v.is_finite()) {
+            Some(x)
+        } else {
+            None
+        };
     }
     let a2 = Mat::<f64>::from_fn(n, n, |i, j| a[(i, j)] * cs[j]);
     let lu = a2.partial_piv_lu();

@@ -83,9 +83,10 @@ pub struct FrequencyData {
 pub struct ElementAft {
     /// Force coefficients (2H+1).
     pub force: Vec<f64>,
-    /// dF/dG including the velocity term, row-major (2H+1)^2.
+    /// dF/dG including the velocity term, row-major (2H+1)^2; empty when not requested.
     pub jac: Vec<f64>,
-    /// dF/dGdot (velocity part alone, for Hill's method), row-major; zeros if not velocity dependent.
+    /// dF/dGdot (velocity part alone, for Hill's method), row-major; empty if not requested or not velocity
+    /// dependent.
     pub jac_velocity: Vec<f64>,
     /// dF/domega at fixed coefficients (through the velocity).
     pub domega: Vec<f64>,
@@ -344,6 +345,8 @@ impl HbmProblem {
             dgex: Vec::new(),
             zreal: None,
         };
+        let mut xbuf = vec![czero(); nc];
+        let mut ybuf = vec![czero(); nc];
         for k in 0..=h {
             let f = self.solver.factor(self.linear.as_ref(), k, omega)?;
             // columns: W_c of every element, then the excitation b_k, then Z'^cc applied (filled below)
@@ -353,27 +356,25 @@ impl HbmProblem {
                     rhs[(i, e)] = C64::new(v, 0.0);
                 }
             }
-            let mut b = self.fc[k].clone();
-            let mut zq = vec![czero(); nc];
-            self.solver.apply_co(&f, false, &self.qo[k], &mut zq);
-            for (bi, z) in b.iter_mut().zip(zq.iter()) {
-                *bi -= z;
-            }
-            for (i, v) in b.iter().enumerate() {
-                rhs[(i, ne)] = *v;
+            ybuf.iter_mut().for_each(|v| *v = czero());
+            self.solver.apply_co(&f, false, &self.qo[k], &mut ybuf);
+            for i in 0..nc {
+                rhs[(i, ne)] = self.fc[k][i] - ybuf[i];
             }
             self.solver.solve(&f, &mut rhs)?;
             // derivative: d(Z^-1 x) = Z^-1 (dx - Z' Z^-1 x); dx = -Z'^co Q^o for the excitation column
             let mut drhs = Mat::<C64>::zeros(nc, ne + 1);
             for col in 0..=ne {
-                let x: Vec<C64> = (0..nc).map(|i| rhs[(i, col)]).collect();
-                let mut y = vec![czero(); nc];
-                self.solver.apply_cc(&f, true, &x, &mut y);
+                for i in 0..nc {
+                    xbuf[i] = rhs[(i, col)];
+                }
+                ybuf.iter_mut().for_each(|v| *v = czero());
+                self.solver.apply_cc(&f, true, &xbuf, &mut ybuf);
                 if col == ne {
-                    self.solver.apply_co(&f, true, &self.qo[k], &mut y);
+                    self.solver.apply_co(&f, true, &self.qo[k], &mut ybuf);
                 }
                 for i in 0..nc {
-                    drhs[(i, col)] = -y[i];
+                    drhs[(i, col)] = -ybuf[i];
                 }
             }
             self.solver.solve(&f, &mut drhs)?;
@@ -444,11 +445,20 @@ impl HbmProblem {
         let b = &self.basis;
         let (nn, nco) = (b.samples(), b.n_coef());
         let el = &self.elements[e];
-        let mut force = vec![0.0; nco];
-        let mut jac = vec![0.0; nco * nco];
-        let mut jac_velocity = vec![0.0; nco * nco];
-        let mut domega = vec![0.0; nco];
         let velocity = el.law.velocity_dependent();
+        // Residual-only calls (line search) and velocity-independent laws skip the (2H+1)^2 arrays.
+        let mut force = vec![0.0; nco];
+        let mut jac = if jacobian {
+            vec![0.0; nco * nco]
+        } else {
+            Vec::new()
+        };
+        let mut jac_velocity = if jacobian && velocity {
+            vec![0.0; nco * nco]
+        } else {
+            Vec::new()
+        };
+        let mut domega = vec![0.0; nco];
         AFT_WORK.with(|w| {
             let wk = &mut *w.borrow_mut();
             for v in [&mut wk.gs, &mut wk.vs, &mut wk.fs, &mut wk.dg, &mut wk.dv] {

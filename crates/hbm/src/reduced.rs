@@ -139,7 +139,22 @@ fn spmm(solver: &LinearSolver, vals: &[f64], x: &Mat<f64>) -> Mat<f64> {
 /// M-orthonormalise the columns of `y` (with `my` = M y): returns T = y V S^-1/2, dropping directions with
 /// S below 1e-10 of the largest (dependent columns).
 fn m_orthonormal(y: &Mat<f64>, my: &Mat<f64>) -> Result<Mat<f64>, HbmError> {
-    let g = y.transpose() * my;
+    // Unit M-norm columns first: static modes (K + sigma M)^-1 W are ~1/k in size, M-normalised modes
+    // ~1/sqrt(m); without this the static directions would look dependent.
+    let ncol = y.ncols();
+    let norms: Vec<f64> = (0..ncol)
+        .map(|c| {
+            let v: f64 = (0..y.nrows()).map(|i| y[(i, c)] * my[(i, c)]).sum();
+            if v > 0.0 {
+                1.0 / v.sqrt()
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let y = Mat::<f64>::from_fn(y.nrows(), ncol, |i, c| y[(i, c)] * norms[c]);
+    let my = Mat::<f64>::from_fn(my.nrows(), ncol, |i, c| my[(i, c)] * norms[c]);
+    let g = y.transpose() * &my;
     let g = Mat::<f64>::from_fn(g.nrows(), g.ncols(), |i, j| 0.5 * (g[(i, j)] + g[(j, i)]));
     let e = g
         .self_adjoint_eigen(Side::Lower)
@@ -151,7 +166,7 @@ fn m_orthonormal(y: &Mat<f64>, my: &Mat<f64>) -> Result<Mat<f64>, HbmError> {
     let b = Mat::<f64>::from_fn(g.nrows(), keep.len(), |i, c| {
         u[(i, keep[c])] / s[keep[c]].sqrt()
     });
-    Ok(y * &b)
+    Ok(&y * &b)
 }
 
 impl ReducedModel {
