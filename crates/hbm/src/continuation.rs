@@ -305,11 +305,21 @@ impl<'a> Continuer<'a> {
     }
 
     fn fd(&mut self, omega: f64) -> Result<&mut FrequencyData, HbmError> {
+        self.fd_with(omega, true)
+    }
+
+    /// Frequency data at omega, with the omega derivatives only if asked for (a residual-only trial
+    /// point of the line search does not need them; they are added when the point is accepted).
+    fn fd_with(&mut self, omega: f64, derivatives: bool) -> Result<&mut FrequencyData, HbmError> {
         let stale = self.fd.as_ref().is_none_or(|f| f.omega != omega);
         if stale {
-            self.fd = Some(self.problem.frequency_data(omega)?);
+            self.fd = Some(self.problem.frequency_data_with(omega, derivatives)?);
         }
-        Ok(self.fd.as_mut().expect("just set"))
+        let fd = self.fd.as_mut().expect("just set");
+        if derivatives {
+            self.problem.ensure_derivatives(fd)?;
+        }
+        Ok(fd)
     }
 
     /// Scaled residual, Jacobian [J_u, J_s] (n x (n+1)) at scaled y = [x/xs; p/ps].
@@ -320,7 +330,7 @@ impl<'a> Continuer<'a> {
         let (omega, lambda) = self.omega_lambda(p);
         let (xs, ps, rs, par) = (self.xs, self.ps, self.rs, self.par);
         let problem = self.problem;
-        let fd = self.fd(omega)?;
+        let fd = self.fd_with(omega, jac)?;
         let ev = problem.eval(fd, &x, lambda, jac);
         let r: Vec<f64> = ev.residual.iter().map(|v| v / rs).collect();
         if !jac {

@@ -321,6 +321,16 @@ impl HbmProblem {
 
     /// Factorise every harmonic at `omega` and compute receptances and linear responses.
     pub fn frequency_data(&self, omega: f64) -> Result<FrequencyData, HbmError> {
+        self.frequency_data_with(omega, true)
+    }
+
+    /// Frequency data, with the omega derivatives (dH/dw, dg_ex/dw) only if `derivatives`; residual-only
+    /// evaluations (line-search trials of the corrector) do not need them. See [`Self::ensure_derivatives`].
+    pub(crate) fn frequency_data_with(
+        &self,
+        omega: f64,
+        derivatives: bool,
+    ) -> Result<FrequencyData, HbmError> {
         if !omega.is_finite() || omega <= 0.0 {
             return Err(HbmError::input(
                 "omega",
@@ -328,28 +338,23 @@ impl HbmProblem {
             ));
         }
         let _t = Timer::start(Part::FrequencyData);
-        let (nc, ne, no) = (
-            self.n_free(),
-            self.elements.len(),
-            self.solver.imposed().len(),
-        );
+        let (nc, ne) = (self.n_free(), self.elements.len());
         let h = self.settings.harmonics;
         let mut fd = FrequencyData {
             omega,
             factors: Vec::with_capacity(h + 1),
-            y: Vec::new(),
-            h: Vec::new(),
+            y: Vec::with_capacity(h + 1),
+            h: Vec::with_capacity(h + 1),
             dh: Vec::new(),
-            qex: Vec::new(),
-            gex: Vec::new(),
+            qex: Vec::with_capacity(h + 1),
+            gex: Vec::with_capacity(h + 1),
             dgex: Vec::new(),
             zreal: None,
         };
-        let mut xbuf = vec![czero(); nc];
         let mut ybuf = vec![czero(); nc];
         for k in 0..=h {
             let f = self.solver.factor(self.linear.as_ref(), k, omega)?;
-            // columns: W_c of every element, then the excitation b_k, then Z'^cc applied (filled below)
+            // columns: W_c of every element, then the excitation b_k
             let mut rhs = Mat::<C64>::zeros(nc, ne + 1);
             for (e, w) in self.wc.iter().enumerate() {
                 for &(i, v) in w {
@@ -362,49 +367,80 @@ impl HbmProblem {
                 rhs[(i, ne)] = self.fc[k][i] - ybuf[i];
             }
             self.solver.solve(&f, &mut rhs)?;
-            // derivative: d(Z^-1 x) = Z^-1 (dx - Z' Z^-1 x); dx = -Z'^co Q^o for the excitation column
-            let mut drhs = Mat::<C64>::zeros(nc, ne + 1);
-            for col in 0..=ne {
-                for i in 0..nc {
-                    xbuf[i] = rhs[(i, col)];
-                }
-                ybuf.iter_mut().for_each(|v| *v = czero());
-                self.solver.apply_cc(&f, true, &xbuf, &mut ybuf);
-                if col == ne {
-                    self.solver.apply_co(&f, true, &self.qo[k], &mut ybuf);
-                }
-                for i in 0..nc {
-                    drhs[(i, col)] = -ybuf[i];
-                }
-            }
-            self.solver.solve(&f, &mut drhs)?;
             let mut hk = Mat::<C64>::zeros(ne, ne);
-            let mut dhk = Mat::<C64>::zeros(ne, ne);
             let mut g = vec![czero(); ne];
-            let mut dg = vec![czero(); ne];
             for (r, w) in self.wc.iter().enumerate() {
                 for &(i, v) in w {
                     for c in 0..ne {
                         hk[(r, c)] += rhs[(i, c)] * v;
-                        dhk[(r, c)] += drhs[(i, c)] * v;
                     }
                     g[r] += rhs[(i, ne)] * v;
-                    dg[r] += drhs[(i, ne)] * v;
                 }
                 for &(i, v) in &self.wo[r] {
                     g[r] += self.qo[k][i] * v;
                 }
             }
-            let _ = no;
-            fd.y.push(rhs.subcols(0, ne).to_owned());
             fd.qex.push((0..nc).map(|i| rhs[(i, ne)]).collect());
+            fd.y.push(rhs.subcols(0, ne).to_owned());
             fd.h.push(hk);
-            fd.dh.push(dhk);
             fd.gex.push(g);
-            fd.dgex.push(dg);
             fd.factors.push(f);
         }
+        drop(_t);
+        if derivatives {
+            self.ensure_derivatives(&mut fd)?;
+        }
         Ok(fd)
+    }
+
+    /// Adds dH_k/dw and dg_ex,k/dw to frequency data made without them:
+    /// d(Z^-1 x) = Z^-1 (dx - Z' Z^-1 x), dx = -Z'^co Q^o for the excitation column.
+    pub(crate) fn ensure_derivatives(&self, fd: &mut FrequencyData) -> Result<(), HbmError> {
+        if !fd.dh.is_empty() {
+            return Ok(());
+        }
+        let _t = Timer::start(Part::FrequencyData);
+        let (nc, ne) = (self.n_free(), self.elements.len());
+        let mut xbuf = vec![czero(); nc];
+        let mut ybuf = vec![czero(); nc];
+        let mut dh = Vec::with_capacity(fd.factors.len());
+        let mut dgex = Vec::with_capacity(fd.factors.len());
+        for (k, f) in fd.factors.iter().enumerate() {
+            let mut drhs = Mat::<C64>::zeros(nc, ne + 1);
+            for col in 0..=ne {
+                for i in 0..nc {
+                    xbuf[i] = if col < ne {
+                        fd.y[k][(i, col)]
+                    } else {
+                        fd.qex[k][i]
+                    };
+                }
+                ybuf.iter_mut().for_each(|v| *v = czero());
+                self.solver.apply_cc(f, true, &xbuf, &mut ybuf);
+                if col == ne {
+                    self.solver.apply_co(f, true, &self.qo[k], &mut ybuf);
+                }
+                for i in 0..nc {
+                    drhs[(i, col)] = -ybuf[i];
+                }
+            }
+            self.solver.solve(f, &mut drhs)?;
+            let mut dhk = Mat::<C64>::zeros(ne, ne);
+            let mut dg = vec![czero(); ne];
+            for (r, w) in self.wc.iter().enumerate() {
+                for &(i, v) in w {
+                    for c in 0..ne {
+                        dhk[(r, c)] += drhs[(i, c)] * v;
+                    }
+                    dg[r] += drhs[(i, ne)] * v;
+                }
+            }
+            dh.push(dhk);
+            dgex.push(dg);
+        }
+        fd.dh = dh;
+        fd.dgex = dgex;
+        Ok(())
     }
 
     fn ensure_zreal(&self, fd: &mut FrequencyData) {
@@ -563,7 +599,8 @@ impl HbmProblem {
             let lk = Self::lam_k(k, lambda);
             for i in 0..ne {
                 let gx = fd.gex[k][i] * lk;
-                let dgx = fd.dgex[k][i] * lk;
+                let with_d = derivatives && !fd.dh.is_empty();
+                let dgx = if with_d { fd.dgex[k][i] * lk } else { czero() };
                 let mut hf = czero();
                 let mut dhf = czero();
                 let mut hdf = czero();
@@ -580,8 +617,10 @@ impl HbmProblem {
                         C64::new(f.domega[2 * k - 1], -f.domega[2 * k])
                     };
                     hf += fd.h[k][(i, j)] * fk;
-                    dhf += fd.dh[k][(i, j)] * fk;
-                    hdf += fd.h[k][(i, j)] * dfk;
+                    if with_d {
+                        dhf += fd.dh[k][(i, j)] * fk;
+                        hdf += fd.h[k][(i, j)] * dfk;
+                    }
                 }
                 if k == 0 {
                     r[i] += -gx.re + hf.re;
