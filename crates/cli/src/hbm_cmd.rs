@@ -120,6 +120,8 @@ pub fn run(args: &HbmArgs) -> Result<(), CliError> {
             "stability_note": branch.stability_note,
             "newton_iterations": branch.total_newton_iterations,
             "wall_time_s": branch.wall_time_s,
+            "timings": branch.timings,
+            "stability_basis": branch.stability_basis,
             "termination": branch.termination,
             "complete": note.is_none(),
         });

@@ -30,7 +30,7 @@
 //! exponents are those of the dense Hill matrix.
 
 use crate::error::HbmError;
-use crate::linear::LinearSolver;
+use crate::linear::{LinearSolver, SmallLu};
 use crate::newton::is_well_conditioned;
 use crate::problem::HbmProblem;
 use crate::stability::Stability;
@@ -482,30 +482,43 @@ impl ReducedModel {
         // S = W~^T L^-1 W~ (block diagonal per harmonic); s = 0 unless singular (an exact fold).
         struct Factored {
             shift: f64,
-            l: Vec<faer::linalg::solvers::PartialPivLu<f64>>,
+            l: Vec<SmallLu<f64>>,
             /// L_k^-1 W_k (s_k x ne nb_k) per harmonic
             lw: Vec<Mat<f64>>,
             g: Mat<f64>,
-            c: faer::linalg::solvers::PartialPivLu<f64>,
+            c: SmallLu<f64>,
         }
-        let pivots_ok = |u: faer::MatRef<'_, f64>, tol: f64| {
-            let n = u.nrows();
-            let maxd = (0..n).map(|i| u[(i, i)].abs()).fold(0.0, f64::max);
-            let mind = (0..n)
-                .map(|i| u[(i, i)].abs())
-                .fold(f64::INFINITY, f64::min);
-            n == 0 || is_well_conditioned(mind, tol * maxd)
+        let pivots_ok = |lu: &SmallLu<f64>, tol: f64| {
+            let (mind, maxd) = lu.pivot_range();
+            maxd == 0.0 || is_well_conditioned(mind, tol * maxd)
+        };
+        let solve_mat = |lu: &SmallLu<f64>, m: &mut Mat<f64>| {
+            let n = m.nrows();
+            let (mut col, mut work) = (vec![0.0; n], vec![0.0; n]);
+            for c in 0..m.ncols() {
+                for i in 0..n {
+                    col[i] = m[(i, c)];
+                }
+                lu.solve_column(&mut col, &mut work);
+                for i in 0..n {
+                    m[(i, c)] = col[i];
+                }
+            }
         };
         let factor = |s: f64| -> Option<Factored> {
             let mut l = Vec::with_capacity(h + 1);
             let mut lw = Vec::with_capacity(h + 1);
             for k in 0..=h {
                 let sk = size(k);
-                let q = Mat::<f64>::from_fn(sk, sk, |a, b| {
-                    zblk[k][(a, b)] + s * cblk[k][(a, b)] + s * s * mblk[k][(a, b)]
-                });
-                let f = q.partial_piv_lu();
-                if !pivots_ok(f.U(), 1e-13) {
+                let mut q = vec![0.0; sk * sk];
+                for b in 0..sk {
+                    for a in 0..sk {
+                        q[b * sk + a] =
+                            zblk[k][(a, b)] + s * cblk[k][(a, b)] + s * s * mblk[k][(a, b)];
+                    }
+                }
+                let f = SmallLu::new(sk, q);
+                if !pivots_ok(&f, 1e-13) {
                     return None;
                 }
                 let nb = sk / r;
@@ -517,7 +530,7 @@ impl ReducedModel {
                         }
                     }
                 }
-                f.solve_in_place(w.as_mut());
+                solve_mat(&f, &mut w);
                 l.push(f);
                 lw.push(w);
             }
@@ -540,12 +553,15 @@ impl ReducedModel {
                     }
                 }
             }
-            let mut cm = &g * &sm;
-            for i in 0..nq {
-                cm[(i, i)] += 1.0;
+            let gs = &g * &sm;
+            let mut cm = vec![0.0; nq * nq];
+            for b in 0..nq {
+                for a in 0..nq {
+                    cm[b * nq + a] = gs[(a, b)] + if a == b { 1.0 } else { 0.0 };
+                }
             }
-            let c = cm.partial_piv_lu();
-            if !pivots_ok(c.U(), 1e-13) {
+            let c = SmallLu::new(nq, cm);
+            if !pivots_ok(&c, 1e-13) {
                 return None;
             }
             Some(Factored {
@@ -601,22 +617,22 @@ impl ReducedModel {
                 }
             }
             // rhs = -Mt v2 - (Ct + s Mt) v1; x1 = Q(s)^-1 rhs (Woodbury)
-            let mut z = Mat::<f64>::zeros(nr, 1);
+            let mut zs = vec![0.0; nr];
             for a in 0..nr {
-                z[(a, 0)] = -mv2[a] - cv[a] - shift * mv1[a];
+                zs[a] = -mv2[a] - cv[a] - shift * mv1[a];
             }
+            let mut work = vec![0.0; 2 * r];
             for k in 0..=h {
                 let (o, sk) = (off(k), size(k));
-                let mut zk = z.subrows_mut(o, sk);
-                fac.l[k].solve_in_place(zk.as_mut());
+                fac.l[k].solve_column(&mut zs[o..o + sk], &mut work[..sk]);
             }
-            let zs: Vec<f64> = (0..nr).map(|a| z[(a, 0)]).collect();
             let mut t = vec![0.0; nq];
             wt(&zs, &mut t);
-            let mut y = Mat::<f64>::from_fn(nq, 1, |i, _| {
-                (0..nq).map(|c| fac.g[(i, c)] * t[c]).sum::<f64>()
-            });
-            fac.c.solve_in_place(y.as_mut());
+            let mut y: Vec<f64> = (0..nq)
+                .map(|i| (0..nq).map(|c| fac.g[(i, c)] * t[c]).sum::<f64>())
+                .collect();
+            let mut wq = vec![0.0; nq];
+            fac.c.solve_column(&mut y, &mut wq);
             for k in 0..=h {
                 let (o, sk) = (off(k), size(k));
                 let b0 = if k == 0 { 0 } else { 2 * k - 1 };
@@ -625,7 +641,7 @@ impl ReducedModel {
                     let mut s = 0.0;
                     for bc in 0..nb {
                         for e in 0..ne {
-                            s += fac.lw[k][(a, bc * ne + e)] * y[(ci(b0 + bc, e), 0)];
+                            s += fac.lw[k][(a, bc * ne + e)] * y[ci(b0 + bc, e)];
                         }
                     }
                     out[o + a] = zs[o + a] - s;
