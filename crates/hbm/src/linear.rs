@@ -201,7 +201,7 @@ pub struct LinearSolver {
 
 enum Factor {
     Dense(SmallLu<C64>),
-    Sparse(SparseLu<usize, C64>),
+    Sparse(Box<SparseLu<usize, C64>>),
 }
 
 /// Dense LU with partial pivoting in one column-major buffer, for the small systems solved thousands of
@@ -457,7 +457,7 @@ impl LinearSolver {
                 let mat = SparseColMatRef::new(self.cc_pattern.as_ref(), &cc_vals);
                 let lu = SparseLu::try_new_with_symbolic(sym.clone(), mat)
                     .map_err(|e| singular(format!("{e:?}")))?;
-                Factor::Sparse(lu)
+                Factor::Sparse(Box::new(lu))
             }
         };
         Ok(HarmonicFactor {

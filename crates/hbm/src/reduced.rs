@@ -7,8 +7,9 @@
 //! k can use A(k w), B(k w) of a frequency-dependent linear part. A monodromy matrix of the variational
 //! equations along the reconstructed HBM orbit was tried and rejected: on the NLvib unilateral example
 //! (H = 21) the HBM orbit is ~2 % from the exact periodic orbit in velocity, the contact durations along it
-//! are off, and the multipliers contradict shooting at 40 of 162 points while Hill (H = 21) agrees with
-//! shooting (docs/hbm.md, "Stability").
+//! are off, and its verdicts differed from dense Hill at 41 of 162 points and from shooting at 38 of 60
+//! compared points, while Hill (H = 21) agrees with shooting at 18 of 21 sampled points (docs/hbm.md,
+//! "Stability").
 //!
 //! Hill pencil: `Q(lambda) = lambda^2 Mt + lambda Ct + J` on the harmonic-major coefficients (r per block)
 //! with `Mt = blockdiag(M_k)`, `Ct = 2 Nabla (x) M_k + blockdiag(D_k) + W A_v W^T` and J the harmonic
@@ -574,7 +575,7 @@ impl ReducedModel {
         };
         let Some(fac) = [0.0, -1e-3 * omega, 1e-3 * omega]
             .into_iter()
-            .find_map(|s| factor(s))
+            .find_map(factor)
         else {
             return Err(HbmError::Linear(
                 "Hill matrix: J + s Ct + s^2 Mt singular for every trial shift".into(),
@@ -682,6 +683,9 @@ impl ReducedModel {
     }
 }
 
+/// Selected exponents (Re, Im), the converged radius, and how many lie in the strip.
+type RitzSelection = (Vec<(f64, f64)>, f64, usize);
+
 /// Arnoldi factorisation A V_m = V_{m+1} H_m with full (twice iterated Gram-Schmidt) re-orthogonalisation.
 struct Arnoldi {
     dim: usize,
@@ -748,7 +752,7 @@ impl Arnoldi {
     }
     /// Converged Ritz values within the converged radius R mapped back (lambda = s + 1/theta) sorted by |Im|
     /// (then Re, descending), R, and how many lie in the strip |Im| <= 0.55 omega.
-    fn exponents(&self, shift: f64, omega: f64) -> Result<(Vec<(f64, f64)>, f64, usize), HbmError> {
+    fn exponents(&self, shift: f64, omega: f64) -> Result<RitzSelection, HbmError> {
         let m = self.h.len();
         let hm = Mat::<f64>::from_fn(m, m, |i, c| {
             if i < self.h[c].len() {

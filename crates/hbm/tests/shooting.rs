@@ -31,18 +31,18 @@ impl Dense {
     fn n(&self) -> usize {
         self.m.len()
     }
-    /// state derivative and, with `phi`, the variational right-hand side A(t, y) phi (2n x 2n row-major)
+    /// State derivative and the variational right-hand side A(t, y) phi (2n x 2n row-major).
     fn rhs(
         &self,
         minv: &[Vec<f64>],
         omega: f64,
         t: f64,
         y: &[f64],
-        phi: Option<&[f64]>,
-        dy: &mut [f64],
-        dphi: &mut [f64],
-    ) {
+        phi: &[f64],
+    ) -> (Vec<f64>, Vec<f64>) {
         let n = self.n();
+        let mut dy = vec![0.0; 2 * n];
+        let mut dphi = vec![0.0; 4 * n * n];
         let (q, v) = y.split_at(n);
         let mut f = vec![0.0; n];
         let mut kt = vec![vec![0.0; n]; n];
@@ -73,7 +73,8 @@ impl Dense {
             dy[i] = v[i];
             dy[n + i] = (0..n).map(|j| minv[i][j] * f[j]).sum();
         }
-        if let Some(p) = phi {
+        {
+            let p = phi;
             let s = 2 * n;
             // A = [[0, I], [-Minv Kt, -Minv Ct]]
             let mk: Vec<Vec<f64>> = (0..n)
@@ -101,6 +102,7 @@ impl Dense {
                 }
             }
         }
+        (dy, dphi)
     }
 
     /// Integrate one period with RK4 (`steps` steps) from y0, with the variational equations.
@@ -132,8 +134,7 @@ impl Dense {
                         (0..s * s).map(|i| p[i] + c * h * kp[q][i]).collect(),
                     ),
                 };
-                let (mut dy, mut dp) = (vec![0.0; s], vec![0.0; s * s]);
-                self.rhs(&minv, omega, t + c * h, &yt, Some(&pt), &mut dy, &mut dp);
+                let (dy, dp) = self.rhs(&minv, omega, t + c * h, &yt, &pt);
                 ky[stage] = dy;
                 kp[stage] = dp;
             }

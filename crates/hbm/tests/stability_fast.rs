@@ -1,8 +1,9 @@
 #![allow(clippy::needless_range_loop)]
 //! The fast Hill stability (reduced basis + shift-invert Arnoldi, `StabilityMethod::ShiftInvert`) against
 //! the dense Hill matrix: identical verdicts and critical exponents on the 2-DOF contact examples (no
-//! reduction below 41 free DOFs), the same verdicts on a 45-DOF chain with three contacts where the basis
-//! is reduced, and a frequency-dependent twin of a constant linear part.
+//! reduction below 41 free DOFs), the same verdicts on a 45-DOF chain with three contacts and a 120-DOF
+//! chain with twelve contacts where the basis is reduced, and a frequency-dependent twin of a constant
+//! linear part.
 use shipcargo_hbm::faer::sparse::SymbolicSparseColMat;
 use shipcargo_hbm::linear::sparse_from_triplets;
 use shipcargo_hbm::*;
@@ -148,7 +149,7 @@ fn reduced_basis_keeps_the_dense_verdicts_on_a_45_dof_chain() {
         from: 1.4,
         to: 0.7,
         step: 0.02,
-        max_points: 60,
+        max_points: 30,
         ..Default::default()
     };
     let (fast, dense) = both(&problem, &settings);

@@ -1,7 +1,9 @@
 #![allow(clippy::needless_range_loop)]
 //! Two-DOF chain with a unilateral spring behind a gap (data/examples/hbm-2dof-unilateral-contact.toml):
 //! HBM steady states on both sides of the folds against Newmark time integration run to steady state
-//! (peak displacement within 1 %), and convergence of the HBM peak in H.
+//! (peak displacement within 1 %; the points are those the continuation's default fast Hill stability
+//! calls stable), an orbit both Hill methods call unstable is left by Newmark, and convergence of the HBM
+//! peak in H.
 use shipcargo_hbm::newmark::{HarmonicLoad, NewmarkSystem};
 use shipcargo_hbm::*;
 
@@ -227,6 +229,17 @@ fn orbit_that_hill_calls_unstable_is_left_by_newmark() {
         st.critical
     );
     assert_eq!(st.classify(omega), Bifurcation::NeimarkSacker);
+    // the fast method (the continuation's default) gives the same verdict and critical exponent
+    let red = ReducedModel::new(&problem, omega, omega, &ReductionSettings::default()).unwrap();
+    let fast = red.stability(&problem, omega, &sol.unknowns, 1.0).unwrap();
+    assert!(!fast.stable);
+    assert_eq!(fast.classify(omega), Bifurcation::NeimarkSacker);
+    assert!(
+        (fast.critical.0 - st.critical.0).abs() < 1e-9,
+        "{:?} vs {:?}",
+        fast.critical,
+        st.critical
+    );
     let (pk, q0, v0) = peaks(&problem, omega, &sol.coefficients);
     let q0p: Vec<f64> = q0.iter().map(|v| v * 1.001).collect();
     let period = 2.0 * std::f64::consts::PI / omega;
