@@ -242,6 +242,33 @@ fn main() {
                     x.iter().any(|&v| v > 0.1)
                 })
                 .count();
+            // continuation points (predictor-corrector) with and without stability
+            let mut per_point = [0.0; 2];
+            for (slot, stab) in [(0usize, false), (1, true)] {
+                let settings = ContinuationSettings {
+                    from: omega,
+                    to: 1.2,
+                    step: 0.01,
+                    max_points: 11,
+                    stability: stab,
+                    ..Default::default()
+                };
+                let b = continue_branch(&p, &settings, &mut |_| true).unwrap();
+                // the first point is the cold start (amplitude homotopy), the basis is built once
+                let t = &b.timings;
+                let cold = t_solve;
+                per_point[slot] = (b.wall_time_s - cold) / (b.points.len() - 1) as f64;
+                if stab {
+                    println!(
+                        "      continuation, {} points: {:.1} ms/point without stability, {:.1} ms/point with (stability {:.1} ms/point incl. basis, frequency data {:.1} ms/point)",
+                        b.points.len(),
+                        1e3 * per_point[0],
+                        1e3 * per_point[1],
+                        1e3 * t.stability_s / b.points.len() as f64,
+                        1e3 * t.frequency_data_s / b.points.len() as f64
+                    );
+                }
+            }
             println!(
                 "chain {n:>5} DOFs, 12 contacts ({contact} closing), H 15: solve {:.1} ms ({} Newton it.), basis {:.1} ms ({:?}), stability {:.1} ms (stable {}, critical {:.3e}, radius {:.2?})",
                 1e3 * t_solve,
