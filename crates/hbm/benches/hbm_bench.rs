@@ -333,6 +333,8 @@ fn main() {
     for stab in [false, true] {
         let mut settings = settings.clone();
         settings.stability = stab;
+        // HBM_MODES: fixed number of modes of the stability basis (convergence check of the reduction)
+        settings.stability_modes = std::env::var("HBM_MODES").ok().and_then(|v| v.parse().ok());
         let t = Instant::now();
         let b = continue_branch(&p20, &settings, &mut |_| true).unwrap();
         let wall = t.elapsed().as_secs_f64();

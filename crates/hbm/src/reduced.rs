@@ -170,6 +170,65 @@ fn m_orthonormal(y: &Mat<f64>, my: &Mat<f64>) -> Result<Mat<f64>, HbmError> {
     Ok(&y * &b)
 }
 
+/// Pseudo-random number in [-0.5, 0.5) (deterministic LCG).
+fn next_random(seed: &mut u64) -> f64 {
+    *seed = seed
+        .wrapping_mul(6364136223846793005)
+        .wrapping_add(1442695040888963407);
+    ((*seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+}
+
+/// M-orthonormal columns by modified Gram-Schmidt, twice (stable for the strongly graded columns of a
+/// subspace iteration, whose lowest-mode content grows by lambda_max/lambda_min per step); a column that
+/// vanishes is replaced by a random one so the block keeps its size.
+fn m_gram_schmidt(solver: &LinearSolver, mcc: &[f64], mut y: Mat<f64>, seed: &mut u64) -> Mat<f64> {
+    let (n, p) = (y.nrows(), y.ncols());
+    let mut my = spmm(solver, mcc, &y);
+    for j in 0..p {
+        let mut replaced = false;
+        loop {
+            let norm0: f64 = (0..n)
+                .map(|i| y[(i, j)] * my[(i, j)])
+                .sum::<f64>()
+                .max(0.0)
+                .sqrt();
+            for _ in 0..2 {
+                for c in 0..j {
+                    let d: f64 = (0..n).map(|i| y[(i, c)] * my[(i, j)]).sum();
+                    for i in 0..n {
+                        y[(i, j)] -= d * y[(i, c)];
+                        my[(i, j)] -= d * my[(i, c)];
+                    }
+                }
+            }
+            let norm: f64 = (0..n)
+                .map(|i| y[(i, j)] * my[(i, j)])
+                .sum::<f64>()
+                .max(0.0)
+                .sqrt();
+            if norm > 1e-10 * norm0 && norm > 0.0 || replaced {
+                let inv = if norm > 0.0 { 1.0 / norm } else { 0.0 };
+                for i in 0..n {
+                    y[(i, j)] *= inv;
+                    my[(i, j)] *= inv;
+                }
+                break;
+            }
+            // dependent column: restart it from a random vector
+            for i in 0..n {
+                y[(i, j)] = next_random(seed);
+            }
+            let col = Mat::<f64>::from_fn(n, 1, |i, _| y[(i, j)]);
+            let mcol = spmm(solver, mcc, &col);
+            for i in 0..n {
+                my[(i, j)] = mcol[(i, 0)];
+            }
+            replaced = true;
+        }
+    }
+    y
+}
+
 impl ReducedModel {
     /// Build the basis for stability of `problem` at frequencies up to `omega_max`, with the modes of
     /// (K, M(omega_ref)).
@@ -253,12 +312,7 @@ impl ReducedModel {
         let p = (max_modes + 8).min(nc);
         // Subspace iteration (Bathe) on (K + sigma M)^-1 M with Rayleigh-Ritz; deterministic start.
         let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut x = Mat::<f64>::from_fn(nc, p, |_, _| {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-        });
+        let mut x = Mat::<f64>::from_fn(nc, p, |_, _| next_random(&mut seed));
         let mut lam_prev = vec![f64::INFINITY; p];
         let mut lam = vec![0.0; p];
         let mut xr = x.clone();
@@ -266,8 +320,7 @@ impl ReducedModel {
             let mx = spmm(solver, &mcc, &x);
             let mut y = mx.clone();
             solve(&mut y)?;
-            let my = spmm(solver, &mcc, &y);
-            let t = m_orthonormal(&y, &my)?;
+            let t = m_gram_schmidt(solver, &mcc, y, &mut seed);
             // Ritz problem in the M-orthonormal basis: (T^T Ks T) z = lambda z.
             let kst = spmm(solver, &ks, &t);
             let kh = t.transpose() * &kst;
