@@ -14,8 +14,12 @@
 //! Hill pencil: `Q(lambda) = lambda^2 Mt + lambda Ct + J` on the harmonic-major coefficients (r per block)
 //! with `Mt = blockdiag(M_k)`, `Ct = 2 Nabla (x) M_k + blockdiag(D_k) + W A_v W^T` and J the harmonic
 //! balance Jacobian (block k uses `Z_k(w)` and `mass_damping_at(k, w)`). Its first-order form H has the
-//! shift-invert `(H - s)^-1 [v1; v2] = [x1; v1 + s x1]` with `Q(s) x1 = -Mt v2 - (Ct + s Mt) v1`, so one LU
-//! of the real matrix Q(s) (s = 0 unless J is singular, i.e. at an exact fold) serves all Arnoldi steps.
+//! shift-invert `(H - s)^-1 [v1; v2] = [x1; v1 + s x1]` with `Q(s) x1 = -Mt v2 - (Ct + s Mt) v1`, so one
+//! factorisation of the real matrix Q(s) (s = 0 unless J is singular, i.e. at an exact fold) serves all
+//! Arnoldi steps. Q(s) = L(s) + W~ G W~^T (L block diagonal per harmonic, the contacts of rank n_e (2H+1))
+//! is factorised by Woodbury: an LU of every harmonic block of L and one of I + G W~^T L^-1 W~, size
+//! n_e (2H+1). The selection by smallest |Im| is the dense method's (not Lazarus & Thomas' eigenvector
+//! weights), so that the fast and the dense verdicts can be compared one to one.
 //! Arnoldi (full re-orthogonalisation) converges to the eigenvalues nearest s first; those within the
 //! converged radius R that lie in the fundamental strip |Im| <= w/2 are the Floquet exponents (one per
 //! family lambda + i k w, selected by |Im| as in the dense method). The Krylov space grows until 2r
