@@ -371,3 +371,51 @@ fn twelve_contact_chain_reduced_fast_hill_against_dense_hill() {
     }
     println!("{unstable} of 5 unstable");
 }
+
+/// A linear part that gives Z_k only (no mass/damping split).
+struct ZOnly(ConstantMdk);
+
+impl LinearPart for ZOnly {
+    fn n_dof(&self) -> usize {
+        self.0.n_dof()
+    }
+    fn pattern(&self) -> &SymbolicSparseColMat<usize> {
+        self.0.pattern()
+    }
+    fn values(&self, k: usize, omega: f64, out: &mut [Complex64]) {
+        self.0.values(k, omega, out)
+    }
+    fn values_domega(&self, k: usize, omega: f64, out: &mut [Complex64]) {
+        self.0.values_domega(k, omega, out)
+    }
+}
+
+#[test]
+fn without_a_mass_damping_split_stability_is_reported_missing_not_stable() {
+    let sp = spec("hbm-2dof-nlvib-unilateral.toml");
+    let lin = ZOnly(
+        ConstantMdk::from_dense(
+            &sp.system.mass,
+            sp.system.damping.as_ref().unwrap(),
+            &sp.system.stiffness,
+        )
+        .unwrap(),
+    );
+    assert!(lin.mass_damping_at(1, 0.7).is_none());
+    let problem = HbmProblem::new(
+        Arc::new(lin),
+        sp.elements(),
+        &sp.excitation(),
+        sp.hbm_settings(),
+    )
+    .unwrap();
+    let mut settings = sp.continuation.clone().unwrap();
+    settings.max_points = 5;
+    for method in [StabilityMethod::ShiftInvert, StabilityMethod::Hill] {
+        settings.stability_method = method;
+        let b = continue_branch(&problem, &settings, &mut |_| true).unwrap();
+        let note = b.stability_note.clone().unwrap_or_default();
+        assert!(note.contains("mass_damping_at"), "{method:?}: {note}");
+        assert!(b.points.iter().all(|p| p.stable.is_none()));
+    }
+}
