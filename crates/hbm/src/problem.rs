@@ -10,6 +10,7 @@ use crate::error::HbmError;
 use crate::fourier::{default_samples, FourierBasis};
 use crate::linear::{HarmonicFactor, LinearPart, LinearSolver};
 use crate::newton::{self, NewtonReport, NewtonSettings};
+use crate::profile::{Part, Timer};
 use faer::Mat;
 use num_complex::Complex64 as C64;
 use serde::{Deserialize, Serialize};
@@ -82,9 +83,10 @@ pub struct FrequencyData {
 pub struct ElementAft {
     /// Force coefficients (2H+1).
     pub force: Vec<f64>,
-    /// dF/dG including the velocity term, row-major (2H+1)^2.
+    /// dF/dG including the velocity term, row-major (2H+1)^2; empty when not requested.
     pub jac: Vec<f64>,
-    /// dF/dGdot (velocity part alone, for Hill's method), row-major; zeros if not velocity dependent.
+    /// dF/dGdot (velocity part alone, for Hill's method), row-major; empty if not requested or not velocity
+    /// dependent.
     pub jac_velocity: Vec<f64>,
     /// dF/domega at fixed coefficients (through the velocity).
     pub domega: Vec<f64>,
@@ -125,6 +127,23 @@ pub struct HbmProblem {
     fo: Vec<Vec<C64>>,
     qo: Vec<Vec<C64>>,
     settings: HbmSettings,
+}
+
+/// Per-thread AFT work arrays (samples of g, g', f, df/dg, df/dg' and a spectrum), reused by every
+/// [`HbmProblem::element_aft`] call instead of being allocated per Newton iteration.
+#[derive(Default)]
+struct AftWork {
+    gs: Vec<f64>,
+    vs: Vec<f64>,
+    gd: Vec<f64>,
+    fs: Vec<f64>,
+    dg: Vec<f64>,
+    dv: Vec<f64>,
+    spec: Vec<C64>,
+}
+
+thread_local! {
+    static AFT_WORK: std::cell::RefCell<AftWork> = std::cell::RefCell::new(AftWork::default());
 }
 
 fn czero() -> C64 {
@@ -302,89 +321,126 @@ impl HbmProblem {
 
     /// Factorise every harmonic at `omega` and compute receptances and linear responses.
     pub fn frequency_data(&self, omega: f64) -> Result<FrequencyData, HbmError> {
+        self.frequency_data_with(omega, true)
+    }
+
+    /// Frequency data, with the omega derivatives (dH/dw, dg_ex/dw) only if `derivatives`; residual-only
+    /// evaluations (line-search trials of the corrector) do not need them. See [`Self::ensure_derivatives`].
+    pub(crate) fn frequency_data_with(
+        &self,
+        omega: f64,
+        derivatives: bool,
+    ) -> Result<FrequencyData, HbmError> {
         if !omega.is_finite() || omega <= 0.0 {
             return Err(HbmError::input(
                 "omega",
                 format!("must be positive and finite, got {omega}"),
             ));
         }
-        let (nc, ne, no) = (
-            self.n_free(),
-            self.elements.len(),
-            self.solver.imposed().len(),
-        );
+        let _t = Timer::start(Part::FrequencyData);
+        let (nc, ne) = (self.n_free(), self.elements.len());
         let h = self.settings.harmonics;
         let mut fd = FrequencyData {
             omega,
             factors: Vec::with_capacity(h + 1),
-            y: Vec::new(),
-            h: Vec::new(),
+            y: Vec::with_capacity(h + 1),
+            h: Vec::with_capacity(h + 1),
             dh: Vec::new(),
-            qex: Vec::new(),
-            gex: Vec::new(),
+            qex: Vec::with_capacity(h + 1),
+            gex: Vec::with_capacity(h + 1),
             dgex: Vec::new(),
             zreal: None,
         };
+        let mut ybuf = vec![czero(); nc];
         for k in 0..=h {
             let f = self.solver.factor(self.linear.as_ref(), k, omega)?;
-            // columns: W_c of every element, then the excitation b_k, then Z'^cc applied (filled below)
+            // columns: W_c of every element, then the excitation b_k
             let mut rhs = Mat::<C64>::zeros(nc, ne + 1);
             for (e, w) in self.wc.iter().enumerate() {
                 for &(i, v) in w {
                     rhs[(i, e)] = C64::new(v, 0.0);
                 }
             }
-            let mut b = self.fc[k].clone();
-            let mut zq = vec![czero(); nc];
-            self.solver.apply_co(&f, false, &self.qo[k], &mut zq);
-            for (bi, z) in b.iter_mut().zip(zq.iter()) {
-                *bi -= z;
-            }
-            for (i, v) in b.iter().enumerate() {
-                rhs[(i, ne)] = *v;
+            ybuf.iter_mut().for_each(|v| *v = czero());
+            self.solver.apply_co(&f, false, &self.qo[k], &mut ybuf);
+            for i in 0..nc {
+                rhs[(i, ne)] = self.fc[k][i] - ybuf[i];
             }
             self.solver.solve(&f, &mut rhs)?;
-            // derivative: d(Z^-1 x) = Z^-1 (dx - Z' Z^-1 x); dx = -Z'^co Q^o for the excitation column
-            let mut drhs = Mat::<C64>::zeros(nc, ne + 1);
-            for col in 0..=ne {
-                let x: Vec<C64> = (0..nc).map(|i| rhs[(i, col)]).collect();
-                let mut y = vec![czero(); nc];
-                self.solver.apply_cc(&f, true, &x, &mut y);
-                if col == ne {
-                    self.solver.apply_co(&f, true, &self.qo[k], &mut y);
-                }
-                for i in 0..nc {
-                    drhs[(i, col)] = -y[i];
-                }
-            }
-            self.solver.solve(&f, &mut drhs)?;
             let mut hk = Mat::<C64>::zeros(ne, ne);
-            let mut dhk = Mat::<C64>::zeros(ne, ne);
             let mut g = vec![czero(); ne];
-            let mut dg = vec![czero(); ne];
             for (r, w) in self.wc.iter().enumerate() {
                 for &(i, v) in w {
                     for c in 0..ne {
                         hk[(r, c)] += rhs[(i, c)] * v;
-                        dhk[(r, c)] += drhs[(i, c)] * v;
                     }
                     g[r] += rhs[(i, ne)] * v;
-                    dg[r] += drhs[(i, ne)] * v;
                 }
                 for &(i, v) in &self.wo[r] {
                     g[r] += self.qo[k][i] * v;
                 }
             }
-            let _ = no;
-            fd.y.push(rhs.subcols(0, ne).to_owned());
             fd.qex.push((0..nc).map(|i| rhs[(i, ne)]).collect());
+            fd.y.push(rhs.subcols(0, ne).to_owned());
             fd.h.push(hk);
-            fd.dh.push(dhk);
             fd.gex.push(g);
-            fd.dgex.push(dg);
             fd.factors.push(f);
         }
+        drop(_t);
+        if derivatives {
+            self.ensure_derivatives(&mut fd)?;
+        }
         Ok(fd)
+    }
+
+    /// Adds dH_k/dw and dg_ex,k/dw to frequency data made without them:
+    /// d(Z^-1 x) = Z^-1 (dx - Z' Z^-1 x), dx = -Z'^co Q^o for the excitation column.
+    pub(crate) fn ensure_derivatives(&self, fd: &mut FrequencyData) -> Result<(), HbmError> {
+        if !fd.dh.is_empty() {
+            return Ok(());
+        }
+        let _t = Timer::start(Part::FrequencyData);
+        let (nc, ne) = (self.n_free(), self.elements.len());
+        let mut xbuf = vec![czero(); nc];
+        let mut ybuf = vec![czero(); nc];
+        let mut dh = Vec::with_capacity(fd.factors.len());
+        let mut dgex = Vec::with_capacity(fd.factors.len());
+        for (k, f) in fd.factors.iter().enumerate() {
+            let mut drhs = Mat::<C64>::zeros(nc, ne + 1);
+            for col in 0..=ne {
+                for i in 0..nc {
+                    xbuf[i] = if col < ne {
+                        fd.y[k][(i, col)]
+                    } else {
+                        fd.qex[k][i]
+                    };
+                }
+                ybuf.iter_mut().for_each(|v| *v = czero());
+                self.solver.apply_cc(f, true, &xbuf, &mut ybuf);
+                if col == ne {
+                    self.solver.apply_co(f, true, &self.qo[k], &mut ybuf);
+                }
+                for i in 0..nc {
+                    drhs[(i, col)] = -ybuf[i];
+                }
+            }
+            self.solver.solve(f, &mut drhs)?;
+            let mut dhk = Mat::<C64>::zeros(ne, ne);
+            let mut dg = vec![czero(); ne];
+            for (r, w) in self.wc.iter().enumerate() {
+                for &(i, v) in w {
+                    for c in 0..ne {
+                        dhk[(r, c)] += drhs[(i, c)] * v;
+                    }
+                    dg[r] += drhs[(i, ne)] * v;
+                }
+            }
+            dh.push(dhk);
+            dgex.push(dg);
+        }
+        fd.dh = dh;
+        fd.dgex = dgex;
+        Ok(())
     }
 
     fn ensure_zreal(&self, fd: &mut FrequencyData) {
@@ -421,47 +477,68 @@ impl HbmProblem {
 
     /// AFT of element `e` for its coordinate coefficients `g` (2H+1, including any base motion).
     pub fn element_aft(&self, e: usize, g: &[f64], omega: f64, jacobian: bool) -> ElementAft {
+        let _t = Timer::start(Part::Aft);
         let b = &self.basis;
         let (nn, nco) = (b.samples(), b.n_coef());
         let el = &self.elements[e];
-        let mut gs = vec![0.0; nn];
-        let mut vs = vec![0.0; nn];
-        let mut gd = vec![0.0; nco];
-        b.synthesize(g, &mut gs);
-        b.derivative(g, omega, &mut gd);
-        b.synthesize(&gd, &mut vs);
-        let mut fs = vec![0.0; nn];
-        let mut dg = vec![0.0; nn];
-        let mut dv = vec![0.0; nn];
-        for j in 0..nn {
-            let ev = el.eval(gs[j], vs[j]);
-            fs[j] = ev.force;
-            dg[j] = ev.dfdg;
-            dv[j] = ev.dfdgdot;
-        }
+        let velocity = el.law.velocity_dependent();
+        // Residual-only calls (line search) and velocity-independent laws skip the (2H+1)^2 arrays.
         let mut force = vec![0.0; nco];
-        b.analyze(&fs, &mut force);
-        let mut jac = vec![0.0; nco * nco];
-        let mut jac_velocity = vec![0.0; nco * nco];
+        let mut jac = if jacobian {
+            vec![0.0; nco * nco]
+        } else {
+            Vec::new()
+        };
+        let mut jac_velocity = if jacobian && velocity {
+            vec![0.0; nco * nco]
+        } else {
+            Vec::new()
+        };
         let mut domega = vec![0.0; nco];
-        if jacobian {
-            b.product_matrix(&b.spectrum(&dg), &mut jac);
-            if el.law.velocity_dependent() {
-                b.product_matrix(&b.spectrum(&dv), &mut jac_velocity);
-                // dF/dG += A_v Nabla(omega); dF/domega = A_v Nabla(1) G
-                let nab = b.derivative_matrix(omega);
-                let mut g1 = vec![0.0; nco];
-                b.derivative(g, 1.0, &mut g1);
-                for r in 0..nco {
-                    for c in 0..nco {
-                        let mut s = 0.0;
-                        for m in 0..nco {
-                            s += jac_velocity[r * nco + m] * nab[m * nco + c];
-                        }
-                        jac[r * nco + c] += s;
-                    }
-                    domega[r] = (0..nco).map(|m| jac_velocity[r * nco + m] * g1[m]).sum();
+        AFT_WORK.with(|w| {
+            let wk = &mut *w.borrow_mut();
+            for v in [&mut wk.gs, &mut wk.vs, &mut wk.fs, &mut wk.dg, &mut wk.dv] {
+                v.resize(nn, 0.0);
+            }
+            wk.gd.resize(nco, 0.0);
+            b.synthesize(g, &mut wk.gs);
+            if velocity {
+                b.derivative(g, omega, &mut wk.gd);
+                b.synthesize(&wk.gd, &mut wk.vs);
+            } else {
+                // velocity-independent laws ignore g'
+                wk.vs.iter_mut().for_each(|v| *v = 0.0);
+            }
+            for j in 0..nn {
+                let ev = el.eval(wk.gs[j], wk.vs[j]);
+                wk.fs[j] = ev.force;
+                wk.dg[j] = ev.dfdg;
+                wk.dv[j] = ev.dfdgdot;
+            }
+            b.analyze(&wk.fs, &mut force);
+            if jacobian {
+                b.spectrum_into(&wk.dg, &mut wk.spec);
+                b.product_matrix(&wk.spec, &mut jac);
+                if velocity {
+                    b.spectrum_into(&wk.dv, &mut wk.spec);
+                    b.product_matrix(&wk.spec, &mut jac_velocity);
                 }
+            }
+        });
+        if jacobian && velocity {
+            // dF/dG += A_v Nabla(omega); dF/domega = A_v Nabla(1) G
+            let nab = b.derivative_matrix(omega);
+            let mut g1 = vec![0.0; nco];
+            b.derivative(g, 1.0, &mut g1);
+            for r in 0..nco {
+                for c in 0..nco {
+                    let mut s = 0.0;
+                    for m in 0..nco {
+                        s += jac_velocity[r * nco + m] * nab[m * nco + c];
+                    }
+                    jac[r * nco + c] += s;
+                }
+                domega[r] = (0..nco).map(|m| jac_velocity[r * nco + m] * g1[m]).sum();
             }
         }
         ElementAft {
@@ -522,7 +599,8 @@ impl HbmProblem {
             let lk = Self::lam_k(k, lambda);
             for i in 0..ne {
                 let gx = fd.gex[k][i] * lk;
-                let dgx = fd.dgex[k][i] * lk;
+                let with_d = derivatives && !fd.dh.is_empty();
+                let dgx = if with_d { fd.dgex[k][i] * lk } else { czero() };
                 let mut hf = czero();
                 let mut dhf = czero();
                 let mut hdf = czero();
@@ -539,8 +617,10 @@ impl HbmProblem {
                         C64::new(f.domega[2 * k - 1], -f.domega[2 * k])
                     };
                     hf += fd.h[k][(i, j)] * fk;
-                    dhf += fd.dh[k][(i, j)] * fk;
-                    hdf += fd.h[k][(i, j)] * dfk;
+                    if with_d {
+                        dhf += fd.dh[k][(i, j)] * fk;
+                        hdf += fd.h[k][(i, j)] * dfk;
+                    }
                 }
                 if k == 0 {
                     r[i] += -gx.re + hf.re;
