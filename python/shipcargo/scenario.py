@@ -77,15 +77,19 @@ class Scenario:
     def notes(self) -> list:
         return self._core.notes
 
-    def run(self, omega: Optional[float] = None, amplitude: Optional[float] = None) -> Run:
-        """The response at one sea state (default: the file's ``[waves]``)."""
+    def run(
+        self, omega: Optional[float] = None, amplitude: Optional[float] = None, stability: bool = True
+    ) -> Run:
+        """The response at one sea state (default: the file's ``[waves]``), with Hill stability
+        (``run["stable"]``, ``run["critical_exponent"]``; None for the linear variant) unless
+        ``stability=False``."""
         waves = self._core.waves
         if omega is None or amplitude is None:
             if waves is None:
                 raise InputError("waves: give omega and amplitude, or a [waves] table in the file", "waves")
             omega = waves[0] if omega is None else omega
             amplitude = waves[1] if amplitude is None else amplitude
-        return Run(self._core.run(float(omega), float(amplitude)))
+        return Run(self._core.run(float(omega), float(amplitude), bool(stability)))
 
     def modes(self, n: int, omega: Optional[float] = None, dry: bool = False) -> AttrDict:
         """Coupled eigenfrequencies, contacts closed: ``omega``, ``frequency_hz``, ``hull_energy_fraction``."""

@@ -30,6 +30,12 @@ def test_run_summary_and_time_series_agree(steep):
     assert nl.saddles[1]["open_fraction"] == pytest.approx(np.mean(g[1] > 0), abs=0.01)
 
 
+def test_stability_is_reported(steep):
+    nl, li = steep
+    assert nl["stable"] is True and nl["critical_exponent"][0] < 0
+    assert li["stable"] is None
+
+
 def test_linear_variant_pulls_where_the_contact_opens(steep):
     nl, li = steep
     assert li["linear"] and not nl["linear"]

@@ -34,7 +34,7 @@ pub struct RunArgs {
     /// Wave amplitude, m (default: [waves] amplitude).
     #[arg(long)]
     pub amplitude: Option<f64>,
-    /// Skip the stability analysis ("stable": null).
+    /// Skip the stability analysis ("stable": null; the linear variant is always null).
     #[arg(long)]
     pub no_stability: bool,
     #[arg(long)]
@@ -101,10 +101,9 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
             a.scenario.display()
         ))
     })?;
-    if !a.no_stability {
-        eprintln!("note: stability of the coupled model is not computed in this version (\"stable\": null)");
-    }
-    let r = m.run(omega, amplitude).map_err(|e| err(&a.scenario, e))?;
+    let r = m
+        .run_with(omega, amplitude, !a.no_stability)
+        .map_err(|e| err(&a.scenario, e))?;
     if let Some(p) = &a.out {
         solution_record(&m, &r)
             .save(p)
@@ -154,6 +153,14 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
                 .map_or("-".into(), |s| format!("{:.3} MPa", s / 1e6)),
             1e3 * c.max_deflection
         );
+    }
+    match (r.stable, r.critical_exponent) {
+        (Some(st), Some((re, im))) => outln!(
+            out,
+            "stability (Hill): {} (critical Floquet exponent {re:+.3e} {im:+.3e}i 1/s)",
+            if st { "stable" } else { "unstable" }
+        ),
+        _ => outln!(out, "stability: not computed"),
     }
     if let Some(h) = &r.hull {
         outln!(

@@ -10,7 +10,10 @@ fn scenario(dir: &std::path::Path, piles: usize) -> std::path::PathBuf {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let base = std::fs::read_to_string(root.join("data/examples/coupled/monopile-two-way.toml"))
         .unwrap()
-        .replace("../../reference-vessel", &root.join("data/reference-vessel").display().to_string());
+        .replace(
+            "../../reference-vessel",
+            &root.join("data/reference-vessel").display().to_string(),
+        );
     let text = if piles == 1 {
         base
     } else {

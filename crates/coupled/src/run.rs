@@ -6,6 +6,7 @@ use num_complex::Complex64 as C64;
 use shipcargo_beam::Dof;
 use shipcargo_hbm::faer::Mat;
 use shipcargo_hbm::linear::LinearSolver;
+use shipcargo_hbm::reduced::{ReducedModel, ReductionSettings};
 use shipcargo_hbm::LinearPart;
 use shipcargo_hbm::{Excitation, HbmProblem, HbmSettings, NewtonReport};
 use shipcargo_vessel::hull::pitch_from_theta;
@@ -70,6 +71,11 @@ pub struct RunResult {
     pub cargo: Vec<BeamResult>,
     /// Bending of the hull (None in one-way mode without a vessel); `max_abs_moment_at` in database axes.
     pub hull: Option<BeamResult>,
+    /// Hill stability of the periodic solution (reduced basis, shift-invert; hbm docs), None when not
+    /// computed (linear variant, or not asked for).
+    pub stable: Option<bool>,
+    /// The Floquet exponent with the largest real part (Re, Im), 1/s, when computed.
+    pub critical_exponent: Option<(f64, f64)>,
     /// Newton report of the periodic solve (None for the linear variant, solved directly).
     pub newton: Option<NewtonReport>,
     /// All DOF coefficients, harmonic-major [Q0; Qc1; Qs1; ...] over n DOFs.
@@ -344,6 +350,11 @@ impl CoupledModel {
     /// The response at one sea state (`omega` rad/s, wave `amplitude` m). The static state (gravity,
     /// buoyancy, pretension, clearances, contact) is solved first and starts the periodic solve.
     pub fn run(&self, omega: f64, amplitude: f64) -> Result<RunResult> {
+        self.run_with(omega, amplitude, false)
+    }
+
+    /// As [`Self::run`], with Hill stability of the nonlinear solution when `stability` is set.
+    pub fn run_with(&self, omega: f64, amplitude: f64, stability: bool) -> Result<RunResult> {
         if !(omega.is_finite() && omega > 0.0) {
             return Err(VesselError::input(
                 "waves.omega",
@@ -360,6 +371,7 @@ impl CoupledModel {
         let sys = self.system(omega, amplitude)?;
         let n = sys.linear.n_dof();
         let linear = self.elements.is_empty();
+        let mut verdict = None;
         let (coef, stat, newton) = if linear {
             // No contact corrections: Z_0 q_0 = f_0 and Z_1 q_1 = f_1 directly.
             let q0 = self.direct(&sys, 0, omega, &sys.f0, &sys.q0)?;
@@ -387,6 +399,14 @@ impl CoupledModel {
                 Ok(s) => s,
                 Err(_) => p.solve(omega, 1.0, None).map_err(err)?,
             };
+            if stability {
+                let red = ReducedModel::new(&p, omega, omega, &ReductionSettings::default())
+                    .map_err(|e| VesselError::solve("stability basis", e))?;
+                let st = red
+                    .stability(&p, omega, &sol.unknowns, 1.0)
+                    .map_err(|e| VesselError::solve(format!("stability at {omega} rad/s"), e))?;
+                verdict = Some((st.stable, st.critical));
+            }
             (sol.coefficients, stat, Some(sol.newton))
         };
         let static_saddles = self
@@ -466,6 +486,8 @@ impl CoupledModel {
                 })
                 .collect(),
             hull,
+            stable: verdict.map(|v| v.0),
+            critical_exponent: verdict.map(|v| v.1),
             newton,
             coefficients: coef,
         })

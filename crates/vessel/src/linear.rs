@@ -265,6 +265,12 @@ impl LinearPart for VesselLinear {
         (!self.has_radiation()).then(|| self.m.clone())
     }
 
+    /// Harmonic k's M + A and D + B: Hill's method treats the perturbation near k w with the coefficients
+    /// of k w (frozen per harmonic block; docs/hbm.md).
+    fn mass_damping_at(&self, k: usize, omega: f64) -> Option<(Vec<f64>, Vec<f64>)> {
+        Some(self.harmonic_mass_damping(k, omega))
+    }
+
     fn damping_values(&self) -> Option<Vec<f64>> {
         (!self.has_radiation()).then(|| self.d.clone())
     }
