@@ -146,8 +146,8 @@ fn bad_scenarios_name_the_field() {
             vec!["saddle 'S2'.stiffness", "-1"],
         ),
         (
-            "gravity = 9.81",
-            "gravity = 9.81\n[[deck_motion]]\nsaddle = \"S1\"\ncos = 0.1",
+            "[analysis]",
+            "[[deck_motion]]\nsaddle = \"S1\"\ncos = 0.1\n\n[analysis]",
             vec!["deck_motion", "one-way"],
         ),
     ] {

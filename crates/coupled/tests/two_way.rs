@@ -186,7 +186,9 @@ fn a_vanishing_cargo_leaves_the_hull_alone() {
         "youngs_modulus = 205e9, poisson = 0.3, density = 7850",
         "youngs_modulus = 205e3, poisson = 0.3, density = 7.85e-3",
     )
-    .replace("stiffness = 1.1e9", "stiffness = 1.1e3");
+    .replace("stiffness = 1.1e9", "stiffness = 1.1e3")
+    // the hull alone carries no structural damping
+    .replace("rayleigh = { alpha = 0.0, beta = 1e-3 }", "");
     let p = dir.path().join("tiny.toml");
     std::fs::write(&p, body).unwrap();
     let m = CoupledModel::from_path(&p).unwrap();

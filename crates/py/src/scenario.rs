@@ -62,11 +62,12 @@ impl PyScenario {
         self.model.notes()
     }
 
-    /// The response at one sea state.
-    fn run(&self, py: Python<'_>, omega: f64, amplitude: f64) -> PyResult<PyRun> {
+    /// The response at one sea state, with Hill stability unless `stability` is false.
+    #[pyo3(signature = (omega, amplitude, stability = true))]
+    fn run(&self, py: Python<'_>, omega: f64, amplitude: f64, stability: bool) -> PyResult<PyRun> {
         let m = self.model.clone();
         let result = py
-            .detach(|| m.run(omega, amplitude))
+            .detach(|| m.run_with(omega, amplitude, stability))
             .map_err(vessel_error)?;
         Ok(PyRun {
             model: self.model.clone(),
