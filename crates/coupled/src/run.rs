@@ -405,7 +405,10 @@ impl CoupledModel {
                 let st = red
                     .stability(&p, omega, &sol.unknowns, 1.0)
                     .map_err(|e| VesselError::solve(format!("stability at {omega} rad/s"), e))?;
-                verdict = Some((st.stable, st.critical));
+                // No exponent found means no verdict (never a silent "stable").
+                if !st.exponents.is_empty() && st.critical.0.is_finite() {
+                    verdict = Some((st.stable, st.critical));
+                }
             }
             (sol.coefficients, stat, Some(sol.newton))
         };
