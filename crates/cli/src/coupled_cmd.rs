@@ -8,7 +8,7 @@ use serde_json::json;
 use shipcargo_coupled::output::{solution_record, summary_json};
 use shipcargo_coupled::{CoupledModel, Mode};
 use shipcargo_store::Record;
-use shipcargo_vessel::{ModeKind, VesselError};
+use shipcargo_vessel::VesselError;
 use std::path::PathBuf;
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -177,23 +177,9 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
 }
 
 pub fn modes(a: &ModesArgs) -> Result<(), CliError> {
-    if a.modes == 0 {
-        return Err(CliError::input("--modes 0: ask for at least one mode"));
-    }
-    if let Some(w) = a.omega {
-        if !(w.is_finite() && w > 0.0) {
-            return Err(CliError::input(format!(
-                "--omega {w} must be a positive frequency in rad/s"
-            )));
-        }
-    }
+    let kind = crate::vessel_cmd::mode_kind(a.modes, a.dry, a.omega)?;
     // the coupled modes are the two-way system's, whatever the file's mode
     let m = build(&a.scenario, Some(ModeArg::TwoWay), false)?;
-    let kind = match (a.dry, a.omega) {
-        (true, _) => ModeKind::Dry,
-        (false, Some(w)) => ModeKind::Frozen(w),
-        (false, None) => ModeKind::SelfConsistent,
-    };
     let modes = m.modes(a.modes, kind).map_err(|e| err(&a.scenario, e))?;
     if a.json {
         let out = json!({"modes": modes.iter().map(|md| json!({

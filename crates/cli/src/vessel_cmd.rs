@@ -184,23 +184,24 @@ fn run_rao(a: &RaoArgs) -> Result<(), CliError> {
     emit(&out)
 }
 
-fn run_modes(a: &ModesArgs) -> Result<(), CliError> {
-    if a.modes == 0 {
+/// The added mass of `--modes N [--dry | --omega W]` (clap keeps --dry and --omega apart), checked.
+pub fn mode_kind(modes: usize, dry: bool, omega: Option<f64>) -> Result<ModeKind, CliError> {
+    if modes == 0 {
         return Err(CliError::input("--modes 0: ask for at least one mode"));
     }
-    if let Some(w) = a.omega {
-        if !(w.is_finite() && w > 0.0) {
-            return Err(CliError::input(format!(
-                "--omega {w} must be a positive frequency in rad/s"
-            )));
-        }
+    match (dry, omega) {
+        (true, _) => Ok(ModeKind::Dry),
+        (false, Some(w)) if !(w.is_finite() && w > 0.0) => Err(CliError::input(format!(
+            "--omega {w} must be a positive frequency in rad/s"
+        ))),
+        (false, Some(w)) => Ok(ModeKind::Frozen(w)),
+        (false, None) => Ok(ModeKind::SelfConsistent),
     }
+}
+
+fn run_modes(a: &ModesArgs) -> Result<(), CliError> {
+    let kind = mode_kind(a.modes, a.dry, a.omega)?;
     let v = load(&a.scenario)?;
-    let kind = match (a.dry, a.omega) {
-        (true, _) => ModeKind::Dry,
-        (false, Some(w)) => ModeKind::Frozen(w),
-        (false, None) => ModeKind::SelfConsistent,
-    };
     let modes = v
         .modes(a.modes, kind)
         .map_err(|e| vessel_error(&a.scenario, e))?;

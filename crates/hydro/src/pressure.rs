@@ -288,7 +288,8 @@ pub struct WaveShape {
     pub first_moment_abs: f64,
 }
 
-const GL6: [(f64, f64); 6] = [
+/// 6-point Gauss-Legendre nodes and weights on [-1, 1].
+pub const GL6: [(f64, f64); 6] = [
     (-0.932_469_514_203_152, 0.171_324_492_379_170),
     (-0.661_209_386_466_265, 0.360_761_573_048_139),
     (-0.238_619_186_083_197, 0.467_913_934_572_691),
@@ -297,7 +298,9 @@ const GL6: [(f64, f64); 6] = [
     (0.932_469_514_203_152, 0.171_324_492_379_170),
 ];
 
-fn attenuation(k: f64, d: f64, depth: WaterDepth) -> f64 {
+/// Attenuation of the incident-wave pressure at depth `d` below the waterline: e^{-k d}, or
+/// cosh(k (h - d)) / cosh(k h) in finite depth (overflow-free form).
+pub fn attenuation(k: f64, d: f64, depth: WaterDepth) -> f64 {
     match depth {
         WaterDepth::Infinite => (-k * d).exp(),
         WaterDepth::Finite(h) => {

@@ -2,14 +2,13 @@
 //! state comes back with numpy arrays, saddle-force time series and an HDF5 writer.
 
 use crate::errors::{input_error, store_error};
-use crate::vessel::vessel_error;
+use crate::vessel::{mode_kind, vessel_error};
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use shipcargo_coupled::output::{solution_record, summary_json};
 use shipcargo_coupled::{CoupledModel, Mode, RunResult};
 use shipcargo_store::Record;
-use shipcargo_vessel::ModeKind;
 use std::sync::Arc;
 
 #[pyclass(module = "shipcargo._core", name = "Scenario", frozen)]
@@ -85,17 +84,7 @@ impl PyScenario {
         omega: Option<f64>,
         dry: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let kind = match (dry, omega) {
-            (true, Some(_)) => {
-                return Err(input_error(
-                    "dry",
-                    "give either dry=True or omega, not both",
-                ))
-            }
-            (true, None) => ModeKind::Dry,
-            (false, Some(w)) => ModeKind::Frozen(w),
-            (false, None) => ModeKind::SelfConsistent,
-        };
+        let kind = mode_kind(dry, omega)?;
         let m = self.model.clone();
         let modes = py.detach(|| m.modes(n, kind)).map_err(vessel_error)?;
         let d = PyDict::new(py);

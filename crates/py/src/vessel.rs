@@ -7,6 +7,19 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use shipcargo_vessel::{ModeKind, Vessel, VesselError};
 
+/// Which added mass modes carry: `dry`, frozen at `omega`, or self-consistent (neither).
+pub fn mode_kind(dry: bool, omega: Option<f64>) -> PyResult<ModeKind> {
+    match (dry, omega) {
+        (true, Some(_)) => Err(input_error(
+            "dry",
+            "give either dry=True or omega, not both",
+        )),
+        (true, None) => Ok(ModeKind::Dry),
+        (false, Some(w)) => Ok(ModeKind::Frozen(w)),
+        (false, None) => Ok(ModeKind::SelfConsistent),
+    }
+}
+
 pub fn vessel_error(e: VesselError) -> PyErr {
     match &e {
         VesselError::Input { field, .. } => input_error(field, &e),
@@ -97,17 +110,7 @@ impl PyVessel {
         omega: Option<f64>,
         dry: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let kind = match (dry, omega) {
-            (true, Some(_)) => {
-                return Err(input_error(
-                    "dry",
-                    "give either dry=True or omega, not both",
-                ))
-            }
-            (true, None) => ModeKind::Dry,
-            (false, Some(w)) => ModeKind::Frozen(w),
-            (false, None) => ModeKind::SelfConsistent,
-        };
+        let kind = mode_kind(dry, omega)?;
         let modes = py
             .detach(|| self.vessel.modes(n, kind))
             .map_err(vessel_error)?;

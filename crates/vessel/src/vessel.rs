@@ -14,7 +14,7 @@ use shipcargo_beam::element::{self, Dof};
 use shipcargo_beam::{Assembly, ModalOptions, Model, SparseMatrix};
 use shipcargo_hbm::linear::LinearSolver;
 use shipcargo_hbm::LinearPart;
-use shipcargo_hydro::pressure::StationTable;
+use shipcargo_hydro::pressure::{attenuation, StationTable, GL6};
 use shipcargo_hydro::waves::{wave_number, WaterDepth};
 use shipcargo_hydro::{HydroDatabase, Interpolation};
 
@@ -130,26 +130,6 @@ fn depth_of(db: &HydroDatabase) -> WaterDepth {
     match db.depth {
         Some(h) if h.is_finite() => WaterDepth::Finite(h),
         _ => WaterDepth::Infinite,
-    }
-}
-
-const GL6: [(f64, f64); 6] = [
-    (-0.932_469_514_203_152, 0.171_324_492_379_170),
-    (-0.661_209_386_466_265, 0.360_761_573_048_139),
-    (-0.238_619_186_083_197, 0.467_913_934_572_691),
-    (0.238_619_186_083_197, 0.467_913_934_572_691),
-    (0.661_209_386_466_265, 0.360_761_573_048_139),
-    (0.932_469_514_203_152, 0.171_324_492_379_170),
-];
-
-/// Attenuation of the incident-wave pressure at depth d below the waterline (Froude-Krylov on the bottom).
-fn attenuation(k: f64, d: f64, depth: WaterDepth) -> f64 {
-    match depth {
-        WaterDepth::Infinite => (-k * d).exp(),
-        WaterDepth::Finite(h) => {
-            let z = -d.min(h);
-            (k * z).exp() * (1.0 + (-2.0 * k * (h + z)).exp()) / (1.0 + (-2.0 * k * h).exp())
-        }
     }
 }
 
