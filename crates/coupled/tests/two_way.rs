@@ -210,3 +210,30 @@ fn a_vanishing_cargo_leaves_the_hull_alone() {
     );
     assert!(eh < 1e-4 && ep < 1e-4);
 }
+
+#[test]
+fn four_separate_piles_equal_the_lumped_four() {
+    // `count = 4` on one beam against four identical beams on identical saddles: the same system.
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/scenarios");
+    let lumped = CoupledModel::from_path(&root.join("base-case.toml"))
+        .unwrap()
+        .run(0.6, 3.0)
+        .unwrap();
+    let four = CoupledModel::from_path(&root.join("base-case-four-piles.toml"))
+        .unwrap()
+        .run(0.6, 3.0)
+        .unwrap();
+    assert_eq!(four.saddles.len(), 4 * lumped.saddles.len());
+    for (i, s) in four.saddles.iter().enumerate() {
+        let l = &lumped.saddles[i % lumped.saddles.len()];
+        assert!(
+            (s.force_max - l.force_max).abs() < 1e-7 * l.force_max,
+            "{}: {} vs {}",
+            s.name,
+            s.force_max,
+            l.force_max
+        );
+        assert!((s.force_min - l.force_min).abs() < 1e-7 * l.force_max);
+    }
+    assert!((four.cargo[3].max_abs_moment / lumped.cargo[0].max_abs_moment - 1.0).abs() < 1e-7);
+}
