@@ -261,7 +261,8 @@ impl CoupledModel {
         match &self.system {
             ModelSystem::TwoWay(v) => {
                 let load = v.wave_load(omega)?;
-                let m = self.fixed_motion(v.fixed.len());
+                // the fixed DOFs (surge) do not move
+                let m = vec![C64::new(0.0, 0.0); v.fixed.len()];
                 Ok(System {
                     linear: Arc::new(v.linear.clone()),
                     imposed: v.fixed.clone(),
@@ -286,10 +287,6 @@ impl CoupledModel {
                 })
             }
         }
-    }
-
-    fn fixed_motion(&self, n: usize) -> Vec<C64> {
-        vec![C64::new(0.0, 0.0); n]
     }
 
     /// The harmonic balance problem at wave frequency `omega` for a wave of `amplitude` metres.
