@@ -98,6 +98,26 @@ fn dof_series(coef: &[f64], n: usize, h: usize, dof: usize) -> (Vec<f64>, Vec<f6
     (c, s)
 }
 
+/// Rows [1, cos tau, sin tau, ..., cos H tau, sin H tau] at tau_j = 2 pi j / ns, j = 0..ns (flat, ns x (2H+1)):
+/// sampling a series is then one dot product per sample.
+fn basis_table(h: usize, ns: usize) -> Vec<f64> {
+    let mut t = Vec::with_capacity(ns * (2 * h + 1));
+    for j in 0..ns {
+        let tau = std::f64::consts::TAU * j as f64 / ns as f64;
+        t.push(1.0);
+        for k in 1..=h {
+            let (sn, cs) = (k as f64 * tau).sin_cos();
+            t.push(cs);
+            t.push(sn);
+        }
+    }
+    t
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
 fn synthesize(c: &[f64], s: &[f64], tau: f64) -> f64 {
     c[0] + (1..c.len())
         .map(|k| c[k] * (k as f64 * tau).cos() + s[k] * (k as f64 * tau).sin())
@@ -198,20 +218,17 @@ fn beam_result(
         .map(|i| asm.dofs.index(beam, i, Dof::W))
         .collect();
     let ns = fine_samples(h);
+    let table = basis_table(h, ns);
+    let wc: Vec<Vec<f64>> = wdof
+        .iter()
+        .map(|&d| (0..nb).map(|b| coef[b * n + d]).collect())
+        .collect();
     let (mut best, mut at, mut stress, mut defl) = (0.0f64, 0.0, None, 0.0f64);
-    let value = |series: &dyn Fn(usize) -> f64, tau: f64| -> f64 {
-        series(0)
-            + (1..=h)
-                .map(|k| {
-                    series(2 * k - 1) * (k as f64 * tau).cos()
-                        + series(2 * k) * (k as f64 * tau).sin()
-                })
-                .sum::<f64>()
-    };
-    for j in 0..ns {
-        let tau = std::f64::consts::TAU * j as f64 / ns as f64;
+    let (x0, x1) = (bd.x[0], bd.x[bd.x.len() - 1]);
+    let mut w = vec![0.0; wc.len()];
+    for row in table.chunks_exact(nb) {
         for (i, m) in mc.iter().enumerate() {
-            let v = value(&|b| m[b], tau) / items;
+            let v = dot(m, row) / items;
             if v.abs() > best {
                 best = v.abs();
                 at = nodes_x[i];
@@ -220,11 +237,9 @@ fn beam_result(
                 stress = fibre[i].map(|cf| v.abs() * cf * items);
             }
         }
-        let w: Vec<f64> = wdof
-            .iter()
-            .map(|&d| value(&|b| coef[b * n + d], tau))
-            .collect();
-        let (x0, x1) = (bd.x[0], bd.x[bd.x.len() - 1]);
+        for (wi, c) in w.iter_mut().zip(&wc) {
+            *wi = dot(c, row);
+        }
         let (w0, w1) = (w[0], w[w.len() - 1]);
         for (x, wi) in bd.x.iter().zip(&w) {
             let chord = w0 + (w1 - w0) * (x - x0) / (x1 - x0);
@@ -389,10 +404,15 @@ impl CoupledModel {
                 }
                 other => VesselError::solve(format!("harmonic balance at {omega} rad/s"), other),
             };
-            let st = p.solve(omega, 0.0, None).map_err(err)?;
+            // One set of frequency data (factorisations, receptances) serves the static and the periodic
+            // solve; the engine's amplitude homotopy is the fallback when Newton from the static state fails.
+            let mut fd = p.frequency_data(omega).map_err(err)?;
+            let st = match p.solve_with(&mut fd, 0.0, None) {
+                Ok(s) => s,
+                Err(_) => p.solve(omega, 0.0, None).map_err(err)?,
+            };
             let stat = st.coefficients[..n].to_vec();
-            let x0 = st.unknowns.clone();
-            let sol = match p.solve(omega, 1.0, Some(&x0)) {
+            let sol = match p.solve_with(&mut fd, 1.0, Some(&st.unknowns)) {
                 Ok(s) => s,
                 Err(_) => p.solve(omega, 1.0, None).map_err(err)?,
             };
