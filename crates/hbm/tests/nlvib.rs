@@ -1,7 +1,7 @@
 #![allow(clippy::needless_range_loop)]
 //! Verification against NLvib (Krack & Gross): the Duffing oscillator (example 01) and the two-DOF chain
-//! with cubic springs (example 02), same H and N as NLvib. References in tests/nlvib/ (copied from
-//! /work/shared/reference/nlvib/): refined peaks (peaks.json) and every continuation point re-converged
+//! with cubic springs (example 02), same H and N as NLvib. References in tests/nlvib/ (the project's copy of
+//! the NLvib reference runs): refined peaks (peaks.json) and every continuation point re-converged
 //! to |R| ~ 1e-13 (*_hb_polished.csv).
 use shipcargo_hbm::*;
 use std::sync::Arc;
