@@ -33,7 +33,10 @@ pub fn load_database(vf: &VesselFile, scenario: &ScenarioText) -> Result<HydroDa
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
+    // A directory holds the CSV tables of one database (one file per quantity).
+    let is_dir = path.is_dir();
     let format = vf.hydro_format.unwrap_or(match ext.as_deref() {
+        _ if is_dir => HydroFormat::Csv,
         Some("json") => HydroFormat::Json,
         Some("h5") | Some("hdf5") => HydroFormat::Hdf5,
         Some("csv") => HydroFormat::Csv,
@@ -65,7 +68,18 @@ pub fn load_database(vf: &VesselFile, scenario: &ScenarioText) -> Result<HydroDa
                 HydroFormat::Json => Format::Json,
                 _ => Format::Csv,
             };
-            load(std::slice::from_ref(&path), f, &opts).map_err(|e| bad(e.to_string()))?
+            let paths = if is_dir && f == Format::Csv {
+                let mut p: Vec<std::path::PathBuf> = std::fs::read_dir(&path)
+                    .map_err(|e| bad(format!("cannot read the directory: {e}")))?
+                    .filter_map(|e| e.ok().map(|e| e.path()))
+                    .filter(|p| p.extension().is_some_and(|x| x.eq_ignore_ascii_case("csv")))
+                    .collect();
+                p.sort();
+                p
+            } else {
+                vec![path.clone()]
+            };
+            load(&paths, f, &opts).map_err(|e| bad(e.to_string()))?
         }
     };
     if let Some(rho) = vf.rho {

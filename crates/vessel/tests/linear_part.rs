@@ -298,3 +298,44 @@ fn every_database_format_gives_the_same_hull() {
         }
     }
 }
+
+#[test]
+fn a_directory_of_csv_tables_is_a_database() {
+    // The hand-made box-barge tables (data/examples/hydro-csv, 100 x 20 x 5 m, heading 0) as `hydro = DIR`.
+    let dir = tempfile::tempdir().unwrap();
+    let st = box_stations(
+        dir.path(),
+        100.0,
+        20.0,
+        5.0,
+        1e13,
+        1e11,
+        1025.0 * 20.0 * 5.0,
+    );
+    let body = format!(
+        "[vessel]\nstations = {:?}\nhydro = {:?}\nheading_deg = 0\n",
+        st.display().to_string(),
+        root().join("data/examples/hydro-csv").display().to_string()
+    );
+    let v = Vessel::from_path(&scenario(dir.path(), "csv.toml", &body)).unwrap();
+    assert!(
+        v.database
+            .provenance
+            .format
+            .to_ascii_lowercase()
+            .contains("csv"),
+        "{}",
+        v.database.provenance.format
+    );
+    let l = v.wave_load(0.5).unwrap();
+    let (x3, x5) = (l.database_heave.unwrap(), l.database_pitch.unwrap());
+    assert!((l.heave_force - x3).norm() < 1e-10 * x3.norm());
+    assert!((l.pitch_moment - x5).norm() < 1e-10 * x5.norm());
+    let r = v.rao(&[0.3]).unwrap()[0];
+    println!(
+        "box on CSV tables, 0.3 rad/s: heave {:.4} vs database {:.4}",
+        r.heave.norm(),
+        r.database_heave.norm()
+    );
+    assert!((r.heave.norm() / r.database_heave.norm() - 1.0).abs() < 0.05);
+}
