@@ -174,6 +174,21 @@ pub struct ScenarioTables {
 }
 
 impl ScenarioTables {
+    /// The `[[cargo]]` entry of a cargo beam.
+    pub fn cargo_of(&self, beam: &str) -> Option<&CargoFile> {
+        self.cargo.iter().find(|c| c.beam == beam)
+    }
+
+    /// Position on the hull of a cargo beam's x = 0 (0 for a beam that is no cargo).
+    pub fn position_of(&self, beam: &str) -> f64 {
+        self.cargo_of(beam).map_or(0.0, |c| c.position)
+    }
+
+    /// Items carried by a cargo beam (1 for a beam that is no cargo).
+    pub fn count_of(&self, beam: &str) -> u32 {
+        self.cargo_of(beam).map_or(1, |c| c.count)
+    }
+
     /// The tables of a parsed scenario file (the `[vessel]` table is the vessel crate's).
     pub fn from_scenario(s: &ScenarioText) -> Result<Self, VesselError> {
         let mut t = s.scenario.clone();

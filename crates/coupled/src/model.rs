@@ -230,12 +230,7 @@ fn contacts(
     elements: &mut Vec<NonlinearElement>,
 ) -> (Vec<Contact>, Vec<Contact>) {
     let n = static_load.len();
-    let count = |beam: &str| {
-        t.cargo
-            .iter()
-            .find(|c| c.beam == beam)
-            .map_or(1, |c| c.count)
-    };
+    let count = |beam: &str| t.count_of(beam);
     let mut saddles = Vec::new();
     for (i, sd) in t.saddle.iter().enumerate() {
         let cnt = count(&sd.cargo);
@@ -404,24 +399,10 @@ impl CoupledModel {
         tables: ScenarioTables,
         vf: shipcargo_vessel::VesselFile,
     ) -> Result<Self> {
-        let hull_name = vf
-            .beam
-            .clone()
-            .or(vf.name.clone())
-            .unwrap_or_else(|| "hull".into());
+        let hull_name = vf.hull_name();
         let t = &tables;
-        let position_of = |beam: &str| {
-            t.cargo
-                .iter()
-                .find(|c| c.beam == beam)
-                .map_or(0.0, |c| c.position)
-        };
-        let count_of = |beam: &str| {
-            t.cargo
-                .iter()
-                .find(|c| c.beam == beam)
-                .map_or(1.0, |c| c.count as f64)
-        };
+        let position_of = |beam: &str| t.position_of(beam);
+        let count_of = |beam: &str| t.count_of(beam) as f64;
         let extend = |model: &mut Model| -> Result<()> {
             let hull_len = model.beam(&hull_name).map(|b| b.length).expect("hull");
             check_tables(model, t, Some((&hull_name, hull_len)))?;
@@ -524,12 +505,7 @@ impl CoupledModel {
                 "\"one-way\" needs a [vessel] table or [[deck_motion]] to move the saddle bases",
             ));
         }
-        let hull_name = vf.as_ref().map(|v| {
-            v.beam
-                .clone()
-                .or(v.name.clone())
-                .unwrap_or_else(|| "hull".into())
-        });
+        let hull_name = vf.as_ref().map(|v| v.hull_name());
         let mut table = s.model.clone();
         if !table.contains_key("beam") {
             table.insert("beam".into(), toml::Value::Array(vec![]));
@@ -549,18 +525,8 @@ impl CoupledModel {
         let cdofs = cargo_asm.dofs.clone();
         let w_at = |beam: &str, x: f64| cdofs.dof_at(beam, x, Dof::W).expect("mesh point");
         let th_at = |beam: &str, x: f64| cdofs.dof_at(beam, x, Dof::Theta).expect("mesh point");
-        let position_of = |beam: &str| {
-            t.cargo
-                .iter()
-                .find(|c| c.beam == beam)
-                .map_or(0.0, |c| c.position)
-        };
-        let count_of = |beam: &str| {
-            t.cargo
-                .iter()
-                .find(|c| c.beam == beam)
-                .map_or(1.0, |c| c.count as f64)
-        };
+        let position_of = |beam: &str| t.position_of(beam);
+        let count_of = |beam: &str| t.count_of(beam) as f64;
         // Bases: a deck w DOF per saddle and lashing (and theta for k_theta), numbered after the cargo's.
         let mut bases = Vec::new();
         let mut next = nc;

@@ -4,7 +4,6 @@
 use crate::model::{Contact, CoupledModel, ModelSystem};
 use num_complex::Complex64 as C64;
 use shipcargo_beam::Dof;
-use shipcargo_hbm::faer::Mat;
 use shipcargo_hbm::linear::LinearSolver;
 use shipcargo_hbm::reduced::{ReducedModel, ReductionSettings};
 use shipcargo_hbm::LinearPart;
@@ -325,40 +324,6 @@ impl CoupledModel {
         .map_err(|e| VesselError::input("analysis", e.to_string()))
     }
 
-    /// Z_k q = f on the free DOFs with the imposed DOFs at `qo` (in the order of `imposed`).
-    fn direct(
-        &self,
-        sys: &System,
-        k: usize,
-        omega: f64,
-        f: &[C64],
-        qo: &[C64],
-    ) -> Result<Vec<C64>> {
-        let solver = LinearSolver::new(sys.linear.as_ref(), &sys.imposed)
-            .map_err(|e| VesselError::solve("linear part", e))?;
-        let fac = solver
-            .factor(sys.linear.as_ref(), k, omega)
-            .map_err(|e| VesselError::solve(format!("linear part at {omega} rad/s"), e))?;
-        let free = solver.free().to_vec();
-        let mut zq = vec![C64::new(0.0, 0.0); free.len()];
-        solver.apply_co(&fac, false, qo, &mut zq);
-        let mut rhs = Mat::<C64>::zeros(free.len(), 1);
-        for (i, &g) in free.iter().enumerate() {
-            rhs[(i, 0)] = f[g] - zq[i];
-        }
-        solver
-            .solve(&fac, &mut rhs)
-            .map_err(|e| VesselError::solve(format!("linear part at {omega} rad/s"), e))?;
-        let mut q = vec![C64::new(0.0, 0.0); f.len()];
-        for (i, &g) in free.iter().enumerate() {
-            q[g] = rhs[(i, 0)];
-        }
-        for (i, &g) in solver.imposed().iter().enumerate() {
-            q[g] = qo[i];
-        }
-        Ok(q)
-    }
-
     /// The response at one sea state (`omega` rad/s, wave `amplitude` m). The static state (gravity,
     /// buoyancy, pretension, clearances, contact) is solved first and starts the periodic solve.
     pub fn run(&self, omega: f64, amplitude: f64) -> Result<RunResult> {
@@ -386,8 +351,15 @@ impl CoupledModel {
         let mut verdict = None;
         let (coef, stat, newton) = if linear {
             // No contact corrections: Z_0 q_0 = f_0 and Z_1 q_1 = f_1 directly.
-            let q0 = self.direct(&sys, 0, omega, &sys.f0, &sys.q0)?;
-            let q1 = self.direct(&sys, 1, omega, &sys.f1, &sys.q1)?;
+            let solver = LinearSolver::new(sys.linear.as_ref(), &sys.imposed)
+                .map_err(|e| VesselError::solve("linear part", e))?;
+            let solve = |k: usize, f: &[C64], qo: &[C64]| {
+                solver
+                    .solve_harmonic(sys.linear.as_ref(), k, omega, f, qo)
+                    .map_err(|e| VesselError::solve(format!("linear part at {omega} rad/s"), e))
+            };
+            let q0 = solve(0, &sys.f0, &sys.q0)?;
+            let q1 = solve(1, &sys.f1, &sys.q1)?;
             let mut coef = vec![0.0; n * (2 * h + 1)];
             for i in 0..n {
                 coef[i] = q0[i].re;

@@ -469,6 +469,34 @@ impl LinearSolver {
         })
     }
 
+    /// The linear response of harmonic k at omega to the load `f` (all DOFs) with the imposed DOFs moving by
+    /// `qo` (in the order of [`Self::imposed`]): Z^cc q_c = f_c - Z^co q_o (thesis eq. 5.4), all DOFs returned.
+    pub fn solve_harmonic(
+        &self,
+        linear: &dyn LinearPart,
+        k: usize,
+        omega: f64,
+        f: &[C64],
+        qo: &[C64],
+    ) -> Result<Vec<C64>, HbmError> {
+        let fac = self.factor(linear, k, omega)?;
+        let mut zq = vec![C64::new(0.0, 0.0); self.free.len()];
+        self.apply_co(&fac, false, qo, &mut zq);
+        let mut rhs = Mat::<C64>::zeros(self.free.len(), 1);
+        for (i, &g) in self.free.iter().enumerate() {
+            rhs[(i, 0)] = f[g] - zq[i];
+        }
+        self.solve(&fac, &mut rhs)?;
+        let mut q = vec![C64::new(0.0, 0.0); self.n];
+        for (i, &g) in self.free.iter().enumerate() {
+            q[g] = rhs[(i, 0)];
+        }
+        for (i, &g) in self.imposed.iter().enumerate() {
+            q[g] = qo[i];
+        }
+        Ok(q)
+    }
+
     /// rhs <- (Z^cc)^{-1} rhs (columns of an nc x m matrix). Fails on non-finite results (singular Z).
     pub fn solve(&self, f: &HarmonicFactor, rhs: &mut Mat<C64>) -> Result<(), HbmError> {
         match &f.factor {

@@ -2,7 +2,7 @@
 //! state comes back with numpy arrays, saddle-force time series and an HDF5 writer.
 
 use crate::errors::{input_error, store_error};
-use crate::vessel::{mode_kind, vessel_error};
+use crate::vessel::{column, mode_kind, vessel_error};
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -88,38 +88,13 @@ impl PyScenario {
         let m = self.model.clone();
         let modes = py.detach(|| m.modes(n, kind)).map_err(vessel_error)?;
         let d = PyDict::new(py);
-        d.set_item(
-            "omega",
-            modes
-                .iter()
-                .map(|m| m.omega)
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "frequency_hz",
-            modes
-                .iter()
-                .map(|m| m.frequency_hz)
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
-        )?;
+        d.set_item("omega", column(py, &modes, |m| m.omega))?;
+        d.set_item("frequency_hz", column(py, &modes, |m| m.frequency_hz))?;
         d.set_item(
             "hull_energy_fraction",
-            modes
-                .iter()
-                .map(|m| m.hull_energy_fraction)
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
+            column(py, &modes, |m| m.hull_energy_fraction),
         )?;
-        d.set_item(
-            "iterations",
-            modes
-                .iter()
-                .map(|m| m.iterations as u64)
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
-        )?;
+        d.set_item("iterations", column(py, &modes, |m| m.iterations as u64))?;
         Ok(d)
     }
 }

@@ -7,6 +7,15 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use shipcargo_vessel::{ModeKind, Vessel, VesselError};
 
+/// One field of every item as a numpy array (result columns).
+pub fn column<'py, T, U: numpy::Element>(
+    py: Python<'py>,
+    items: &[T],
+    f: impl Fn(&T) -> U,
+) -> Bound<'py, PyArray1<U>> {
+    items.iter().map(f).collect::<Vec<U>>().into_pyarray(py)
+}
+
 /// Which added mass modes carry: `dry`, frozen at `omega`, or self-consistent (neither).
 pub fn mode_kind(dry: bool, omega: Option<f64>) -> PyResult<ModeKind> {
     match (dry, omega) {
@@ -115,38 +124,10 @@ impl PyVessel {
             .detach(|| self.vessel.modes(n, kind))
             .map_err(vessel_error)?;
         let d = PyDict::new(py);
-        d.set_item(
-            "omega",
-            modes
-                .iter()
-                .map(|m| m.omega)
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "frequency_hz",
-            modes
-                .iter()
-                .map(|m| m.frequency_hz)
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "iterations",
-            modes
-                .iter()
-                .map(|m| m.iterations as u64)
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
-        )?;
-        d.set_item(
-            "converged",
-            modes
-                .iter()
-                .map(|m| m.converged)
-                .collect::<Vec<_>>()
-                .into_pyarray(py),
-        )?;
+        d.set_item("omega", column(py, &modes, |m| m.omega))?;
+        d.set_item("frequency_hz", column(py, &modes, |m| m.frequency_hz))?;
+        d.set_item("iterations", column(py, &modes, |m| m.iterations as u64))?;
+        d.set_item("converged", column(py, &modes, |m| m.converged))?;
         // Vertical deflection of each mode along the hull, (n_modes, n_nodes).
         let nodes = self.vessel.hull_nodes();
         let w = numpy::ndarray::Array2::from_shape_fn((modes.len(), nodes.len()), |(i, j)| {

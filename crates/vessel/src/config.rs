@@ -123,6 +123,16 @@ pub struct VesselFile {
     pub sections: Option<String>,
 }
 
+impl VesselFile {
+    /// Name of the hull beam: the named `[[beam]]`, or the generated beam's name ("hull" by default).
+    pub fn hull_name(&self) -> String {
+        self.beam
+            .clone()
+            .or(self.name.clone())
+            .unwrap_or_else(|| "hull".into())
+    }
+}
+
 /// A scenario file split into its beam-model part and the rest.
 #[derive(Debug, Clone)]
 pub struct ScenarioText {

@@ -183,7 +183,7 @@ pub fn generated_hull(vf: &VesselFile, st: &StationTable) -> Result<BeamFile> {
     let segments_mass0 = segments[0].nonstructural_mass.expect("mass");
     let element_size = vf.element_size.unwrap_or(length / 100.0);
     Ok(BeamFile {
-        name: vf.name.clone().unwrap_or_else(|| "hull".into()),
+        name: vf.hull_name(),
         length,
         element_size,
         theory: TheoryFile::Timoshenko,

@@ -7,13 +7,11 @@ use crate::hull::{self, pitch_from_theta, rigid_motion};
 use crate::linear::{PatternBuilder, PatternIndex, VesselLinear};
 use crate::radiation::{radiation_model, RadiationModel};
 use crate::sections::SectionTable;
-use faer::Mat;
 use num_complex::Complex64 as C64;
 use shipcargo_beam::assembly::for_each_entry;
 use shipcargo_beam::element::{self, Dof};
 use shipcargo_beam::{Assembly, ModalOptions, Model, SparseMatrix};
 use shipcargo_hbm::linear::LinearSolver;
-use shipcargo_hbm::LinearPart;
 use shipcargo_hydro::pressure::{attenuation, StationTable, GL6};
 use shipcargo_hydro::waves::{wave_number, WaterDepth};
 use shipcargo_hydro::{HydroDatabase, Interpolation};
@@ -553,22 +551,10 @@ impl Vessel {
         omega: f64,
         f: &[C64],
     ) -> Result<Vec<C64>> {
-        let fac = solver
-            .factor(&self.linear, k, omega)
-            .map_err(|e| VesselError::solve(format!("hull at {omega} rad/s"), e))?;
-        let free = solver.free();
-        let mut rhs = Mat::<C64>::zeros(free.len(), 1);
-        for (i, &g) in free.iter().enumerate() {
-            rhs[(i, 0)] = f[g];
-        }
+        let fixed = vec![C64::new(0.0, 0.0); solver.imposed().len()];
         solver
-            .solve(&fac, &mut rhs)
-            .map_err(|e| VesselError::solve(format!("hull at {omega} rad/s"), e))?;
-        let mut q = vec![C64::new(0.0, 0.0); self.linear.n_dof()];
-        for (i, &g) in free.iter().enumerate() {
-            q[g] = rhs[(i, 0)];
-        }
-        Ok(q)
+            .solve_harmonic(&self.linear, k, omega, f, &fixed)
+            .map_err(|e| VesselError::solve(format!("hull at {omega} rad/s"), e))
     }
 
     /// Bending moment (sagging positive) at the hull nodes from the element stiffness, for a complex
