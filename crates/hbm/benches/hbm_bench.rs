@@ -234,7 +234,8 @@ fn main() {
             let st = red.stability(&p, omega, &sol.unknowns, 1.0).unwrap();
             let t_stab = t.elapsed().as_secs_f64();
             let contact = p
-                .element_coordinates(&sol.unknowns, 1.0)
+                .element_coordinates(omega, &sol.unknowns, 1.0)
+                .unwrap()
                 .iter()
                 .filter(|g| {
                     let mut x = vec![0.0; p.basis().samples()];
@@ -299,7 +300,8 @@ fn main() {
     times.sort_by(f64::total_cmp);
     let s = sol.unwrap();
     let contact: Vec<f64> = p5
-        .element_coordinates(&s.unknowns, 1.0)
+        .element_coordinates(omega, &s.unknowns, 1.0)
+        .unwrap()
         .iter()
         .map(|g| g[0].abs() + g[1].hypot(g[2]))
         .collect();

@@ -37,7 +37,10 @@ pub use fourier::FourierBasis;
 pub use linear::{ConstantMdk, LinearPart};
 pub use newton::{NewtonReport, NewtonSettings};
 pub use num_complex::Complex64;
-pub use problem::{Excitation, Formulation, HbmProblem, HbmSettings, Solution};
+pub use problem::{
+    Excitation, ExcitationHarmonics, ExcitationSource, Formulation, HbmProblem, HbmSettings,
+    Solution,
+};
 pub use profile::Timings;
 pub use reduced::{BasisInfo, ReducedModel, ReductionSettings, StabilityMethod};
 pub use spec::SystemSpec;

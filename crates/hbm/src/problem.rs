@@ -58,12 +58,69 @@ pub struct Excitation {
     pub imposed: Vec<(usize, Vec<C64>)>,
 }
 
+/// An excitation that changes with the excitation frequency: the wave load on a hull (the diffraction
+/// force depends on omega), or the deck motion a hull imposes on its cargo. The imposed DOFs are fixed when
+/// the problem is built; every evaluation returns values over exactly those DOFs.
+pub trait ExcitationSource: Send + Sync {
+    /// The excitation at `omega` (lambda = 1).
+    fn excitation(&self, omega: f64) -> Result<Excitation, HbmError>;
+}
+
+/// The excitation split onto free and imposed DOFs, per harmonic 0..=H.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExcitationHarmonics {
+    /// Forces on the free DOFs, on the imposed DOFs, and the imposed displacements.
+    pub fc: Vec<Vec<C64>>,
+    pub fo: Vec<Vec<C64>>,
+    pub qo: Vec<Vec<C64>>,
+}
+
+impl ExcitationHarmonics {
+    fn zeros(h: usize, nc: usize, no: usize) -> Self {
+        Self {
+            fc: vec![vec![czero(); nc]; h + 1],
+            fo: vec![vec![czero(); no]; h + 1],
+            qo: vec![vec![czero(); no]; h + 1],
+        }
+    }
+
+    /// (a - b) / d, harmonic by harmonic.
+    fn difference(a: &Self, b: &Self, d: f64) -> Self {
+        let diff = |x: &[Vec<C64>], y: &[Vec<C64>]| -> Vec<Vec<C64>> {
+            x.iter()
+                .zip(y)
+                .map(|(u, v)| u.iter().zip(v).map(|(p, q)| (p - q) / d).collect())
+                .collect()
+        };
+        Self {
+            fc: diff(&a.fc, &b.fc),
+            fo: diff(&a.fo, &b.fo),
+            qo: diff(&a.qo, &b.qo),
+        }
+    }
+}
+
+/// Where the excitation comes from.
+#[derive(Clone)]
+enum ExcitationKind {
+    Fixed(Arc<ExcitationHarmonics>),
+    /// Evaluated at every frequency; its omega derivative by central differences (relative step
+    /// [`SOURCE_STEP`]), since the sources interpolate tabulated hydrodynamic data.
+    Varying(Arc<dyn ExcitationSource>),
+}
+
+/// Relative frequency step of the central difference d(excitation)/d(omega) of a varying source.
+const SOURCE_STEP: f64 = 1e-6;
+
 /// Real block forms of Z^cc and dZ^cc/domega per harmonic.
 type RealBlocks = (Vec<Mat<f64>>, Vec<Mat<f64>>);
 
 /// Everything that depends on the frequency only: factorisations, receptances, linear responses.
 pub struct FrequencyData {
     pub omega: f64,
+    /// The excitation at omega, and its omega derivative for a varying source (None: constant).
+    ex: Arc<ExcitationHarmonics>,
+    dex: Option<ExcitationHarmonics>,
     factors: Vec<HarmonicFactor>,
     /// Y_k = (Z_k^cc)^{-1} W_c (nc x ne)
     y: Vec<Mat<C64>>,
@@ -122,10 +179,9 @@ pub struct HbmProblem {
     /// W restricted to free / imposed DOFs, sparse (local index, weight)
     wc: Vec<Vec<(usize, f64)>>,
     wo: Vec<Vec<(usize, f64)>>,
-    /// excitation per harmonic 0..=H on free DOFs, on imposed DOFs, and imposed displacements
-    fc: Vec<Vec<C64>>,
-    fo: Vec<Vec<C64>>,
-    qo: Vec<Vec<C64>>,
+    /// local index of every DOF: (imposed, index among the free or the imposed DOFs)
+    local: Vec<(bool, usize)>,
+    excitation: ExcitationKind,
     settings: HbmSettings,
 }
 
@@ -150,6 +206,10 @@ fn czero() -> C64 {
     C64::new(0.0, 0.0)
 }
 
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
 impl HbmProblem {
     pub fn new(
         linear: Arc<dyn LinearPart>,
@@ -157,16 +217,43 @@ impl HbmProblem {
         excitation: &Excitation,
         settings: HbmSettings,
     ) -> Result<Self, HbmError> {
+        let mut p = Self::build(linear, elements, &excitation.imposed_dofs, settings)?;
+        let ex = p.split_excitation(excitation, "excitation")?;
+        p.excitation = ExcitationKind::Fixed(Arc::new(ex));
+        Ok(p)
+    }
+
+    /// A problem whose excitation depends on the frequency (evaluated by `source` at every omega), with
+    /// displacements imposed at `imposed_dofs`. The source is evaluated once at `omega_check` to check its
+    /// sizes.
+    pub fn with_source(
+        linear: Arc<dyn LinearPart>,
+        elements: Vec<NonlinearElement>,
+        imposed_dofs: &[usize],
+        source: Arc<dyn ExcitationSource>,
+        omega_check: f64,
+        settings: HbmSettings,
+    ) -> Result<Self, HbmError> {
+        let mut p = Self::build(linear, elements, imposed_dofs, settings)?;
+        p.excitation = ExcitationKind::Varying(source);
+        p.excitation_at(omega_check)?;
+        Ok(p)
+    }
+
+    fn build(
+        linear: Arc<dyn LinearPart>,
+        elements: Vec<NonlinearElement>,
+        imposed_dofs: &[usize],
+        settings: HbmSettings,
+    ) -> Result<Self, HbmError> {
         let n = linear.n_dof();
         if settings.harmonics == 0 {
             return Err(HbmError::input("hbm.harmonics", "must be at least 1"));
         }
         let basis = FourierBasis::new(settings.harmonics, settings.samples)?;
-        let mut imposed = excitation.imposed_dofs.clone();
+        let mut imposed = imposed_dofs.to_vec();
         imposed.sort_unstable();
         let solver = LinearSolver::new(linear.as_ref(), &imposed)?;
-        let h = settings.harmonics;
-        let (nc, no) = (solver.free().len(), solver.imposed().len());
         let mut local = vec![(false, 0usize); n];
         for (l, &i) in solver.free().iter().enumerate() {
             local[i] = (false, l);
@@ -209,55 +296,11 @@ impl HbmProblem {
             wc.push(c);
             wo.push(o);
         }
-        let mut fc = vec![vec![czero(); nc]; h + 1];
-        let mut fo = vec![vec![czero(); no]; h + 1];
-        for (k, f) in &excitation.force {
-            if *k > h {
-                return Err(HbmError::input(
-                    "excitation",
-                    format!("force harmonic {k} exceeds hbm.harmonics = {h}"),
-                ));
-            }
-            if f.len() != n {
-                return Err(HbmError::input(
-                    "excitation",
-                    format!(
-                        "force of harmonic {k} has {} entries, expected {n}",
-                        f.len()
-                    ),
-                ));
-            }
-            for (i, v) in f.iter().enumerate() {
-                let (imp, l) = local[i];
-                if imp {
-                    fo[*k][l] += v
-                } else {
-                    fc[*k][l] += v
-                }
-            }
-        }
-        let mut qo = vec![vec![czero(); no]; h + 1];
-        for (k, q) in &excitation.imposed {
-            if *k > h {
-                return Err(HbmError::input(
-                    "excitation.imposed",
-                    format!("harmonic {k} exceeds hbm.harmonics = {h}"),
-                ));
-            }
-            if q.len() != excitation.imposed_dofs.len() {
-                return Err(HbmError::input(
-                    "excitation.imposed",
-                    format!(
-                        "harmonic {k} has {} values for {} imposed DOFs",
-                        q.len(),
-                        no
-                    ),
-                ));
-            }
-            for (v, &dof) in q.iter().zip(excitation.imposed_dofs.iter()) {
-                qo[*k][local[dof].1] += v;
-            }
-        }
+        let ex = ExcitationHarmonics::zeros(
+            settings.harmonics,
+            solver.free().len(),
+            solver.imposed().len(),
+        );
         Ok(Self {
             linear,
             solver,
@@ -265,11 +308,108 @@ impl HbmProblem {
             elements,
             wc,
             wo,
-            fc,
-            fo,
-            qo,
+            local,
+            excitation: ExcitationKind::Fixed(Arc::new(ex)),
             settings,
         })
+    }
+
+    /// Split an excitation over all DOFs onto the free and imposed DOFs (`field` names it in errors).
+    fn split_excitation(
+        &self,
+        excitation: &Excitation,
+        field: &str,
+    ) -> Result<ExcitationHarmonics, HbmError> {
+        let n = self.n_dof();
+        let h = self.settings.harmonics;
+        let mut imposed = excitation.imposed_dofs.clone();
+        imposed.sort_unstable();
+        if imposed != self.solver.imposed() {
+            return Err(HbmError::input(
+                format!("{field}.imposed_dofs"),
+                format!(
+                    "{:?} differ from the problem's imposed DOFs {:?}",
+                    imposed,
+                    self.solver.imposed()
+                ),
+            ));
+        }
+        let mut ex = ExcitationHarmonics::zeros(h, self.n_free(), imposed.len());
+        for (k, f) in &excitation.force {
+            if *k > h {
+                return Err(HbmError::input(
+                    field,
+                    format!("force harmonic {k} exceeds hbm.harmonics = {h}"),
+                ));
+            }
+            if f.len() != n {
+                return Err(HbmError::input(
+                    field,
+                    format!(
+                        "force of harmonic {k} has {} entries, expected {n}",
+                        f.len()
+                    ),
+                ));
+            }
+            for (i, v) in f.iter().enumerate() {
+                if !(v.re.is_finite() && v.im.is_finite()) {
+                    return Err(HbmError::input(
+                        field,
+                        format!("force of harmonic {k} at DOF {i} is not finite ({v})"),
+                    ));
+                }
+                let (imp, l) = self.local[i];
+                if imp {
+                    ex.fo[*k][l] += v
+                } else {
+                    ex.fc[*k][l] += v
+                }
+            }
+        }
+        for (k, q) in &excitation.imposed {
+            if *k > h {
+                return Err(HbmError::input(
+                    format!("{field}.imposed"),
+                    format!("harmonic {k} exceeds hbm.harmonics = {h}"),
+                ));
+            }
+            if q.len() != excitation.imposed_dofs.len() {
+                return Err(HbmError::input(
+                    format!("{field}.imposed"),
+                    format!(
+                        "harmonic {k} has {} values for {} imposed DOFs",
+                        q.len(),
+                        imposed.len()
+                    ),
+                ));
+            }
+            for (v, &dof) in q.iter().zip(excitation.imposed_dofs.iter()) {
+                if !(v.re.is_finite() && v.im.is_finite()) {
+                    return Err(HbmError::input(
+                        format!("{field}.imposed"),
+                        format!("harmonic {k} at DOF {dof} is not finite ({v})"),
+                    ));
+                }
+                ex.qo[*k][self.local[dof].1] += v;
+            }
+        }
+        Ok(ex)
+    }
+
+    /// The excitation at `omega` (lambda = 1), split onto free and imposed DOFs.
+    pub fn excitation_at(&self, omega: f64) -> Result<Arc<ExcitationHarmonics>, HbmError> {
+        match &self.excitation {
+            ExcitationKind::Fixed(ex) => Ok(ex.clone()),
+            ExcitationKind::Varying(src) => {
+                let e = src.excitation(omega)?;
+                Ok(Arc::new(self.split_excitation(&e, "excitation source")?))
+            }
+        }
+    }
+
+    /// True if the excitation depends on the frequency.
+    pub fn varying_excitation(&self) -> bool {
+        matches!(self.excitation, ExcitationKind::Varying(_))
     }
 
     pub fn n_dof(&self) -> usize {
@@ -340,8 +480,11 @@ impl HbmProblem {
         let _t = Timer::start(Part::FrequencyData);
         let (nc, ne) = (self.n_free(), self.elements.len());
         let h = self.settings.harmonics;
+        let ex = self.excitation_at(omega)?;
         let mut fd = FrequencyData {
             omega,
+            ex: ex.clone(),
+            dex: None,
             factors: Vec::with_capacity(h + 1),
             y: Vec::with_capacity(h + 1),
             h: Vec::with_capacity(h + 1),
@@ -362,9 +505,9 @@ impl HbmProblem {
                 }
             }
             ybuf.iter_mut().for_each(|v| *v = czero());
-            self.solver.apply_co(&f, false, &self.qo[k], &mut ybuf);
+            self.solver.apply_co(&f, false, &ex.qo[k], &mut ybuf);
             for i in 0..nc {
-                rhs[(i, ne)] = self.fc[k][i] - ybuf[i];
+                rhs[(i, ne)] = ex.fc[k][i] - ybuf[i];
             }
             self.solver.solve(&f, &mut rhs)?;
             let mut hk = Mat::<C64>::zeros(ne, ne);
@@ -377,7 +520,7 @@ impl HbmProblem {
                     g[r] += rhs[(i, ne)] * v;
                 }
                 for &(i, v) in &self.wo[r] {
-                    g[r] += self.qo[k][i] * v;
+                    g[r] += ex.qo[k][i] * v;
                 }
             }
             fd.qex.push((0..nc).map(|i| rhs[(i, ne)]).collect());
@@ -394,12 +537,20 @@ impl HbmProblem {
     }
 
     /// Adds dH_k/dw and dg_ex,k/dw to frequency data made without them:
-    /// d(Z^-1 x) = Z^-1 (dx - Z' Z^-1 x), dx = -Z'^co Q^o for the excitation column.
+    /// d(Z^-1 x) = Z^-1 (dx - Z' Z^-1 x), with dx = dF^c - Z'^co Q^o - Z^co dQ^o for the excitation
+    /// column and dg_ex = W_c^T dq_ex + W_o^T dQ^o (dF, dQ zero unless the excitation varies with omega).
     pub(crate) fn ensure_derivatives(&self, fd: &mut FrequencyData) -> Result<(), HbmError> {
         if !fd.dh.is_empty() {
             return Ok(());
         }
         let _t = Timer::start(Part::FrequencyData);
+        if let ExcitationKind::Varying(_) = self.excitation {
+            let d = SOURCE_STEP * fd.omega;
+            let up = self.excitation_at(fd.omega + d)?;
+            let down = self.excitation_at(fd.omega - d)?;
+            fd.dex = Some(ExcitationHarmonics::difference(&up, &down, 2.0 * d));
+        }
+        let ex = fd.ex.clone();
         let (nc, ne) = (self.n_free(), self.elements.len());
         let mut xbuf = vec![czero(); nc];
         let mut ybuf = vec![czero(); nc];
@@ -418,7 +569,13 @@ impl HbmProblem {
                 ybuf.iter_mut().for_each(|v| *v = czero());
                 self.solver.apply_cc(f, true, &xbuf, &mut ybuf);
                 if col == ne {
-                    self.solver.apply_co(f, true, &self.qo[k], &mut ybuf);
+                    self.solver.apply_co(f, true, &ex.qo[k], &mut ybuf);
+                    if let Some(dex) = &fd.dex {
+                        for i in 0..nc {
+                            ybuf[i] -= dex.fc[k][i];
+                        }
+                        self.solver.apply_co(f, false, &dex.qo[k], &mut ybuf);
+                    }
                 }
                 for i in 0..nc {
                     drhs[(i, col)] = -ybuf[i];
@@ -433,6 +590,11 @@ impl HbmProblem {
                         dhk[(r, c)] += drhs[(i, c)] * v;
                     }
                     dg[r] += drhs[(i, ne)] * v;
+                }
+                if let Some(dex) = &fd.dex {
+                    for &(i, v) in &self.wo[r] {
+                        dg[r] += dex.qo[k][i] * v;
+                    }
                 }
             }
             dh.push(dhk);
@@ -550,7 +712,12 @@ impl HbmProblem {
     }
 
     /// Element coordinate coefficients from full unknowns Q (free DOFs) plus imposed base motion.
-    fn element_coords_full(&self, q: &[f64], lambda: f64) -> Vec<Vec<f64>> {
+    fn element_coords_full(
+        &self,
+        ex: &ExcitationHarmonics,
+        q: &[f64],
+        lambda: f64,
+    ) -> Vec<Vec<f64>> {
         let (nc, h) = (self.n_free(), self.settings.harmonics);
         let nco = 2 * h + 1;
         (0..self.elements.len())
@@ -562,9 +729,9 @@ impl HbmProblem {
                     }
                 }
                 for &(i, w) in &self.wo[e] {
-                    g[0] += w * self.qo[0][i].re;
+                    g[0] += w * ex.qo[0][i].re;
                     for k in 1..=h {
-                        let z = self.qo[k][i] * lambda;
+                        let z = ex.qo[k][i] * lambda;
                         g[2 * k - 1] += w * z.re;
                         g[2 * k] += w * (-z.im);
                     }
@@ -706,7 +873,8 @@ impl HbmProblem {
         let nx = nc * nco;
         let omega = fd.omega;
         let (zs, dzs) = fd.zreal.as_ref().expect("built");
-        let coords = self.element_coords_full(q, lambda);
+        let ex = fd.ex.clone();
+        let coords = self.element_coords_full(&ex, q, lambda);
         let afts: Vec<ElementAft> = (0..ne)
             .map(|e| self.element_aft(e, &coords[e], omega, derivatives))
             .collect();
@@ -732,14 +900,20 @@ impl HbmProblem {
                 r[off + i] = s;
                 dw[off + i] = ds;
             }
-            // b_k = F_c - Z^co Q^o (times lambda for k >= 1); db/dw = -Z'^co Q^o
+            // b_k = F_c - Z^co Q^o (times lambda for k >= 1); db/dw = dF_c - Z'^co Q^o - Z^co dQ^o
             let f = &fd.factors[k];
             let mut zq = vec![czero(); nc];
-            self.solver.apply_co(f, false, &self.qo[k], &mut zq);
+            self.solver.apply_co(f, false, &ex.qo[k], &mut zq);
             let mut dzq = vec![czero(); nc];
-            self.solver.apply_co(f, true, &self.qo[k], &mut dzq);
+            self.solver.apply_co(f, true, &ex.qo[k], &mut dzq);
+            if let Some(dex) = &fd.dex {
+                self.solver.apply_co(f, false, &dex.qo[k], &mut dzq);
+                for i in 0..nc {
+                    dzq[i] -= dex.fc[k][i];
+                }
+            }
             for i in 0..nc {
-                let b = self.fc[k][i] - zq[i];
+                let b = ex.fc[k][i] - zq[i];
                 let db = -dzq[i];
                 if k == 0 {
                     r[i] -= b.re;
@@ -770,22 +944,33 @@ impl HbmProblem {
                 d_lambda: None,
             };
         }
-        // d(base)/dlambda for elements touching imposed DOFs
+        // d(base)/dlambda (and d(base)/domega of a varying source) for elements touching imposed DOFs
         for (e, a) in afts.iter().enumerate() {
             if self.wo[e].is_empty() {
                 continue;
             }
             let mut db = vec![0.0; nco];
+            let mut dbw = vec![0.0; nco];
             for &(i, w) in &self.wo[e] {
                 for k in 1..=h {
-                    db[2 * k - 1] += w * self.qo[k][i].re;
-                    db[2 * k] -= w * self.qo[k][i].im;
+                    db[2 * k - 1] += w * ex.qo[k][i].re;
+                    db[2 * k] -= w * ex.qo[k][i].im;
+                }
+                if let Some(dex) = &fd.dex {
+                    dbw[0] += w * dex.qo[0][i].re;
+                    for k in 1..=h {
+                        dbw[2 * k - 1] += w * lambda * dex.qo[k][i].re;
+                        dbw[2 * k] -= w * lambda * dex.qo[k][i].im;
+                    }
                 }
             }
             for &(i, w) in &self.wc[e] {
                 for rb in 0..nco {
-                    let s: f64 = (0..nco).map(|c| a.jac[rb * nco + c] * db[c]).sum();
-                    dl[rb * nc + i] += w * s;
+                    let row = &a.jac[rb * nco..(rb + 1) * nco];
+                    dl[rb * nc + i] += w * dot(row, &db);
+                    if fd.dex.is_some() {
+                        dw[rb * nc + i] += w * dot(row, &dbw);
+                    }
                 }
             }
         }
@@ -877,7 +1062,8 @@ impl HbmProblem {
             Formulation::Full => {
                 let g = self.linear_guess(fd, lambda);
                 let xs = g.iter().fold(gap, |m, v| m.max(v.abs())).max(1e-300);
-                let fs = self
+                let fs = fd
+                    .ex
                     .fc
                     .iter()
                     .flatten()
@@ -890,7 +1076,7 @@ impl HbmProblem {
                     for f in &fd.factors {
                         let mut zq = vec![czero(); self.n_free()];
                         self.solver
-                            .apply_co(f, false, &self.qo[f.harmonic], &mut zq);
+                            .apply_co(f, false, &fd.ex.qo[f.harmonic], &mut zq);
                         m = zq.iter().fold(m, |a, v| a.max(v.norm()));
                     }
                     m.max(1e-300)
@@ -902,20 +1088,34 @@ impl HbmProblem {
 
     /// Element forces (coefficients, per element) at unknowns `x` of the configured formulation.
     pub fn element_forces(&self, fd: &FrequencyData, x: &[f64], lambda: f64) -> Vec<Vec<f64>> {
-        let coords = self.element_coordinates(x, lambda);
+        let coords = self.coordinates_with(&fd.ex, x, lambda);
         (0..self.elements.len())
             .map(|e| self.element_aft(e, &coords[e], fd.omega, false).force)
             .collect()
     }
 
-    /// Element coordinate coefficients g_e (with base motion) at unknowns `x`.
-    pub fn element_coordinates(&self, x: &[f64], lambda: f64) -> Vec<Vec<f64>> {
+    /// Element coordinate coefficients g_e (with base motion) at unknowns `x` of a solution at `omega`.
+    pub fn element_coordinates(
+        &self,
+        omega: f64,
+        x: &[f64],
+        lambda: f64,
+    ) -> Result<Vec<Vec<f64>>, HbmError> {
+        Ok(match self.settings.formulation {
+            Formulation::Condensed => {
+                self.coordinates_with(&ExcitationHarmonics::zeros(0, 0, 0), x, lambda)
+            }
+            Formulation::Full => self.coordinates_with(&*self.excitation_at(omega)?, x, lambda),
+        })
+    }
+
+    fn coordinates_with(&self, ex: &ExcitationHarmonics, x: &[f64], lambda: f64) -> Vec<Vec<f64>> {
         let (ne, nco) = (self.elements.len(), self.basis.n_coef());
         match self.settings.formulation {
             Formulation::Condensed => (0..ne)
                 .map(|e| (0..nco).map(|b| x[b * ne + e]).collect())
                 .collect(),
-            Formulation::Full => self.element_coords_full(x, lambda),
+            Formulation::Full => self.element_coords_full(ex, x, lambda),
         }
     }
 
@@ -960,7 +1160,7 @@ impl HbmProblem {
         }
         for (l, &i) in self.solver.imposed().iter().enumerate() {
             for k in 0..=h {
-                let z = self.qo[k][l] * Self::lam_k(k, lambda);
+                let z = fd.ex.qo[k][l] * Self::lam_k(k, lambda);
                 if k == 0 {
                     out[i] = z.re;
                 } else {
@@ -1018,7 +1218,7 @@ impl HbmProblem {
                 }
             }
             for i in 0..no {
-                let v = r[i] - self.fo[k][i] * Self::lam_k(k, lambda);
+                let v = r[i] - fd.ex.fo[k][i] * Self::lam_k(k, lambda);
                 if k == 0 {
                     out[i] = v.re;
                 } else {
@@ -1170,18 +1370,22 @@ impl HbmProblem {
             elements: self.elements.clone(),
             wc: self.wc.clone(),
             wo: self.wo.clone(),
-            fc: self.fc.clone(),
-            fo: self.fo.clone(),
-            qo: self.qo.clone(),
+            local: self.local.clone(),
+            excitation: self.excitation.clone(),
             settings,
         })
     }
 
     /// Element force velocity Jacobians (dF/dGdot) at full unknowns, for Hill's method.
-    pub(crate) fn element_afts_full(&self, q: &[f64], omega: f64, lambda: f64) -> Vec<ElementAft> {
-        let coords = self.element_coords_full(q, lambda);
+    pub(crate) fn element_afts_full(
+        &self,
+        fd: &FrequencyData,
+        q: &[f64],
+        lambda: f64,
+    ) -> Vec<ElementAft> {
+        let coords = self.element_coords_full(&fd.ex, q, lambda);
         (0..self.elements.len())
-            .map(|e| self.element_aft(e, &coords[e], omega, true))
+            .map(|e| self.element_aft(e, &coords[e], fd.omega, true))
             .collect()
     }
 

@@ -460,7 +460,7 @@ impl ReducedModel {
                 last = Some(md);
             }
         }
-        let coords = problem.element_coordinates(x, lambda);
+        let coords = problem.element_coordinates(omega, x, lambda)?;
         let afts: Vec<_> = (0..ne)
             .map(|e| problem.element_aft(e, &coords[e], omega, true))
             .collect();

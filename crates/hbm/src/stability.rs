@@ -97,7 +97,7 @@ pub fn hill(
     let harmonic_of = |b: usize| b.div_ceil(2);
     let ev = full.eval_full(fd, q, lambda, true);
     let j = ev.jacobian.expect("requested");
-    let afts = full.element_afts_full(q, omega, lambda);
+    let afts = full.element_afts_full(fd, q, lambda);
     // Ct = 2 Nabla (x) M_k + I (x) D_k + W A_v W^T (Nabla couples only the cos/sin pair of one harmonic)
     let nab = full.basis().derivative_matrix(omega);
     let mut ct = Mat::<f64>::zeros(nx, nx);

@@ -351,7 +351,8 @@ fn twelve_contact_chain_reduced_fast_hill_against_dense_hill() {
         let dense = stability::hill(&full, &mut fd, &q, 1.0).unwrap();
         let fast = red.stability(&problem, omega, &sol.unknowns, 1.0).unwrap();
         let closed = problem
-            .element_coordinates(&sol.unknowns, 1.0)
+            .element_coordinates(omega, &sol.unknowns, 1.0)
+            .unwrap()
             .iter()
             .filter(|g| {
                 let mut x = vec![0.0; problem.basis().samples()];
