@@ -1,12 +1,15 @@
-//! `shipcargo run` and `shipcargo modes`: the ship-cargo scenario at one sea state, and its coupled
-//! eigenfrequencies (docs/coupled.md, docs/scenario-schema.md).
+//! `shipcargo run`, `shipcargo sweep` and `shipcargo modes`: the ship-cargo scenario at one sea state,
+//! swept over wave frequency or amplitude, and its coupled eigenfrequencies (docs/coupled.md, docs/scenario-schema.md).
 
 use crate::output::emit;
 use crate::{outln, CliError};
 use clap::{Args, ValueEnum};
 use serde_json::json;
-use shipcargo_coupled::output::{solution_record, summary_json};
-use shipcargo_coupled::{CoupledModel, Mode};
+use shipcargo_coupled::config::SweepParameter;
+use shipcargo_coupled::output::{
+    solution_record, summary_json, sweep_csv, sweep_json, sweep_record, sweep_tables,
+};
+use shipcargo_coupled::{CoupledModel, Mode, SweepSettings};
 use shipcargo_store::Record;
 use shipcargo_vessel::VesselError;
 use std::path::PathBuf;
@@ -42,6 +45,57 @@ pub struct RunArgs {
     /// Write the solution (all DOF harmonics, settings) to this HDF5 file.
     #[arg(long)]
     pub out: Option<PathBuf>,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum ParameterArg {
+    Omega,
+    Amplitude,
+}
+
+#[derive(Args, Debug)]
+#[command(allow_negative_numbers = true)]
+pub struct SweepArgs {
+    /// Scenario file (TOML); its [sweep] table gives the defaults of --parameter, --from, --to, --step.
+    pub scenario: PathBuf,
+    #[arg(long, value_enum)]
+    pub mode: Option<ModeArg>,
+    /// Every contact a linear spring (tension allowed); solved at every step, no continuation.
+    #[arg(long)]
+    pub linear: bool,
+    /// What to sweep: the wave frequency (rad/s) or the wave amplitude (m).
+    #[arg(long, value_enum)]
+    pub parameter: Option<ParameterArg>,
+    #[arg(long)]
+    pub from: Option<f64>,
+    #[arg(long)]
+    pub to: Option<f64>,
+    /// First continuation step (grid step of the linear variant), in parameter units.
+    #[arg(long)]
+    pub step: Option<f64>,
+    /// Largest continuation step (default 5 step).
+    #[arg(long)]
+    pub step_max: Option<f64>,
+    #[arg(long)]
+    pub max_points: Option<usize>,
+    /// Wave frequency of an amplitude sweep (default: [waves] omega).
+    #[arg(long)]
+    pub omega: Option<f64>,
+    /// Wave amplitude of a frequency sweep (default: [waves] amplitude).
+    #[arg(long)]
+    pub amplitude: Option<f64>,
+    /// Skip the stability of every point.
+    #[arg(long)]
+    pub no_stability: bool,
+    /// The branch (store schema) with per-point saddle, lashing, cargo and hull tables.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// One row per point: omega, amplitude, stable, saddle/lashing/cargo/hull summaries.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// Print {"points": [...], "folds": [...], ...} on stdout.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Args, Debug)]
@@ -174,6 +228,119 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
         outln!(out, "written: {}", p.display());
     }
     emit(&out)
+}
+
+pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
+    let m = build(&a.scenario, a.mode, a.linear)?;
+    let file = m.tables.sweep;
+    let waves = m.tables.waves;
+    let need = |v: Option<f64>, key: &str| {
+        v.ok_or_else(|| {
+            CliError::input(format!(
+                "{}: sweep.{key}: give [sweep] {key} or --{key}",
+                a.scenario.display()
+            ))
+        })
+    };
+    let parameter = match a.parameter {
+        Some(ParameterArg::Omega) => SweepParameter::Omega,
+        Some(ParameterArg::Amplitude) => SweepParameter::Amplitude,
+        None => file.map_or(SweepParameter::Omega, |f| f.parameter),
+    };
+    let (fixed_key, fixed) = match parameter {
+        SweepParameter::Omega => ("amplitude", a.amplitude.or(waves.map(|w| w.amplitude))),
+        SweepParameter::Amplitude => ("omega", a.omega.or(waves.map(|w| w.omega))),
+    };
+    let fixed = fixed.ok_or_else(|| {
+        CliError::input(format!(
+            "{}: waves.{fixed_key}: a sweep over {} needs [waves] {fixed_key} or --{fixed_key}",
+            a.scenario.display(),
+            parameter.name()
+        ))
+    })?;
+    let settings = SweepSettings {
+        parameter,
+        from: need(a.from.or(file.map(|f| f.from)), "from")?,
+        to: need(a.to.or(file.map(|f| f.to)), "to")?,
+        step: need(a.step.or(file.map(|f| f.step)), "step")?,
+        step_max: a.step_max.or(file.and_then(|f| f.step_max)),
+        max_points: a.max_points.or(file.and_then(|f| f.max_points)),
+        omega: if parameter == SweepParameter::Amplitude {
+            fixed
+        } else {
+            f64::NAN
+        },
+        amplitude: if parameter == SweepParameter::Omega {
+            fixed
+        } else {
+            f64::NAN
+        },
+        stability: !a.no_stability,
+    };
+    // Progress on stderr: indicatif draws only on a terminal, so JSON on stdout and logs stay clean.
+    let bar = indicatif::ProgressBar::new(1000).with_style(
+        indicatif::ProgressStyle::with_template(
+            "{spinner} [{elapsed_precise}] {bar:40} {percent:>3}% {msg}",
+        )
+        .expect("static template"),
+    );
+    let result = m.sweep(&settings, &mut |p| {
+        bar.set_position((p.fraction.clamp(0.0, 1.0) * 1000.0).round() as u64);
+        bar.set_message(format!(
+            "point {}, omega {:.4} rad/s, amplitude {:.3} m",
+            p.index + 1,
+            p.omega,
+            p.amplitude
+        ));
+        true
+    });
+    bar.finish_and_clear();
+    let r = result.map_err(|e| err(&a.scenario, e))?;
+    sweep_record(&m, &r)
+        .save_with_tables(&a.out, &sweep_tables(&r))
+        .map_err(|e| CliError::failed(format!("--out {}: {e}", a.out.display())))?;
+    if let Some(p) = &a.csv {
+        shipcargo_store::write_text_atomic(p, &sweep_csv(&r))
+            .map_err(|e| CliError::failed(format!("--csv {}: {e}", p.display())))?;
+    }
+    if a.json {
+        emit(&(sweep_json(&r).to_string() + "\n"))?;
+    } else {
+        let mut out = String::new();
+        outln!(
+            out,
+            "{} points over {} from {} to {} in {:.2} s, {} fold(s), {} stability change(s); written: {}",
+            r.points.len(),
+            parameter.name(),
+            settings.from,
+            settings.to,
+            r.wall_time_s,
+            r.folds.len(),
+            r.stability_changes.len(),
+            a.out.display()
+        );
+        for f in &r.folds {
+            outln!(
+                out,
+                "fold at omega {:.5} rad/s, amplitude {:.4} m",
+                f.omega,
+                f.amplitude
+            );
+        }
+        if let Some(n) = &r.stability_note {
+            outln!(out, "note: {n}");
+        }
+        emit(&out)?;
+    }
+    match &r.termination {
+        None => Ok(()),
+        Some(msg) => Err(CliError::failed(format!(
+            "{}: sweep: {msg}; the {} points computed so far are in {}",
+            a.scenario.display(),
+            r.points.len(),
+            a.out.display()
+        ))),
+    }
 }
 
 pub fn modes(a: &ModesArgs) -> Result<(), CliError> {

@@ -2,7 +2,7 @@
 //! user-defined system (schema in docs/hbm.md; the library type is `shipcargo_hbm::SystemSpec`).
 use crate::CliError;
 use clap::Args;
-use shipcargo_hbm::{Branch, HbmError, SystemSpec, Termination};
+use shipcargo_hbm::{Branch, HbmError, SystemSpec};
 use std::fmt::Write as _;
 
 #[derive(Args, Debug)]
@@ -64,19 +64,6 @@ pub fn branch_csv(branch: &Branch) -> String {
     s
 }
 
-fn termination_text(t: &Termination) -> Option<String> {
-    match t {
-        Termination::ReachedEnd => None,
-        Termination::MaxPoints => Some("stopped at continuation.max_points before reaching the end".into()),
-        Termination::LeftRange { parameter } => Some(format!("the branch turned back and left the range at {parameter}")),
-        Termination::StepTooSmall { parameter, step, failure } => {
-            Some(format!("the branch cannot be continued beyond {parameter} (step {step:.3e}): corrector {failure}"))
-        }
-        Termination::LinearFailure { parameter, message } => Some(format!("linear solve failed near {parameter}: {message}")),
-        Termination::Cancelled => Some("cancelled".into()),
-    }
-}
-
 pub fn run(args: &HbmArgs) -> Result<(), CliError> {
     let text = std::fs::read_to_string(&args.system)
         .map_err(|e| CliError::input(format!("hbm: cannot read {}: {e}", args.system.display())))?;
@@ -109,7 +96,7 @@ pub fn run(args: &HbmArgs) -> Result<(), CliError> {
     let branch = branch?;
     std::fs::write(&args.out, branch_csv(&branch))
         .map_err(|e| CliError::failed(format!("hbm: cannot write {}: {e}", args.out.display())))?;
-    let note = termination_text(&branch.termination);
+    let note = branch.termination.message();
     if args.json {
         let summary = serde_json::json!({
             "points": branch.points.len(),

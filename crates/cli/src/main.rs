@@ -39,6 +39,8 @@ enum Command {
     Vessel(vessel_cmd::VesselArgs),
     /// Ship-cargo scenario at one sea state: saddle forces, detachment, cargo and hull bending.
     Run(coupled_cmd::RunArgs),
+    /// Ship-cargo scenario swept over wave frequency or amplitude (continuation with folds and stability).
+    Sweep(coupled_cmd::SweepArgs),
     /// Coupled eigenfrequencies of a ship-cargo scenario (contacts closed), with the hull's energy share.
     Modes(coupled_cmd::ModesArgs),
 }
@@ -70,6 +72,7 @@ fn main() -> ExitCode {
         Command::Hydro(args) => hydro_cmd::run(&args),
         Command::Vessel(args) => vessel_cmd::run(&args),
         Command::Run(args) => coupled_cmd::run(&args),
+        Command::Sweep(args) => coupled_cmd::sweep(&args),
         Command::Modes(args) => coupled_cmd::modes(&args),
     };
     match result {

@@ -150,6 +150,41 @@ impl Default for AnalysisFile {
     }
 }
 
+/// What a sweep varies.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum SweepParameter {
+    /// Wave frequency, rad/s, at the `[waves]` amplitude.
+    #[default]
+    Omega,
+    /// Wave amplitude, m, at the `[waves]` frequency.
+    Amplitude,
+}
+
+impl SweepParameter {
+    pub fn name(self) -> &'static str {
+        match self {
+            SweepParameter::Omega => "omega",
+            SweepParameter::Amplitude => "amplitude",
+        }
+    }
+}
+
+/// The `[sweep]` table: continuation of the periodic response from `from` to `to`. `step` is the first
+/// arc-length step in parameter units (the continuation adapts it between step/1000 and `step_max`,
+/// default 5 step); the linear variant solves at every `step` from `from` to `to`.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SweepFile {
+    #[serde(default)]
+    pub parameter: SweepParameter,
+    pub from: f64,
+    pub to: f64,
+    pub step: f64,
+    pub step_max: Option<f64>,
+    pub max_points: Option<usize>,
+}
+
 /// The scenario tables the coupled model reads.
 #[derive(Debug, Clone, Deserialize, PartialEq, Default)]
 pub struct ScenarioTables {
@@ -170,7 +205,7 @@ pub struct ScenarioTables {
     pub waves: Option<WavesFile>,
     #[serde(default)]
     pub analysis: AnalysisFile,
-    pub sweep: Option<toml::Value>,
+    pub sweep: Option<SweepFile>,
 }
 
 impl ScenarioTables {

@@ -2,9 +2,9 @@
 //! saddles and lashings as linear springs with nonlinear contact corrections, solved at a sea state by
 //! harmonic balance (two-way), and the linear variant (every contact a linear spring, tension allowed).
 //!
-//! This version: two-way, one-way (oneway.rs) and their linear variants at one sea state with the static
-//! contact state, and coupled modes. Stoppers, saddle DOFs and sweeps are not here yet (they are rejected with a
-//! message naming the key). Equations: docs/coupled.md.
+//! Two-way, one-way (oneway.rs) and their linear variants at one sea state with the static contact state
+//! (run.rs), sweeps in wave frequency or amplitude by pseudo-arclength continuation (sweep.rs), and
+//! coupled modes (modes.rs). Equations: docs/coupled.md.
 
 // `!(x > 0.0)` is how a check that also rejects NaN reads most plainly.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -17,8 +17,10 @@ pub mod modes;
 pub mod oneway;
 pub mod output;
 pub mod run;
+pub mod sweep;
 
 pub use config::{Mode, ScenarioTables};
 pub use model::{Contact, CoupledModel, ModelSystem};
 pub use modes::CoupledMode;
 pub use run::{BeamResult, ContactResult, RunResult};
+pub use sweep::{SweepFold, SweepProgress, SweepResult, SweepSettings, SweepStabilityChange};

@@ -15,6 +15,7 @@ use crate::oneway::{Base, OneWaySystem};
 use shipcargo_beam::{At, Dof, Model};
 use shipcargo_hbm::{Law, NonlinearElement, Regularization};
 use shipcargo_vessel::{ScenarioText, Vessel, VesselError};
+use std::sync::Arc;
 
 type Result<T> = std::result::Result<T, VesselError>;
 
@@ -69,9 +70,9 @@ impl Contact {
 /// The linear system behind a scenario.
 pub enum ModelSystem {
     /// Hull and cargo in one linear part (the vessel crate's, with the cargo beams and springs in it).
-    TwoWay(Box<Vessel>),
+    TwoWay(Arc<Vessel>),
     /// The cargo with its bases moved by the hull or by `[[deck_motion]]`.
-    OneWay(Box<OneWaySystem>),
+    OneWay(Arc<OneWaySystem>),
 }
 
 /// An assembled scenario.
@@ -484,7 +485,7 @@ impl CoupledModel {
         let (saddles, lashings) = contacts(t, w_at, base, &mut static_load, &mut elements);
         Ok(CoupledModel {
             cargo: tables.cargo.clone(),
-            system: ModelSystem::TwoWay(Box::new(vessel)),
+            system: ModelSystem::TwoWay(Arc::new(vessel)),
             tables,
             saddles,
             lashings,
@@ -619,7 +620,7 @@ impl CoupledModel {
         let sys = OneWaySystem::new(cargo_asm, bases, &springs, vessel, deck_motion)?;
         Ok(CoupledModel {
             cargo: tables.cargo.clone(),
-            system: ModelSystem::OneWay(Box::new(sys)),
+            system: ModelSystem::OneWay(Arc::new(sys)),
             tables,
             saddles,
             lashings,

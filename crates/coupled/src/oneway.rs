@@ -41,6 +41,8 @@ pub struct OneWaySystem {
     /// The hull that moves the bases (None: `[[deck_motion]]`).
     pub vessel: Option<Vessel>,
     pub deck_motion: Vec<DeckMotionFile>,
+    /// The hull's still-water displacement (computed once: it does not depend on the sea state).
+    still_water: std::sync::OnceLock<Vec<f64>>,
 }
 
 fn input(f: impl Into<String>, m: impl Into<String>) -> VesselError {
@@ -101,33 +103,39 @@ impl OneWaySystem {
             imposed,
             vessel,
             deck_motion,
+            still_water: std::sync::OnceLock::new(),
         })
     }
 
-    /// Imposed displacement harmonics over `imposed` for k = 0 and k = 1 (per metre of wave amplitude) at
-    /// `omega`, and the vessel's own coefficients (static, unit-wave response) when there is a vessel.
+    /// Imposed displacement harmonics over `imposed` per harmonic k = 0..=H (k >= 1 per metre of wave
+    /// amplitude) at `omega`, and the vessel's own coefficients (still water, unit-wave response) when there
+    /// is a vessel. The hull is linear, so with a vessel only k = 0 and k = 1 are non-zero.
     #[allow(clippy::type_complexity)]
     pub fn base_motion(
         &self,
         omega: f64,
-    ) -> Result<([Vec<C64>; 2], Option<(Vec<f64>, Vec<C64>)>), VesselError> {
+        harmonics: usize,
+    ) -> Result<(Vec<Vec<C64>>, Option<(Vec<f64>, Vec<C64>)>), VesselError> {
         let pos = |dof: usize| {
             self.imposed
                 .iter()
                 .position(|&i| i == dof)
                 .expect("imposed")
         };
-        let mut q = [
-            vec![C64::new(0.0, 0.0); self.imposed.len()],
-            vec![C64::new(0.0, 0.0); self.imposed.len()],
-        ];
+        let mut q = vec![vec![C64::new(0.0, 0.0); self.imposed.len()]; harmonics + 1];
         match &self.vessel {
             Some(v) => {
-                let sw = v
-                    .assembly
-                    .solve_static()
-                    .map_err(|e| VesselError::solve("one-way: hull still water", e))?
-                    .displacement;
+                let sw = match self.still_water.get() {
+                    Some(sw) => sw.clone(),
+                    None => {
+                        let sw = v
+                            .assembly
+                            .solve_static()
+                            .map_err(|e| VesselError::solve("one-way: hull still water", e))?
+                            .displacement;
+                        self.still_water.get_or_init(|| sw).clone()
+                    }
+                };
                 let (q1, _) = v.response(omega)?;
                 for b in &self.bases {
                     let dw = v
@@ -164,17 +172,18 @@ impl OneWaySystem {
                                 ),
                             )
                         })?;
-                    let z = C64::new(dm.cos, -dm.sin);
-                    match dm.harmonic {
-                        0 => q[0][pos(b.w)] += C64::new(dm.cos, 0.0),
-                        1 => q[1][pos(b.w)] += z,
-                        k => {
-                            return Err(input(
-                                format!("deck_motion[{i}].harmonic"),
-                                format!("{k}: harmonics 0 (static) and 1 (the wave frequency) are supported"),
-                            ))
-                        }
+                    if dm.harmonic > harmonics {
+                        return Err(input(
+                            format!("deck_motion[{i}].harmonic"),
+                            format!("{} exceeds analysis.harmonics = {harmonics}", dm.harmonic),
+                        ));
                     }
+                    // Q_k = Qc_k - i Qs_k; the static part has no sine
+                    q[dm.harmonic][pos(b.w)] += if dm.harmonic == 0 {
+                        C64::new(dm.cos, 0.0)
+                    } else {
+                        C64::new(dm.cos, -dm.sin)
+                    };
                 }
                 Ok((q, None))
             }

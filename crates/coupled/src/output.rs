@@ -1,11 +1,16 @@
-//! What the front ends print and store of a run: the JSON summary (docs/coupled.md, "Output") and the HDF5
+//! What the front ends print and store of a run or a sweep: the JSON summary (docs/coupled.md, "Output") and the HDF5
 //! solution record (docs/store.md), shared by the CLI and the Python package.
 
 use crate::model::CoupledModel;
 use crate::run::{BeamResult, ContactResult, RunResult};
+use crate::sweep::SweepResult;
 use serde_json::{json, Value};
-use shipcargo_store::ndarray::{Array1, Array2};
-use shipcargo_store::{AttrValue, SolutionRecord};
+use shipcargo_hbm::FourierBasis;
+use shipcargo_store::ndarray::{Array1, Array2, Array3};
+use shipcargo_store::num_complex::Complex64;
+use shipcargo_store::{
+    AttrValue, BranchMarker, BranchRecord, PointColumn, PointTable, SolutionRecord,
+};
 use std::collections::BTreeMap;
 
 fn contact_json(c: &ContactResult) -> Value {
@@ -53,28 +58,29 @@ pub fn summary_json(r: &RunResult) -> Value {
     })
 }
 
+/// max_t |q_i(t)| over a period per DOF row of (n, 2H+1) coefficients, sampled 16 times per period of the
+/// highest harmonic by inverse FFT.
+fn peaks(coef: &Array2<f64>, h: usize) -> Array1<f64> {
+    let nb = 2 * h + 1;
+    let basis = FourierBasis::new(h, (16 * nb).next_power_of_two()).expect("valid basis");
+    let mut x = vec![0.0; basis.samples()];
+    let mut c = vec![0.0; nb];
+    Array1::from_shape_fn(coef.nrows(), |i| {
+        for (b, v) in c.iter_mut().enumerate() {
+            *v = coef[(i, b)];
+        }
+        basis.synthesize(&c, &mut x);
+        x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+    })
+}
+
 /// The run as the store's HDF5 solution record (all DOF harmonics, DOF names, the summary as an attribute).
 pub fn solution_record(m: &CoupledModel, r: &RunResult) -> SolutionRecord {
     let n = r.coefficients.len() / (2 * r.harmonics + 1);
     let nb = 2 * r.harmonics + 1;
     let coef = Array2::from_shape_fn((n, nb), |(i, b)| r.coefficients[b * n + i]);
     let amplitude = Array1::from_shape_fn(n, |i| coef[(i, 1)].hypot(coef[(i, 2)]));
-    let ns = 64 * nb;
-    let peak = Array1::from_shape_fn(n, |i| {
-        (0..ns)
-            .map(|j| {
-                let t = std::f64::consts::TAU * j as f64 / ns as f64;
-                let v = coef[(i, 0)]
-                    + (1..=r.harmonics)
-                        .map(|k| {
-                            coef[(i, 2 * k - 1)] * (k as f64 * t).cos()
-                                + coef[(i, 2 * k)] * (k as f64 * t).sin()
-                        })
-                        .sum::<f64>();
-                v.abs()
-            })
-            .fold(0.0, f64::max)
-    });
+    let peak = peaks(&coef, r.harmonics);
     let names = (0..n).map(|g| m.dof_name(g)).collect();
     let mut settings = BTreeMap::new();
     settings.insert(
@@ -100,6 +106,335 @@ pub fn solution_record(m: &CoupledModel, r: &RunResult) -> SolutionRecord {
         harmonics: r.harmonics as u32,
         samples: 0,
         dof_names: Some(names),
+        settings,
+    }
+}
+
+/// The JSON of a sweep: every point's run summary, the folds and the stability changes.
+pub fn sweep_json(s: &SweepResult) -> Value {
+    json!({
+        "parameter": s.parameter.name(),
+        "points": s.points.iter().map(summary_json).collect::<Vec<_>>(),
+        "folds": s.folds.iter().map(|f| json!({"index": f.index, "omega": f.omega, "amplitude": f.amplitude})).collect::<Vec<_>>(),
+        "stability_changes": s.stability_changes.iter().map(|c| json!({
+            "index": c.index, "omega": c.omega, "amplitude": c.amplitude, "kind": c.kind,
+            "becomes_stable": c.becomes_stable})).collect::<Vec<_>>(),
+        "complete": s.complete(),
+        "termination": s.termination,
+        "stability_note": s.stability_note,
+        "newton_iterations": s.newton_iterations,
+        "wall_time_s": s.wall_time_s,
+        "timings": s.timings,
+    })
+}
+
+/// Per-point columns of a sweep, per group (saddles, lashings, cargo, hull): (name, unit, description,
+/// value of one object at one point).
+type Column<T> = (&'static str, &'static str, &'static str, fn(&T) -> f64);
+
+const CONTACT_COLUMNS: &[Column<ContactResult>] = &[
+    (
+        "force_max",
+        "N",
+        "largest contact force over the period, per item",
+        |c| c.force_max,
+    ),
+    (
+        "force_min",
+        "N",
+        "smallest contact force over the period, per item",
+        |c| c.force_min,
+    ),
+    ("force_mean", "N", "mean contact force, per item", |c| {
+        c.force_mean
+    }),
+    (
+        "force_amplitude",
+        "N",
+        "first-harmonic amplitude of the contact force",
+        |c| c.force_cos[1].hypot(c.force_sin[1]),
+    ),
+    (
+        "gap_max",
+        "m",
+        "largest opening over the period (positive open)",
+        |c| c.gap_max,
+    ),
+    ("gap_min", "m", "smallest opening over the period", |c| {
+        c.gap_min
+    }),
+    (
+        "open_fraction",
+        "1",
+        "share of the period without contact force",
+        |c| c.open_fraction,
+    ),
+];
+
+const BEAM_COLUMNS: &[Column<BeamResult>] = &[
+    (
+        "max_abs_moment",
+        "N m",
+        "largest |M| over the period and the beam, per item",
+        |b| b.max_abs_moment,
+    ),
+    (
+        "max_abs_moment_at",
+        "m",
+        "where the largest |M| occurs, m on the beam",
+        |b| b.max_abs_moment_at,
+    ),
+    (
+        "max_bending_stress",
+        "Pa",
+        "M c / I at the largest |M| (NaN without a fibre distance)",
+        |b| b.max_bending_stress.unwrap_or(f64::NAN),
+    ),
+    (
+        "max_deflection",
+        "m",
+        "largest deflection relative to the chord through the ends",
+        |b| b.max_deflection,
+    ),
+];
+
+fn table<T>(
+    group: &str,
+    points: &[RunResult],
+    objects: fn(&RunResult) -> Vec<&T>,
+    name: fn(&T) -> String,
+    columns: &[Column<T>],
+) -> Option<PointTable> {
+    let first = objects(points.first()?);
+    if first.is_empty() {
+        return None;
+    }
+    let names: Vec<String> = first.iter().map(|o| name(o)).collect();
+    let m = names.len();
+    Some(PointTable {
+        group: group.into(),
+        names,
+        columns: columns
+            .iter()
+            .map(|(col, units, description, f)| PointColumn {
+                name: (*col).into(),
+                values: Array2::from_shape_fn(
+                    (points.len(), m),
+                    |(p, j)| f(objects(&points[p])[j]),
+                ),
+                units: (*units).into(),
+                description: (*description).into(),
+            })
+            .collect(),
+    })
+}
+
+/// The sweep's per-point tables: saddles, lashings, cargo and hull.
+pub fn sweep_tables(s: &SweepResult) -> Vec<PointTable> {
+    let p = &s.points;
+    let mut t: Vec<PointTable> = [
+        table(
+            "saddles",
+            p,
+            |r| r.saddles.iter().collect(),
+            |c| c.name.clone(),
+            CONTACT_COLUMNS,
+        ),
+        table(
+            "lashings",
+            p,
+            |r| r.lashings.iter().collect(),
+            |c| c.name.clone(),
+            CONTACT_COLUMNS,
+        ),
+        table(
+            "cargo",
+            p,
+            |r| r.cargo.iter().collect(),
+            |b| b.name.clone(),
+            BEAM_COLUMNS,
+        ),
+        table(
+            "hull",
+            p,
+            |r| r.hull.iter().collect(),
+            |b| b.name.clone(),
+            BEAM_COLUMNS,
+        ),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
+    if p.first().is_some_and(|r| r.heave_cos.len() > 1) {
+        let amp = |c: &[f64], s: &[f64]| c[1].hypot(s[1]);
+        let col = |name: &str, units: &str, description: &str, f: &dyn Fn(&RunResult) -> f64| {
+            PointColumn {
+                name: name.into(),
+                values: Array2::from_shape_fn((p.len(), 1), |(i, _)| f(&p[i])),
+                units: units.into(),
+                description: description.into(),
+            }
+        };
+        t.push(PointTable {
+            group: "reference_point".into(),
+            names: vec!["reference point".into()],
+            columns: vec![
+                col(
+                    "heave_amplitude",
+                    "m",
+                    "first-harmonic heave at the database reference point",
+                    &|r| amp(&r.heave_cos, &r.heave_sin),
+                ),
+                col(
+                    "pitch_amplitude",
+                    "rad",
+                    "first-harmonic pitch (bow down positive)",
+                    &|r| amp(&r.pitch_cos, &r.pitch_sin),
+                ),
+            ],
+        });
+    }
+    t
+}
+
+/// One CSV row per point: omega, amplitude, stable, then every table column as `{group}.{name}.{column}`.
+pub fn sweep_csv(s: &SweepResult) -> String {
+    let tables = sweep_tables(s);
+    let mut out = String::from("omega,amplitude,stable");
+    for t in &tables {
+        for c in &t.columns {
+            for n in &t.names {
+                out.push_str(&format!(",{}.{}.{}", t.group, n.replace(',', ";"), c.name));
+            }
+        }
+    }
+    out.push('\n');
+    for (i, r) in s.points.iter().enumerate() {
+        let stable = match r.stable {
+            Some(true) => "true",
+            Some(false) => "false",
+            None => "",
+        };
+        out.push_str(&format!("{:.12e},{:.12e},{stable}", r.omega, r.amplitude));
+        for t in &tables {
+            for c in &t.columns {
+                for j in 0..t.names.len() {
+                    out.push_str(&format!(",{:.9e}", c.values[(i, j)]));
+                }
+            }
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The sweep as the store's branch (all DOF harmonics per point, folds, stability) with the per-point
+/// tables beside it.
+pub fn sweep_record(m: &CoupledModel, s: &SweepResult) -> BranchRecord {
+    let np = s.points.len();
+    let h = s.points.first().map_or(0, |r| r.harmonics);
+    let nb = 2 * h + 1;
+    let n = s.points.first().map_or(0, |r| r.coefficients.len() / nb);
+    let coefficients =
+        Array3::from_shape_fn((np, n, nb), |(p, i, b)| s.points[p].coefficients[b * n + i]);
+    let amplitude = Array2::from_shape_fn((np, n), |(p, i)| {
+        coefficients[(p, i, 1)].hypot(coefficients[(p, i, 2)])
+    });
+    let mut peak = Array2::zeros((np, n));
+    for p in 0..np {
+        let c = Array2::from_shape_fn((n, nb), |(i, b)| coefficients[(p, i, b)]);
+        peak.row_mut(p).assign(&peaks(&c, h));
+    }
+    let stable: Option<Vec<bool>> = s.points.iter().map(|r| r.stable).collect();
+    let floquet: Option<Vec<Vec<(f64, f64)>>> = s.floquet_exponents.iter().cloned().collect();
+    // the reduced Hill method selects a varying number of exponents per point: pad with NaN
+    let width = floquet
+        .as_ref()
+        .map_or(0, |f| f.iter().map(|e| e.len()).max().unwrap_or(0));
+    let floquet = floquet.filter(|_| np > 0 && width > 0);
+    let marker =
+        |index: usize, omega: f64, kind: &str, becomes_stable: Option<bool>| BranchMarker {
+            point_index: index as u64,
+            omega,
+            amplitude: (0..n)
+                .map(|i| {
+                    if index < np {
+                        amplitude[(index, i)]
+                    } else {
+                        0.0
+                    }
+                })
+                .collect(),
+            kind: kind.into(),
+            becomes_stable,
+        };
+    let folds = s
+        .folds
+        .iter()
+        .map(|f| marker(f.index, f.omega, "fold", None))
+        .collect();
+    let stability_changes = s
+        .stability_changes
+        .iter()
+        .map(|c| marker(c.index, c.omega, &c.kind, Some(c.becomes_stable)))
+        .collect();
+    let mut settings = BTreeMap::new();
+    let text = |v: &str| AttrValue::Text(v.into());
+    let first = s.points.first();
+    settings.insert(
+        "mode".into(),
+        text(if first.is_some_and(|r| r.one_way) {
+            "one-way"
+        } else {
+            "two-way"
+        }),
+    );
+    settings.insert(
+        "linear".into(),
+        AttrValue::Bool(first.is_some_and(|r| r.linear)),
+    );
+    settings.insert("sweep_parameter".into(), text(s.parameter.name()));
+    settings.insert("sweep_from".into(), AttrValue::Float(s.settings.from));
+    settings.insert("sweep_to".into(), AttrValue::Float(s.settings.to));
+    settings.insert("sweep_step".into(), AttrValue::Float(s.settings.step));
+    settings.insert("wall_time_s".into(), AttrValue::Float(s.wall_time_s));
+    if let Some(note) = &s.stability_note {
+        settings.insert("stability_note".into(), text(note));
+    }
+    BranchRecord {
+        omega: Array1::from_iter(s.points.iter().map(|r| r.omega)),
+        excitation_scale: Some(Array1::from_iter(s.points.iter().map(|r| r.amplitude))),
+        coefficients,
+        amplitude,
+        peak,
+        stable: stable.filter(|_| np > 0).map(Array1::from),
+        floquet_exponents: floquet.map(|f| {
+            Array2::from_shape_fn((np, width), |(p, j)| {
+                f[p].get(j).map_or(Complex64::new(f64::NAN, f64::NAN), |e| {
+                    Complex64::new(e.0, e.1)
+                })
+            })
+        }),
+        newton_iterations: Array1::from_iter(
+            s.points
+                .iter()
+                .map(|r| r.newton.map_or(0, |nr| nr.iterations as u32)),
+        ),
+        residual_norm: Array1::from_iter(
+            s.points
+                .iter()
+                .map(|r| r.newton.map_or(0.0, |nr| nr.residual_norm)),
+        ),
+        step_size: Some(Array1::from(s.steps.clone())),
+        folds,
+        stability_changes,
+        harmonics: h as u32,
+        samples: m.tables.analysis.samples.unwrap_or(0) as u32,
+        termination: s
+            .termination
+            .clone()
+            .unwrap_or_else(|| "reached end value".into()),
+        dof_names: Some((0..n).map(|g| m.dof_name(g)).collect()),
         settings,
     }
 }

@@ -7,7 +7,9 @@ use shipcargo_beam::Dof;
 use shipcargo_hbm::linear::LinearSolver;
 use shipcargo_hbm::reduced::{ReducedModel, ReductionSettings};
 use shipcargo_hbm::LinearPart;
-use shipcargo_hbm::{Excitation, HbmProblem, HbmSettings, NewtonReport};
+use shipcargo_hbm::{
+    Excitation, ExcitationSource, HbmError, HbmProblem, HbmSettings, NewtonReport,
+};
 use shipcargo_vessel::hull::pitch_from_theta;
 use shipcargo_vessel::Vessel;
 use shipcargo_vessel::VesselError;
@@ -117,48 +119,55 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-fn synthesize(c: &[f64], s: &[f64], tau: f64) -> f64 {
-    c[0] + (1..c.len())
-        .map(|k| c[k] * (k as f64 * tau).cos() + s[k] * (k as f64 * tau).sin())
-        .sum::<f64>()
+/// Coefficients [c0, c1, s1, ..., cH, sH] (the rows of [`basis_table`]) of DOF `dof`.
+fn dof_row(coef: &[f64], n: usize, nb: usize, dof: usize) -> Vec<f64> {
+    (0..nb).map(|b| coef[b * n + dof]).collect()
 }
 
-/// Fourier coefficients k = 0..H of samples on [0, 2 pi).
-fn analyze(v: &[f64], h: usize) -> (Vec<f64>, Vec<f64>) {
-    let n = v.len() as f64;
-    let mut c = vec![v.iter().sum::<f64>() / n];
+/// Fourier coefficients k = 0..H (cos, sin) of samples on the grid of `table` (ns rows of 2H+1).
+fn analyze(v: &[f64], table: &[f64], h: usize) -> (Vec<f64>, Vec<f64>) {
+    let nb = 2 * h + 1;
+    let ns = v.len() as f64;
+    let mut acc = vec![0.0; nb];
+    for (x, row) in v.iter().zip(table.chunks_exact(nb)) {
+        for (a, r) in acc.iter_mut().zip(row) {
+            *a += x * r;
+        }
+    }
+    let mut c = vec![acc[0] / ns];
     let mut s = vec![0.0];
     for k in 1..=h {
-        let (mut a, mut b) = (0.0, 0.0);
-        for (j, x) in v.iter().enumerate() {
-            let t = k as f64 * std::f64::consts::TAU * j as f64 / n;
-            a += x * t.cos();
-            b += x * t.sin();
-        }
-        c.push(2.0 * a / n);
-        s.push(2.0 * b / n);
+        c.push(2.0 * acc[2 * k - 1] / ns);
+        s.push(2.0 * acc[2 * k] / ns);
     }
     (c, s)
 }
 
-fn contact_result(ct: &Contact, coef: &[f64], n: usize, h: usize, linear: bool) -> ContactResult {
-    let (cc, cs) = dof_series(coef, n, h, ct.cargo_w);
-    let (hc, hs) = dof_series(coef, n, h, ct.hull_w);
-    let ns = fine_samples(h);
+fn contact_result(
+    ct: &Contact,
+    coef: &[f64],
+    n: usize,
+    h: usize,
+    linear: bool,
+    table: &[f64],
+) -> ContactResult {
+    let nb = 2 * h + 1;
+    let cargo = dof_row(coef, n, nb, ct.cargo_w);
+    let hull = dof_row(coef, n, nb, ct.hull_w);
+    let ns = table.len() / nb;
     let items = ct.count as f64;
     let mut force = Vec::with_capacity(ns);
     let mut opening = Vec::with_capacity(ns);
-    for j in 0..ns {
-        let tau = std::f64::consts::TAU * j as f64 / ns as f64;
-        let g = ct.coordinate(synthesize(&cc, &cs, tau), synthesize(&hc, &hs, tau));
+    for row in table.chunks_exact(nb) {
+        let g = ct.coordinate(dot(&cargo, row), dot(&hull, row));
         force.push(ct.force(g, linear) / items);
         // saddles: contact once g reaches the clearance; the opening is gap - g
         opening.push(ct.gap - g);
     }
     // Open: the contact part is unloaded (nonlinear) or in tension (linear variant), i.e. u = g - gap < 0.
     let open = opening.iter().filter(|&&o| o > 0.0).count();
-    let (force_cos, force_sin) = analyze(&force, h);
-    let (gap_cos, gap_sin) = analyze(&opening, h);
+    let (force_cos, force_sin) = analyze(&force, table, h);
+    let (gap_cos, gap_sin) = analyze(&opening, table, h);
     let max = |v: &[f64]| v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
     let min = |v: &[f64]| v.iter().cloned().fold(f64::INFINITY, f64::min);
     ContactResult {
@@ -185,6 +194,7 @@ fn beam_result(
     n: usize,
     h: usize,
     items: f64,
+    table: &[f64],
 ) -> BeamResult {
     let elems: Vec<&shipcargo_beam::Element> =
         asm.elements.iter().filter(|e| e.beam == beam).collect();
@@ -216,8 +226,6 @@ fn beam_result(
     let wdof: Vec<usize> = (0..bd.x.len())
         .map(|i| asm.dofs.index(beam, i, Dof::W))
         .collect();
-    let ns = fine_samples(h);
-    let table = basis_table(h, ns);
     let wc: Vec<Vec<f64>> = wdof
         .iter()
         .map(|&d| (0..nb).map(|b| coef[b * n + d]).collect())
@@ -270,55 +278,58 @@ impl CoupledModel {
         s
     }
 
-    /// The linear system, loads and imposed motions at wave frequency `omega` for a wave of `amplitude` m.
-    fn system(&self, omega: f64, amplitude: f64) -> Result<System> {
+    /// The linear part of the scenario's system and its imposed DOFs.
+    pub(crate) fn linear_part(&self) -> (Arc<dyn LinearPart>, Vec<usize>) {
         match &self.system {
-            ModelSystem::TwoWay(v) => {
-                let load = v.wave_load(omega)?;
-                // the fixed DOFs (surge) do not move
-                let m = vec![C64::new(0.0, 0.0); v.fixed.len()];
-                Ok(System {
-                    linear: Arc::new(v.linear.clone()),
-                    imposed: v.fixed.clone(),
-                    f0: self.static_load.iter().map(|&f| C64::new(f, 0.0)).collect(),
-                    f1: load.nodal.iter().map(|f| f * amplitude).collect(),
-                    q0: m.clone(),
-                    q1: m,
-                    hull: None,
-                })
-            }
-            ModelSystem::OneWay(o) => {
-                let ([q0, q1], hull) = o.base_motion(omega)?;
-                let n = o.n();
-                Ok(System {
-                    linear: Arc::new(o.linear.clone()),
-                    imposed: o.imposed.clone(),
-                    f0: self.static_load.iter().map(|&f| C64::new(f, 0.0)).collect(),
-                    f1: vec![C64::new(0.0, 0.0); n],
-                    q0,
-                    q1: q1.iter().map(|q| q * amplitude).collect(),
-                    hull: hull.map(|(sw, q1)| (sw, q1.iter().map(|q| q * amplitude).collect())),
-                })
-            }
+            ModelSystem::TwoWay(v) => (Arc::new(v.linear.clone()), v.fixed.clone()),
+            ModelSystem::OneWay(o) => (Arc::new(o.linear.clone()), o.imposed.clone()),
         }
+    }
+
+    /// The loads and imposed motions of the sea state (`omega`, wave `amplitude` m).
+    pub(crate) fn loads(&self, omega: f64, amplitude: f64) -> Result<Loads> {
+        loads_at(
+            &self.system,
+            &self.static_load,
+            self.settings().harmonics,
+            omega,
+            amplitude,
+        )
     }
 
     /// The harmonic balance problem at wave frequency `omega` for a wave of `amplitude` metres.
     pub fn problem(&self, omega: f64, amplitude: f64) -> Result<HbmProblem> {
-        let sys = self.system(omega, amplitude)?;
-        self.problem_of(&sys)
+        let loads = self.loads(omega, amplitude)?;
+        let (linear, _) = self.linear_part();
+        HbmProblem::new(
+            linear,
+            self.elements.clone(),
+            &loads.excitation(),
+            self.settings(),
+        )
+        .map_err(|e| VesselError::input("analysis", e.to_string()))
     }
 
-    fn problem_of(&self, sys: &System) -> Result<HbmProblem> {
-        let excitation = Excitation {
-            force: vec![(0, sys.f0.clone()), (1, sys.f1.clone())],
-            imposed_dofs: sys.imposed.clone(),
-            imposed: vec![(0, sys.q0.clone()), (1, sys.q1.clone())],
+    /// The harmonic balance problem whose wave load (two-way) or deck motion (one-way) is evaluated at every
+    /// frequency, for waves of `amplitude` m (harmonics k >= 1 scale with the problem's lambda on top).
+    /// `omega` checks the sizes once.
+    pub fn varying_problem(&self, omega: f64, amplitude: f64) -> Result<HbmProblem> {
+        let (linear, imposed) = self.linear_part();
+        let source = SeaState {
+            system: match &self.system {
+                ModelSystem::TwoWay(v) => ModelSystem::TwoWay(v.clone()),
+                ModelSystem::OneWay(o) => ModelSystem::OneWay(o.clone()),
+            },
+            static_load: self.static_load.clone(),
+            harmonics: self.settings().harmonics,
+            amplitude,
         };
-        HbmProblem::new(
-            sys.linear.clone(),
+        HbmProblem::with_source(
+            linear,
             self.elements.clone(),
-            &excitation,
+            &imposed,
+            Arc::new(source),
+            omega,
             self.settings(),
         )
         .map_err(|e| VesselError::input("analysis", e.to_string()))
@@ -332,75 +343,66 @@ impl CoupledModel {
 
     /// As [`Self::run`], with Hill stability of the nonlinear solution when `stability` is set.
     pub fn run_with(&self, omega: f64, amplitude: f64, stability: bool) -> Result<RunResult> {
-        if !(omega.is_finite() && omega > 0.0) {
-            return Err(VesselError::input(
-                "waves.omega",
-                format!("{omega} must be > 0"),
-            ));
-        }
-        if !(amplitude.is_finite() && amplitude >= 0.0) {
-            return Err(VesselError::input(
-                "waves.amplitude",
-                format!("{amplitude} must be >= 0"),
-            ));
-        }
-        let h = self.settings().harmonics;
-        let sys = self.system(omega, amplitude)?;
-        let n = sys.linear.n_dof();
-        let linear = self.elements.is_empty();
-        let mut verdict = None;
-        let (coef, stat, newton) = if linear {
-            // No contact corrections: Z_0 q_0 = f_0 and Z_1 q_1 = f_1 directly.
-            let solver = LinearSolver::new(sys.linear.as_ref(), &sys.imposed)
+        check_sea_state(omega, amplitude)?;
+        let loads = self.loads(omega, amplitude)?;
+        if self.elements.is_empty() {
+            let (linear, imposed) = self.linear_part();
+            let solver = LinearSolver::new(linear.as_ref(), &imposed)
                 .map_err(|e| VesselError::solve("linear part", e))?;
-            let solve = |k: usize, f: &[C64], qo: &[C64]| {
-                solver
-                    .solve_harmonic(sys.linear.as_ref(), k, omega, f, qo)
-                    .map_err(|e| VesselError::solve(format!("linear part at {omega} rad/s"), e))
-            };
-            let q0 = solve(0, &sys.f0, &sys.q0)?;
-            let q1 = solve(1, &sys.f1, &sys.q1)?;
-            let mut coef = vec![0.0; n * (2 * h + 1)];
-            for i in 0..n {
-                coef[i] = q0[i].re;
-                coef[n + i] = q1[i].re;
-                coef[2 * n + i] = -q1[i].im;
-            }
-            let stat = coef[..n].to_vec();
-            (coef, stat, None)
-        } else {
-            let p = self.problem_of(&sys)?;
-            let err = |e: shipcargo_hbm::HbmError| match e {
-                shipcargo_hbm::HbmError::Input { .. } => {
-                    VesselError::input("analysis", e.to_string())
-                }
-                other => VesselError::solve(format!("harmonic balance at {omega} rad/s"), other),
-            };
-            // One set of frequency data (factorisations, receptances) serves the static and the periodic
-            // solve; the engine's amplitude homotopy is the fallback when Newton from the static state fails.
-            let mut fd = p.frequency_data(omega).map_err(err)?;
-            let st = match p.solve_with(&mut fd, 0.0, None) {
-                Ok(s) => s,
-                Err(_) => p.solve(omega, 0.0, None).map_err(err)?,
-            };
-            let stat = st.coefficients[..n].to_vec();
-            let sol = match p.solve_with(&mut fd, 1.0, Some(&st.unknowns)) {
-                Ok(s) => s,
-                Err(_) => p.solve(omega, 1.0, None).map_err(err)?,
-            };
-            if stability {
-                let red = ReducedModel::new(&p, omega, omega, &ReductionSettings::default())
-                    .map_err(|e| VesselError::solve("stability basis", e))?;
-                let st = red
-                    .stability(&p, omega, &sol.unknowns, 1.0)
-                    .map_err(|e| VesselError::solve(format!("stability at {omega} rad/s"), e))?;
-                // No exponent found means no verdict (never a silent "stable").
-                if !st.exponents.is_empty() && st.critical.0.is_finite() {
-                    verdict = Some((st.stable, st.critical));
-                }
-            }
-            (sol.coefficients, stat, Some(sol.newton))
+            let coef = linear_response(linear.as_ref(), &solver, &loads, omega)?;
+            let stat = coef[..linear.n_dof()].to_vec();
+            return self.summarize(omega, amplitude, &coef, &stat, &loads, None, None);
+        }
+        let p = self.problem(omega, amplitude)?;
+        let err = hbm_error(omega);
+        // One set of frequency data (factorisations, receptances) serves the static and the periodic
+        // solve; the engine's amplitude homotopy is the fallback when Newton from the static state fails.
+        let mut fd = p.frequency_data(omega).map_err(&err)?;
+        let st = static_state(&p, &mut fd, omega)?;
+        let stat = st.coefficients[..p.n_dof()].to_vec();
+        let sol = match p.solve_with(&mut fd, 1.0, Some(&st.unknowns)) {
+            Ok(s) => s,
+            Err(_) => p.solve(omega, 1.0, None).map_err(&err)?,
         };
+        let mut verdict = None;
+        if stability {
+            let red = ReducedModel::new(&p, omega, omega, &ReductionSettings::default())
+                .map_err(|e| VesselError::solve("stability basis", e))?;
+            let st = red
+                .stability(&p, omega, &sol.unknowns, 1.0)
+                .map_err(|e| VesselError::solve(format!("stability at {omega} rad/s"), e))?;
+            // No exponent found means no verdict (never a silent "stable").
+            if !st.exponents.is_empty() && st.critical.0.is_finite() {
+                verdict = Some((st.stable, st.critical));
+            }
+        }
+        self.summarize(
+            omega,
+            amplitude,
+            &sol.coefficients,
+            &stat,
+            &loads,
+            Some(sol.newton),
+            verdict,
+        )
+    }
+
+    /// The summaries of a solution with DOF coefficients `coef` and static coefficients `stat`.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn summarize(
+        &self,
+        omega: f64,
+        amplitude: f64,
+        coef: &[f64],
+        stat: &[f64],
+        loads: &Loads,
+        newton: Option<NewtonReport>,
+        verdict: Option<(bool, (f64, f64))>,
+    ) -> Result<RunResult> {
+        let h = self.settings().harmonics;
+        let n = stat.len();
+        let linear = self.elements.is_empty();
+        let table = basis_table(h, fine_samples(h));
         let static_saddles = self
             .saddles
             .iter()
@@ -410,8 +412,8 @@ impl CoupledModel {
             })
             .collect();
         // The hull: the coupled system's own DOFs (two-way) or the hull that moved the bases (one-way).
-        let hull_coef: Option<(&Vessel, Vec<f64>)> = match (&self.system, &sys.hull) {
-            (ModelSystem::TwoWay(v), _) => Some((v.as_ref(), coef.clone())),
+        let hull_coef: Option<(&Vessel, Vec<f64>)> = match (&self.system, &loads.hull) {
+            (ModelSystem::TwoWay(v), _) => Some((v.as_ref(), coef.to_vec())),
             (ModelSystem::OneWay(o), Some((sw, q1))) => {
                 let v = o
                     .vessel
@@ -443,7 +445,7 @@ impl CoupledModel {
             let (tc, ts) = dof_series(hc, nv, h, t_ref);
             pitch_cos = tc.into_iter().map(pitch_from_theta).collect();
             pitch_sin = ts.into_iter().map(pitch_from_theta).collect();
-            let mut b = beam_result(&v.assembly, v.hull, hc, nv, h, 1.0);
+            let mut b = beam_result(&v.assembly, v.hull, hc, nv, h, 1.0, &table);
             b.max_abs_moment_at -= v.settings.origin;
             hull = Some(b);
         }
@@ -458,12 +460,12 @@ impl CoupledModel {
             saddles: self
                 .saddles
                 .iter()
-                .map(|c| contact_result(c, &coef, n, h, linear))
+                .map(|c| contact_result(c, coef, n, h, linear, &table))
                 .collect(),
             lashings: self
                 .lashings
                 .iter()
-                .map(|c| contact_result(c, &coef, n, h, linear))
+                .map(|c| contact_result(c, coef, n, h, linear, &table))
                 .collect(),
             heave_cos,
             heave_sin,
@@ -474,27 +476,172 @@ impl CoupledModel {
                 .iter()
                 .map(|c| {
                     let b = cargo_asm.dofs.beam_index(&c.beam).expect("cargo beam");
-                    beam_result(cargo_asm, b, &coef, n, h, c.count as f64)
+                    beam_result(cargo_asm, b, coef, n, h, c.count as f64, &table)
                 })
                 .collect(),
             hull,
             stable: verdict.map(|v| v.0),
             critical_exponent: verdict.map(|v| v.1),
             newton,
-            coefficients: coef,
+            coefficients: coef.to_vec(),
         })
     }
 }
 
-/// A linear part with its loads and imposed motions at one sea state.
-struct System {
-    linear: Arc<dyn LinearPart>,
+pub(crate) fn check_sea_state(omega: f64, amplitude: f64) -> Result<()> {
+    if !(omega.is_finite() && omega > 0.0) {
+        return Err(VesselError::input(
+            "waves.omega",
+            format!("{omega} must be > 0"),
+        ));
+    }
+    if !(amplitude.is_finite() && amplitude >= 0.0) {
+        return Err(VesselError::input(
+            "waves.amplitude",
+            format!("{amplitude} must be >= 0"),
+        ));
+    }
+    Ok(())
+}
+
+/// Engine errors at `omega` as scenario errors: bad input names the analysis, the rest is a failed solve.
+pub(crate) fn hbm_error(omega: f64) -> impl Fn(shipcargo_hbm::HbmError) -> VesselError {
+    move |e| match e {
+        shipcargo_hbm::HbmError::Input { .. } => VesselError::input("analysis", e.to_string()),
+        other => VesselError::solve(format!("harmonic balance at {omega} rad/s"), other),
+    }
+}
+
+/// The static state with contact (lambda = 0: gravity, buoyancy, pretension, clearances) of `p`.
+pub(crate) fn static_state(
+    p: &HbmProblem,
+    fd: &mut shipcargo_hbm::problem::FrequencyData,
+    omega: f64,
+) -> Result<shipcargo_hbm::Solution> {
+    match p.solve_with(fd, 0.0, None) {
+        Ok(s) => Ok(s),
+        Err(_) => p.solve(omega, 0.0, None).map_err(hbm_error(omega)),
+    }
+}
+
+/// The linear variant's response: no contact corrections, Z_k q_k = f_k for every loaded harmonic.
+pub(crate) fn linear_response(
+    linear: &dyn LinearPart,
+    solver: &LinearSolver,
+    loads: &Loads,
+    omega: f64,
+) -> Result<Vec<f64>> {
+    let n = linear.n_dof();
+    let h = loads.forces.len() - 1;
+    let mut coef = vec![0.0; n * (2 * h + 1)];
+    for k in 0..=h {
+        if loads.forces[k].iter().all(|f| f.norm() == 0.0)
+            && loads.motions[k].iter().all(|q| q.norm() == 0.0)
+        {
+            continue;
+        }
+        let q = solver
+            .solve_harmonic(linear, k, omega, &loads.forces[k], &loads.motions[k])
+            .map_err(|e| VesselError::solve(format!("linear part at {omega} rad/s"), e))?;
+        for i in 0..n {
+            if k == 0 {
+                coef[i] = q[i].re;
+            } else {
+                coef[(2 * k - 1) * n + i] = q[i].re;
+                coef[2 * k * n + i] = -q[i].im;
+            }
+        }
+    }
+    Ok(coef)
+}
+
+/// Loads and imposed motions of `system` at one sea state, per harmonic 0..=H (harmonics k >= 1 times the
+/// wave `amplitude`).
+fn loads_at(
+    system: &ModelSystem,
+    static_load: &[f64],
+    harmonics: usize,
+    omega: f64,
+    amplitude: f64,
+) -> Result<Loads> {
+    let zero = C64::new(0.0, 0.0);
+    let f0: Vec<C64> = static_load.iter().map(|&f| C64::new(f, 0.0)).collect();
+    let n = f0.len();
+    let mut forces = vec![vec![zero; n]; harmonics + 1];
+    forces[0] = f0;
+    match system {
+        ModelSystem::TwoWay(v) => {
+            let load = v.wave_load(omega)?;
+            forces[1] = load.nodal.iter().map(|f| f * amplitude).collect();
+            Ok(Loads {
+                imposed: v.fixed.clone(),
+                forces,
+                // the fixed DOFs (surge) do not move
+                motions: vec![vec![zero; v.fixed.len()]; harmonics + 1],
+                hull: None,
+            })
+        }
+        ModelSystem::OneWay(o) => {
+            let (mut motions, hull) = o.base_motion(omega, harmonics)?;
+            for q in motions.iter_mut().skip(1) {
+                q.iter_mut().for_each(|v| *v *= amplitude);
+            }
+            Ok(Loads {
+                imposed: o.imposed.clone(),
+                forces,
+                motions,
+                hull: hull.map(|(sw, q1)| (sw, q1.iter().map(|q| q * amplitude).collect())),
+            })
+        }
+    }
+}
+
+/// The wave load (two-way) or the deck motion (one-way) evaluated at each frequency of a sweep.
+struct SeaState {
+    system: ModelSystem,
+    static_load: Vec<f64>,
+    harmonics: usize,
+    amplitude: f64,
+}
+
+impl ExcitationSource for SeaState {
+    fn excitation(&self, omega: f64) -> std::result::Result<Excitation, HbmError> {
+        loads_at(
+            &self.system,
+            &self.static_load,
+            self.harmonics,
+            omega,
+            self.amplitude,
+        )
+        .map(|l| l.excitation())
+        .map_err(|e| HbmError::Linear(format!("sea state at {omega} rad/s: {e}")))
+    }
+}
+
+/// Loads and imposed motions at one sea state.
+pub(crate) struct Loads {
     imposed: Vec<usize>,
-    f0: Vec<C64>,
-    f1: Vec<C64>,
-    /// Imposed motion per harmonic 0 and 1, over `imposed`.
-    q0: Vec<C64>,
-    q1: Vec<C64>,
+    /// Forces over all DOFs per harmonic 0..=H.
+    forces: Vec<Vec<C64>>,
+    /// Imposed motion per harmonic 0..=H, over `imposed`.
+    motions: Vec<Vec<C64>>,
     /// One-way with a vessel: its still-water displacement and wave response (times the amplitude).
     hull: Option<(Vec<f64>, Vec<C64>)>,
+}
+
+impl Loads {
+    fn excitation(&self) -> Excitation {
+        let loaded = |v: &[C64]| v.iter().any(|z| z.norm() != 0.0);
+        Excitation {
+            force: (0..self.forces.len())
+                .filter(|&k| k == 0 || loaded(&self.forces[k]))
+                .map(|k| (k, self.forces[k].clone()))
+                .collect(),
+            imposed_dofs: self.imposed.clone(),
+            imposed: (0..self.motions.len())
+                .filter(|&k| k == 0 || loaded(&self.motions[k]))
+                .map(|k| (k, self.motions[k].clone()))
+                .collect(),
+        }
+    }
 }

@@ -208,6 +208,32 @@ pub enum Termination {
     Cancelled,
 }
 
+impl Termination {
+    /// Why the branch stopped short of its end value, in words; None when it reached the end.
+    pub fn message(&self) -> Option<String> {
+        match self {
+            Termination::ReachedEnd => None,
+            Termination::MaxPoints => {
+                Some("stopped at the maximum number of points before reaching the end".into())
+            }
+            Termination::LeftRange { parameter } => Some(format!(
+                "the branch turned back and left the range at {parameter}"
+            )),
+            Termination::StepTooSmall {
+                parameter,
+                step,
+                failure,
+            } => Some(format!(
+                "the branch cannot be continued beyond {parameter} (step {step:.3e}): corrector {failure}"
+            )),
+            Termination::LinearFailure { parameter, message } => Some(format!(
+                "linear solve failed near {parameter}: {message}"
+            )),
+            Termination::Cancelled => Some("cancelled".into()),
+        }
+    }
+}
+
 /// A continued branch of periodic solutions, ready to be stored (HDF5) or printed.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Branch {
@@ -379,6 +405,18 @@ pub fn continue_branch(
     settings: &ContinuationSettings,
     progress: &mut dyn FnMut(&Progress) -> bool,
 ) -> Result<Branch, HbmError> {
+    continue_branch_from(problem, settings, None, progress)
+}
+
+/// As [`continue_branch`], with the first point's Newton started from `initial` (unknowns of the
+/// problem's formulation, e.g. a solution reached by a homotopy of the caller's) instead of the linear
+/// response.
+pub fn continue_branch_from(
+    problem: &HbmProblem,
+    settings: &ContinuationSettings,
+    initial: Option<&[f64]>,
+    progress: &mut dyn FnMut(&Progress) -> bool,
+) -> Result<Branch, HbmError> {
     settings.validate()?;
     let t0 = Instant::now();
     let prof0 = profile::snapshot();
@@ -397,7 +435,7 @@ pub fn continue_branch(
     let (omega0, lambda0) = c.omega_lambda(settings.from);
     // First point: fixed-parameter Newton from the linear response.
     // (with the amplitude homotopy of HbmProblem::solve if Newton from the linear response fails)
-    let first = problem.solve(omega0, lambda0, None)?;
+    let first = problem.solve(omega0, lambda0, initial)?;
     c.fd(omega0)?;
     let (xs0, rs0) = problem.scales(c.fd.as_ref().expect("set"), lambda0);
     let xmax = first.unknowns.iter().fold(0.0f64, |m, v| m.max(v.abs()));

@@ -26,8 +26,8 @@ pub mod stability;
 pub mod time;
 
 pub use continuation::{
-    continue_branch, refine_maximum, Branch, BranchPoint, ContinuationSettings, Fold, Parameter,
-    Progress, RefinedPeak, StabilityChange, Termination,
+    continue_branch, continue_branch_from, refine_maximum, Branch, BranchPoint,
+    ContinuationSettings, Fold, Parameter, Progress, RefinedPeak, StabilityChange, Termination,
 };
 pub use elements::{Law, NonlinearElement, Regularization};
 pub use error::{HbmError, NewtonFailure};

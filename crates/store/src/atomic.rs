@@ -83,6 +83,17 @@ where
     Ok(())
 }
 
+/// Writes a text file (CSV, JSON) atomically: a reader sees the old content or all of the new one.
+pub fn write_text_atomic(path: impl AsRef<Path>, text: &str) -> Result<()> {
+    let path = path.as_ref();
+    let tmp = temp_path(path)?;
+    let mut guard = TempGuard(Some(tmp.clone()));
+    std::fs::write(&tmp, text).map_err(|e| io_err(&tmp, e))?;
+    finish(&tmp, path)?;
+    guard.0 = None;
+    Ok(())
+}
+
 /// Read-modify-write of an existing HDF5 file (or a new one if `path` does not exist): the current
 /// file is copied to a temporary file, `modify` edits the copy, and the copy replaces the original.
 pub fn modify_atomic<F>(path: impl AsRef<Path>, modify: F) -> Result<()>

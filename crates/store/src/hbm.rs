@@ -680,3 +680,97 @@ impl From<&Branch> for BranchRecord {
         }
     }
 }
+
+/// One column of a [`PointTable`]: a value per branch point and object, (n_points, n_objects).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointColumn {
+    pub name: String,
+    pub values: Array2<f64>,
+    pub units: String,
+    pub description: String,
+}
+
+/// Per-point results of a branch for a set of named objects (saddles, lashings, cargo items), stored as a
+/// child group `group` of the branch with a `names` attribute and one dataset per column.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointTable {
+    pub group: String,
+    pub names: Vec<String>,
+    pub columns: Vec<PointColumn>,
+}
+
+impl BranchRecord {
+    /// Saves the branch as a single-object file (as [`Record::save`]) with `tables` as child groups of the
+    /// root. Atomic.
+    pub fn save_with_tables(
+        &self,
+        path: impl AsRef<std::path::Path>,
+        tables: &[PointTable],
+    ) -> Result<()> {
+        self.validate()?;
+        let n = self.omega.len();
+        for t in tables {
+            if t.group.is_empty() || ["folds", "stability_changes"].contains(&t.group.as_str()) {
+                return Err(invalid(
+                    "tables.group",
+                    format!("'{}' is not a free group name", t.group),
+                ));
+            }
+            for c in &t.columns {
+                check_shape(
+                    &format!("{}/{}", t.group, c.name),
+                    c.values.shape(),
+                    &[n, t.names.len()],
+                )?;
+            }
+        }
+        crate::atomic::write_atomic(path, |file| {
+            crate::record::tag_root(file)?;
+            crate::record::tag(file, Self::KIND)?;
+            self.write_body(file)?;
+            for t in tables {
+                let g = create_group(file, &t.group)?;
+                set_str_list(&g, "names", &t.names)?;
+                for c in &t.columns {
+                    write_ds(&g, &c.name, &c.values, &c.units, &c.description)?;
+                }
+            }
+            Ok(())
+        })
+    }
+
+    /// Reads the tables `groups` written by [`Self::save_with_tables`].
+    pub fn load_tables(
+        path: impl AsRef<std::path::Path>,
+        groups: &[&str],
+    ) -> Result<Vec<PointTable>> {
+        let file = crate::atomic::open_read(path)?;
+        groups
+            .iter()
+            .map(|name| {
+                let g = open_group(&file, name)?;
+                let names = get_str_list(&g, "names")?;
+                let mut columns = Vec::new();
+                for ds in g
+                    .member_names()
+                    .map_err(|e| invalid(name.to_string(), e.to_string()))?
+                {
+                    let d = g
+                        .dataset(&ds)
+                        .map_err(|e| invalid(format!("{name}/{ds}"), e.to_string()))?;
+                    columns.push(PointColumn {
+                        values: read_ds::<f64, Ix2>(&g, &ds)?,
+                        units: get_str(&d, "units")?,
+                        description: get_str(&d, "description").unwrap_or_default(),
+                        name: ds,
+                    });
+                }
+                Ok(PointTable {
+                    group: name.to_string(),
+                    names,
+                    columns,
+                })
+            })
+            .collect()
+    }
+}

@@ -18,12 +18,12 @@ mod modal;
 mod record;
 mod study;
 
-pub use atomic::{modify_atomic, open_read, write_atomic};
+pub use atomic::{modify_atomic, open_read, write_atomic, write_text_atomic};
 pub use error::{Result, StoreError};
 pub use h5util::AttrValue;
 pub use hbm::{
     coefficients_per_dof, flatten_settings, termination_name, BranchMarker, BranchRecord,
-    SolutionRecord,
+    PointColumn, PointTable, SolutionRecord,
 };
 pub use hydro::{load_hydro_database, save_hydro_database, HydroRecord, WaveRecord, DOF_NAMES};
 pub use modal::ModalRecord;
