@@ -238,7 +238,72 @@ def saddle_forces(run: Any, linear: Any = None, ax: Any = None, samples: int = 4
     return ax
 
 
+def moment_envelope(run: Any, beam: str, linear: Any = None, ax: Any = None) -> Any:
+    """Bending moment along a cargo beam or the ``"hull"`` over one wave period: the mean line and the
+    band between the smallest and largest moment (MN m, sagging positive, per item); ``linear`` (the same
+    scenario's linear variant) as dashed envelope lines."""
+    ax = _axes(ax)
+    e = run.moment_envelope(beam)
+    (line,) = ax.plot(e["x"], np.asarray(e["mean"]) / 1e6, "-", label=f"{beam}: mean")
+    ax.fill_between(
+        e["x"], np.asarray(e["min"]) / 1e6, np.asarray(e["max"]) / 1e6, color=line.get_color(), alpha=0.25,
+        label=f"{beam}: range over the period",
+    )
+    if linear is not None:
+        el = linear.moment_envelope(beam)
+        for key in ("min", "max"):
+            ax.plot(el["x"], np.asarray(el[key]) / 1e6, "--", color=line.get_color(),
+                    label=f"{beam}: linear variant" if key == "max" else "_nolegend_")
+    ax.axhline(0.0, color="0.6", lw=0.8)
+    where = "x [m] (database axes)" if beam == "hull" else f"position along {beam} [m]"
+    ax.set_xlabel(where)
+    ax.set_ylabel("bending moment [MN m] (sagging +)")
+    ax.set_title(f"ω = {run['omega']:g} rad/s, wave amplitude {run['amplitude']:g} m")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    return ax
+
+
+def sweep(branch: Any, column: str = "force_max", group: str = "saddles", ax: Any = None,
+          scale: float = 1e-6, unit: str = "MN") -> Any:
+    """A per-point quantity of a scenario sweep (:meth:`shipcargo.scenario.Scenario.sweep`) against the swept
+    parameter, one line per object (saddle, lashing, cargo item): stable parts solid, unstable dashed,
+    folds marked. ``group``/``column`` name a table (``saddles``/``force_max``, ``cargo``/``max_abs_moment``,
+    ...); values are multiplied by ``scale`` and labelled with ``unit``."""
+    ax = _axes(ax)
+    table = getattr(branch, group)
+    values = np.asarray(table[column]) * scale
+    par = branch.omega if branch.parameter == "omega" else branch.amplitude
+    stable = branch.stable
+    known = all(s is not None for s in stable)
+    for j, name in enumerate(table["names"]):
+        y = values[:, j]
+        if not known:
+            ax.plot(par, y, "-", label=name)
+            continue
+        line = None
+        used = set()
+        for a, b, s in _segments(np.asarray(stable, dtype=bool)):
+            lab = name if s else f"{name}, unstable"
+            (l,) = ax.plot(par[a : b + 1], y[a : b + 1], "-" if s else "--",
+                           color=None if line is None else line.get_color(),
+                           label=lab if lab not in used else "_nolegend_")
+            used.add(lab)
+            line = line or l
+        for f in branch.folds:
+            i = min(f["index"], len(par) - 1)
+            ax.plot(par[i], y[i], "o", mfc="none", color=line.get_color())
+    xl = "wave frequency ω [rad/s]" if branch.parameter == "omega" else "wave amplitude [m]"
+    ax.set_xlabel(xl)
+    ax.set_ylabel(f"{group} {column.replace('_', ' ')} [{unit}]")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8, ncol=2)
+    return ax
+
+
 __all__ = [
+    "moment_envelope",
+    "sweep",
     "saddle_forces",
     "frequency_response",
     "hydro_coefficient",

@@ -6,6 +6,10 @@ scenario file in one harmonic balance model, two-way or linear.
     r.saddles[1]["force_max"]            # the summary of `shipcargo run --json`, as dicts and lists
     f = r.saddle_force(np.linspace(0, r.period, 200))   # (n_saddles, n_t), N per item, compression +
     lin = shipcargo.scenario.load(path, linear=True).run()
+    b = s.sweep(0.3, 1.2, 0.01)          # continuation over omega at the file's wave amplitude
+    b.omega, b.stable, b.folds           # arrays per point; folds as dicts
+    b.saddles["force_max"]               # (n_points, n_saddles), N per item
+    b.to_hdf5("sweep.h5")                # store schema hbm_branch + saddles/, cargo/, hull/ groups
     s.modes(8, dry=True)                 # coupled eigenfrequencies with the hull's energy share
 """
 
@@ -14,13 +18,16 @@ from __future__ import annotations
 import json
 import math
 import os
-from typing import Any, Optional, Sequence
+import sys
+from typing import Any, Callable, Dict, Optional, Sequence
 
 import numpy as np
 
 from . import _core
 from ._util import AttrDict
 from .errors import FileError, InputError
+
+ProgressCallback = Callable[[Dict[str, Any]], Optional[bool]]
 
 
 class Run(AttrDict):
@@ -53,9 +60,82 @@ class Run(AttrDict):
         """Harmonics of all DOFs, (n_dof, 2H+1), [Q0, Qc1, Qs1, ...]."""
         return self._core.coefficients
 
+    def moment_envelope(self, beam: str) -> AttrDict:
+        """Bending-moment envelope of cargo beam ``beam`` or of the ``"hull"``: ``x`` (m on the beam; database
+        axes for the hull), ``mean``, ``max``, ``min`` over the period (N m per item, sagging positive)."""
+        return AttrDict(self._core.moment_envelope(str(beam)))
+
     def to_hdf5(self, path: "os.PathLike[str] | str") -> None:
         """Writes the solution (store schema ``hbm_solution``; the summary in the ``summary_json`` attribute)."""
         self._core.to_hdf5(os.fspath(path))
+
+
+class Branch:
+    """A swept scenario (``shipcargo sweep``): per point ``omega``, ``amplitude``, ``stable`` (True, False or
+    None where not computed), the run summaries in ``points``, ``folds`` and ``stability_changes`` as dicts,
+    per-point tables ``saddles``, ``lashings``, ``cargo``, ``hull``, ``reference_point`` (dicts of
+    (n_points, n_objects) arrays with ``names``), ``coefficients`` (n_points, n_dof, 2H+1), and
+    ``to_hdf5(path)`` / ``to_csv(path)``."""
+
+    def __init__(self, core: Any):
+        self._core = core
+        d = json.loads(core.summary_json())
+        self.parameter: str = d["parameter"]
+        self.points = [AttrDict(p) for p in d["points"]]
+        self.folds = [AttrDict(f) for f in d["folds"]]
+        self.stability_changes = [AttrDict(c) for c in d["stability_changes"]]
+        self.complete: bool = d["complete"]
+        self.termination: Optional[str] = d["termination"]
+        self.stability_note: Optional[str] = d["stability_note"]
+        self.wall_time_s: float = d["wall_time_s"]
+        tables = core.tables()
+        empty = {"names": []}
+        self.saddles = AttrDict(tables.get("saddles", empty))
+        self.lashings = AttrDict(tables.get("lashings", empty))
+        self.cargo = AttrDict(tables.get("cargo", empty))
+        self.hull = AttrDict(tables.get("hull", empty))
+        self.reference_point = AttrDict(tables.get("reference_point", empty))
+
+    def __len__(self) -> int:
+        return len(self.points)
+
+    @property
+    def omega(self) -> np.ndarray:
+        return np.array([p["omega"] for p in self.points])
+
+    @property
+    def amplitude(self) -> np.ndarray:
+        """Wave amplitude of every point, m."""
+        return np.array([p["amplitude"] for p in self.points])
+
+    @property
+    def stable(self) -> np.ndarray:
+        """Stability per point: an object array of True, False or None."""
+        return np.array([p["stable"] for p in self.points], dtype=object)
+
+    @property
+    def coefficients(self) -> np.ndarray:
+        return self._core.coefficients
+
+    def to_hdf5(self, path: "os.PathLike[str] | str") -> None:
+        self._core.to_hdf5(os.fspath(path))
+
+    def to_csv(self, path: "os.PathLike[str] | str") -> None:
+        self._core.to_csv(os.fspath(path))
+
+    def __repr__(self) -> str:
+        return (
+            f"Branch({self.parameter}, {len(self)} points, {len(self.folds)} folds, "
+            f"complete={self.complete})"
+        )
+
+
+def _text_progress(info: dict) -> None:
+    sys.stderr.write(
+        f"\rsweep {100.0 * min(max(info['fraction'], 0.0), 1.0):5.1f}%  point {info['index'] + 1}  "
+        f"omega {info['omega']:.4f} rad/s  amplitude {info['amplitude']:.3f} m"
+    )
+    sys.stderr.flush()
 
 
 class Scenario:
@@ -91,6 +171,47 @@ class Scenario:
             amplitude = waves[1] if amplitude is None else amplitude
         return Run(self._core.run(float(omega), float(amplitude), bool(stability)))
 
+    def sweep(
+        self,
+        start: float,
+        stop: float,
+        step: float,
+        parameter: str = "omega",
+        omega: Optional[float] = None,
+        amplitude: Optional[float] = None,
+        stability: bool = True,
+        step_max: Optional[float] = None,
+        max_points: Optional[int] = None,
+        progress: "bool | ProgressCallback | None" = None,
+    ) -> Branch:
+        """Continuation of the periodic response over ``parameter`` ("omega", rad/s, or "amplitude", m)
+        from ``start`` to ``stop``, first step ``step`` (the linear variant solves at every step). The
+        other parameter comes from ``omega`` / ``amplitude`` or the file's ``[waves]``. ``progress``: a
+        callable ``f(info) -> bool | None`` after every point (False stops), or True for a text progress
+        line on stderr (default: on when stderr is a terminal)."""
+        waves = self._core.waves
+        fixed = amplitude if parameter == "omega" else omega
+        if fixed is None:
+            if waves is None:
+                key = "amplitude" if parameter == "omega" else "omega"
+                raise InputError(f"waves.{key}: give {key}=... or a [waves] table in the file", f"waves.{key}")
+            fixed = waves[1] if parameter == "omega" else waves[0]
+        if progress is None:
+            progress = sys.stderr.isatty()
+        callback = _text_progress if progress is True else (progress or None)
+        w, a = (math.nan, float(fixed)) if parameter == "omega" else (float(fixed), math.nan)
+        try:
+            core = self._core.sweep(
+                str(parameter), float(start), float(stop), float(step), w, a, bool(stability),
+                None if step_max is None else float(step_max),
+                None if max_points is None else int(max_points),
+                callback,
+            )
+        finally:
+            if callback is _text_progress:
+                sys.stderr.write("\n")
+        return Branch(core)
+
     def modes(self, n: int, omega: Optional[float] = None, dry: bool = False) -> AttrDict:
         """Coupled eigenfrequencies, contacts closed: ``omega``, ``frequency_hz``, ``hull_energy_fraction``."""
         return AttrDict(self._core.modes(int(n), None if omega is None else float(omega), bool(dry)))
@@ -107,4 +228,4 @@ def load(path: "os.PathLike[str] | str", mode: Optional[str] = None, linear: Opt
     return Scenario(_core.scenario_load(p, mode, linear), p)
 
 
-__all__ = ["Scenario", "Run", "load"]
+__all__ = ["Scenario", "Run", "Branch", "load"]

@@ -77,3 +77,70 @@ def test_saddle_force_plot(steep, tmp_path):
     ax = plot.saddle_forces(nl, li)
     assert "MN" in ax.get_ylabel()
     ax.figure.savefig(tmp_path / "f.png")
+
+
+@pytest.fixture(scope="module")
+def swept():
+    return scenario.load(PATH).sweep(0.5, 0.8, 0.02, amplitude=6.0, progress=False)
+
+
+def test_sweep_points_agree_with_single_runs(swept):
+    b = swept
+    assert b.complete and len(b) > 5 and b.parameter == "omega"
+    assert b.saddles["force_max"].shape == (len(b), 3)
+    assert list(b.saddles["names"]) == scenario.load(PATH).saddle_names
+    s = scenario.load(PATH)
+    for i in (0, len(b) // 2, len(b) - 1):
+        r = s.run(omega=float(b.omega[i]), amplitude=6.0, stability=False)
+        for j, sd in enumerate(r.saddles):
+            assert b.saddles["force_max"][i, j] == pytest.approx(sd["force_max"], rel=1e-7)
+            assert b.points[i]["saddles"][j]["open_fraction"] == pytest.approx(sd["open_fraction"], abs=1e-12)
+        assert b.cargo["max_abs_moment"][i, 0] == pytest.approx(r.cargo[0]["max_abs_moment"], rel=1e-7)
+    assert set(b.stable) <= {True, False}
+
+
+def test_sweep_files_and_plot(swept, tmp_path):
+    import csv
+
+    import h5py
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from shipcargo import plot
+
+    b = swept
+    b.to_hdf5(tmp_path / "s.h5")
+    b.to_csv(tmp_path / "s.csv")
+    with h5py.File(tmp_path / "s.h5") as f:
+        assert f.attrs["kind"] == "hbm_branch"
+        assert np.allclose(f["omega"][()], b.omega)
+        assert np.array_equal(f["saddles/force_max"][()], b.saddles["force_max"])
+        assert f["coefficients"].shape == b.coefficients.shape
+        assert f["saddles/force_max"].attrs["units"] == "N"
+    rows = list(csv.DictReader(open(tmp_path / "s.csv")))
+    assert len(rows) == len(b)
+    name = b.saddles["names"][1]
+    assert float(rows[-1][f"saddles.{name}.force_max"]) == pytest.approx(b.saddles["force_max"][-1, 1], rel=1e-8)
+    ax = plot.sweep(b)
+    assert "MN" in ax.get_ylabel()
+    ax.figure.savefig(tmp_path / "sweep.png")
+
+
+def test_moment_envelope(steep, tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from shipcargo import plot
+
+    nl, li = steep
+    e = nl.moment_envelope("pile")
+    assert np.all(e["max"] >= e["mean"] - 1e-6) and np.all(e["min"] <= e["mean"] + 1e-6)
+    assert np.max(np.maximum(np.abs(e["max"]), np.abs(e["min"]))) == pytest.approx(
+        nl.cargo[0]["max_abs_moment"], rel=1e-12
+    )
+    h = nl.moment_envelope("hull")
+    assert np.max(np.abs(np.r_[h["max"], h["min"]])) == pytest.approx(nl.hull["max_abs_moment"], rel=1e-12)
+    with pytest.raises(shipcargo.InputError):
+        nl.moment_envelope("deckhouse")
+    ax = plot.moment_envelope(nl, "pile", linear=li)
+    ax.figure.savefig(tmp_path / "m.png")

@@ -48,6 +48,12 @@ pub struct BeamResult {
     pub max_bending_stress: Option<f64>,
     /// Largest deflection relative to the chord through the beam's ends (m).
     pub max_deflection: f64,
+    /// Moment envelope at the nodes x (m on the beam; database axes for the hull): mean, largest and
+    /// smallest over the period (N m, sagging positive, per item).
+    pub x: Vec<f64>,
+    pub moment_mean: Vec<f64>,
+    pub moment_max: Vec<f64>,
+    pub moment_min: Vec<f64>,
 }
 
 /// The response at one sea state.
@@ -233,9 +239,13 @@ fn beam_result(
     let (mut best, mut at, mut stress, mut defl) = (0.0f64, 0.0, None, 0.0f64);
     let (x0, x1) = (bd.x[0], bd.x[bd.x.len() - 1]);
     let mut w = vec![0.0; wc.len()];
+    let mut moment_max = vec![f64::NEG_INFINITY; mc.len()];
+    let mut moment_min = vec![f64::INFINITY; mc.len()];
     for row in table.chunks_exact(nb) {
         for (i, m) in mc.iter().enumerate() {
             let v = dot(m, row) / items;
+            moment_max[i] = moment_max[i].max(v);
+            moment_min[i] = moment_min[i].min(v);
             if v.abs() > best {
                 best = v.abs();
                 at = nodes_x[i];
@@ -259,6 +269,10 @@ fn beam_result(
         max_abs_moment_at: at,
         max_bending_stress: stress,
         max_deflection: defl,
+        moment_mean: mc.iter().map(|m| m[0] / items).collect(),
+        x: nodes_x,
+        moment_max,
+        moment_min,
     }
 }
 
@@ -447,6 +461,7 @@ impl CoupledModel {
             pitch_sin = ts.into_iter().map(pitch_from_theta).collect();
             let mut b = beam_result(&v.assembly, v.hull, hc, nv, h, 1.0, &table);
             b.max_abs_moment_at -= v.settings.origin;
+            b.x.iter_mut().for_each(|x| *x -= v.settings.origin);
             hull = Some(b);
         }
         let cargo_asm = self.cargo_assembly();

@@ -36,5 +36,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scenario::scenario_load, m)?)?;
     m.add_class::<scenario::PyScenario>()?;
     m.add_class::<scenario::PyRun>()?;
+    m.add_class::<scenario::PySweep>()?;
     Ok(())
 }

@@ -6,8 +6,11 @@ use crate::vessel::{column, mode_kind, vessel_error};
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use shipcargo_coupled::output::{solution_record, summary_json};
-use shipcargo_coupled::{CoupledModel, Mode, RunResult};
+use shipcargo_coupled::config::SweepParameter;
+use shipcargo_coupled::output::{
+    solution_record, summary_json, sweep_csv, sweep_json, sweep_record, sweep_tables,
+};
+use shipcargo_coupled::{CoupledModel, Mode, RunResult, SweepResult, SweepSettings};
 use shipcargo_store::Record;
 use std::sync::Arc;
 
@@ -71,6 +74,86 @@ impl PyScenario {
         Ok(PyRun {
             model: self.model.clone(),
             result,
+        })
+    }
+
+    /// Sweep over `parameter` ("omega" | "amplitude") from `start` to `stop`; `omega` / `amplitude` hold the
+    /// other parameter. `progress(info: dict) -> bool | None` is called after every point with the GIL
+    /// held; returning False stops the sweep (termination "cancelled"); Ctrl-C stops it too and raises
+    /// KeyboardInterrupt.
+    #[pyo3(signature = (parameter, start, stop, step, omega, amplitude, stability = true, step_max = None, max_points = None, progress = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn sweep(
+        &self,
+        py: Python<'_>,
+        parameter: &str,
+        start: f64,
+        stop: f64,
+        step: f64,
+        omega: f64,
+        amplitude: f64,
+        stability: bool,
+        step_max: Option<f64>,
+        max_points: Option<usize>,
+        progress: Option<Py<PyAny>>,
+    ) -> PyResult<PySweep> {
+        let parameter = match parameter {
+            "omega" => SweepParameter::Omega,
+            "amplitude" => SweepParameter::Amplitude,
+            other => {
+                return Err(input_error(
+                    "sweep.parameter",
+                    format!("'{other}': expected 'omega' or 'amplitude'"),
+                ))
+            }
+        };
+        let settings = SweepSettings {
+            parameter,
+            from: start,
+            to: stop,
+            step,
+            step_max,
+            max_points,
+            omega,
+            amplitude,
+            stability,
+        };
+        let m = self.model.clone();
+        let mut raised: Option<PyErr> = None;
+        let result = py.detach(|| {
+            let mut cb = |p: &shipcargo_coupled::SweepProgress| -> bool {
+                Python::attach(|py| {
+                    if let Err(e) = py.check_signals() {
+                        raised = Some(e);
+                        return false;
+                    }
+                    let Some(f) = &progress else { return true };
+                    let call = || -> PyResult<bool> {
+                        let d = PyDict::new(py);
+                        d.set_item("index", p.index)?;
+                        d.set_item("omega", p.omega)?;
+                        d.set_item("amplitude", p.amplitude)?;
+                        d.set_item("fraction", p.fraction)?;
+                        let r = f.bind(py).call1((d,))?;
+                        Ok(r.is_none() || r.is_truthy()?)
+                    };
+                    match call() {
+                        Ok(go_on) => go_on,
+                        Err(e) => {
+                            raised = Some(e);
+                            false
+                        }
+                    }
+                })
+            };
+            m.sweep(&settings, &mut cb)
+        });
+        if let Some(e) = raised {
+            return Err(e);
+        }
+        Ok(PySweep {
+            model: self.model.clone(),
+            result: result.map_err(vessel_error)?,
         })
     }
 
@@ -152,6 +235,30 @@ impl PyRun {
             .into_pyarray(py)
     }
 
+    /// Bending-moment envelope of a cargo beam or of the hull ("hull"): dict of arrays `x` (m), `mean`,
+    /// `max`, `min` (N m per item, sagging positive).
+    fn moment_envelope<'py>(&self, py: Python<'py>, beam: &str) -> PyResult<Bound<'py, PyDict>> {
+        let r = &self.result;
+        let b = if beam == "hull" {
+            r.hull.as_ref()
+        } else {
+            r.cargo.iter().find(|c| c.name == beam)
+        }
+        .ok_or_else(|| {
+            let mut names: Vec<String> = r.cargo.iter().map(|c| c.name.clone()).collect();
+            if r.hull.is_some() {
+                names.push("hull".into());
+            }
+            input_error("beam", format!("'{beam}' is none of {names:?}"))
+        })?;
+        let d = PyDict::new(py);
+        d.set_item("x", b.x.clone().into_pyarray(py))?;
+        d.set_item("mean", b.moment_mean.clone().into_pyarray(py))?;
+        d.set_item("max", b.moment_max.clone().into_pyarray(py))?;
+        d.set_item("min", b.moment_min.clone().into_pyarray(py))?;
+        Ok(d)
+    }
+
     fn to_hdf5(&self, path: std::path::PathBuf) -> PyResult<()> {
         solution_record(&self.model, &self.result)
             .save(&path)
@@ -184,5 +291,53 @@ impl PyRun {
             }
         })
         .into_pyarray(py)
+    }
+}
+
+/// A sweep: the JSON of `shipcargo sweep --json`, per-point tables as numpy arrays, HDF5 and CSV writers.
+#[pyclass(module = "shipcargo._core", name = "Sweep", frozen)]
+pub struct PySweep {
+    model: Arc<CoupledModel>,
+    result: SweepResult,
+}
+
+#[pymethods]
+impl PySweep {
+    fn summary_json(&self) -> String {
+        sweep_json(&self.result).to_string()
+    }
+
+    /// Per-point tables: {group: {"names": [...], column: (n_points, n_objects) array, ...}} for the
+    /// groups saddles, lashings, cargo, hull, reference_point.
+    fn tables<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let out = PyDict::new(py);
+        for t in sweep_tables(&self.result) {
+            let d = PyDict::new(py);
+            d.set_item("names", t.names.clone())?;
+            for c in t.columns {
+                d.set_item(c.name, c.values.into_pyarray(py))?;
+            }
+            out.set_item(t.group, d)?;
+        }
+        Ok(out)
+    }
+
+    /// Harmonic coefficients of every DOF per point, (n_points, n_dof, 2H+1).
+    #[getter]
+    fn coefficients<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray3<f64>> {
+        sweep_record(&self.model, &self.result)
+            .coefficients
+            .into_pyarray(py)
+    }
+
+    fn to_hdf5(&self, path: std::path::PathBuf) -> PyResult<()> {
+        sweep_record(&self.model, &self.result)
+            .save_with_tables(&path, &sweep_tables(&self.result))
+            .map_err(|e| store_error(e, &path.display().to_string()))
+    }
+
+    fn to_csv(&self, path: std::path::PathBuf) -> PyResult<()> {
+        shipcargo_store::write_text_atomic(&path, &sweep_csv(&self.result))
+            .map_err(|e| store_error(e, &path.display().to_string()))
     }
 }
