@@ -238,6 +238,9 @@ impl Model {
                 }
                 kt.add_element(&edofs, &ke);
                 mt.add_element(&edofs, &me);
+                if let Some(r) = spec.rayleigh {
+                    dt.add_element(&edofs, &(me * r.alpha + ke * r.beta));
+                }
 
                 let mut kf = Matrix6::zeros();
                 for f in self.foundations.iter().filter(|f| f.beam == spec.name) {

@@ -41,6 +41,9 @@ pub struct BeamSpec {
     pub theory: Theory,
     /// Property segments; the first one must cover the whole beam (see [`BeamSpec::uniform`]).
     pub segments: Vec<Segment>,
+    /// Structural damping of this beam's own elements, D_e = alpha M_e + beta K_e (no springs, foundations
+    /// or other beams): a pile's material damping that must not damp the hull or the saddles.
+    pub rayleigh: Option<Rayleigh>,
 }
 
 impl BeamSpec {
@@ -62,6 +65,7 @@ impl BeamSpec {
                 to: length,
                 properties,
             }],
+            rayleigh: None,
         }
     }
 
@@ -186,7 +190,8 @@ pub struct Prescribed {
     pub value: f64,
 }
 
-/// Rayleigh damping D += alpha M + beta K (on the assembled, unconstrained matrices).
+/// Rayleigh damping D += alpha M + beta K (model level: on the assembled, unconstrained matrices, springs and
+/// foundations included; per beam: on that beam's element matrices only).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Rayleigh {
     pub alpha: f64,
@@ -494,6 +499,13 @@ impl Model {
         if let Some(r) = self.rayleigh {
             non_negative("rayleigh", "alpha", r.alpha)?;
             non_negative("rayleigh", "beta", r.beta)?;
+        }
+        for b in &self.beams {
+            if let Some(r) = b.rayleigh {
+                let ctx = format!("beam '{}' rayleigh", b.name);
+                non_negative(&ctx, "alpha", r.alpha)?;
+                non_negative(&ctx, "beta", r.beta)?;
+            }
         }
         for m in &self.mesh_points {
             self.check_at("mesh point", m)?;

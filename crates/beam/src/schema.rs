@@ -5,7 +5,7 @@
 
 use crate::element::{Dof, Theory};
 use crate::error::ModelError;
-use crate::model::{At, BeamSpec, Foundation, Model, Segment, SupportKind};
+use crate::model::{At, BeamSpec, Foundation, Model, Rayleigh, Segment, SupportKind};
 use crate::section::{BeamProperties, Material, Section};
 use serde::Deserialize;
 
@@ -107,6 +107,8 @@ pub struct BeamFile {
     pub nonstructural_mass: f64,
     #[serde(default)]
     pub segment: Vec<SegmentFile>,
+    /// Structural damping of this beam's elements only.
+    pub rayleigh: Option<RayleighFile>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -336,6 +338,10 @@ impl ModelFile {
             };
             let mut spec =
                 BeamSpec::uniform(b.name.clone(), b.length, b.element_size, theory, base);
+            spec.rayleigh = b.rayleigh.map(|r| Rayleigh {
+                alpha: r.alpha,
+                beta: r.beta,
+            });
             for (k, s) in b.segment.iter().enumerate() {
                 let sctx = format!("{ctx} segment #{}", k + 1);
                 let m = s.material.as_ref().unwrap_or(&b.material);

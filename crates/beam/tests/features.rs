@@ -177,3 +177,84 @@ fn cargo_on_barge_example_balances() {
     assert_eq!(modes.rigid_count, 0);
     assert!(modes.modes[0].omega > 0.0);
 }
+
+/// Modal damping ratio phi^T D phi / (2 omega) of a mass-normalised mode.
+fn modal_damping(asm: &Assembly, phi: &[f64], omega: f64) -> f64 {
+    let mut s = 0.0;
+    shipcargo_beam::assembly::for_each_entry(&asm.damping, |i, j, v| s += phi[i] * v * phi[j]);
+    s / (2.0 * omega)
+}
+
+#[test]
+fn beam_rayleigh_damps_its_own_elements_only() {
+    // A free-free beam on a uniform elastic foundation k_f: the modes are the free-free bending shapes with
+    // omega^2 = omega_b^2 + k_f / m. Damping beta K_e of the beam's elements gives zeta = beta omega_b^2 /
+    // (2 omega); the model-level rayleigh also damps the foundation, zeta = beta omega / 2.
+    let (beta, kf) = (1e-3, 2e7);
+    let text = |per_beam: bool| {
+        format!(
+            r#"{top}
+[[beam]]
+name = "pile"
+length = 40.0
+element_size = 0.5
+theory = "euler-bernoulli"
+material = {{ youngs_modulus = 205e9, poisson = 0.3, density = 7850 }}
+section = {{ kind = "tube", diameter = 4.0, thickness = 0.05 }}
+{own}
+
+[[foundation]]
+beam = "pile"
+stations = [0.0, 40.0]
+stiffness = [{kf}, {kf}]
+"#,
+            top = if per_beam {
+                String::new()
+            } else {
+                format!("rayleigh = {{ beta = {beta} }}")
+            },
+            own = if per_beam {
+                format!("rayleigh = {{ beta = {beta} }}")
+            } else {
+                String::new()
+            },
+        )
+    };
+    let m_per_length = 7850.0 * std::f64::consts::PI * (4.0 - 1.95f64 * 1.95);
+    for per_beam in [true, false] {
+        let model = schema::parse_model(&text(per_beam)).unwrap();
+        let asm = model.assemble().unwrap();
+        let sol = asm.modal(8).unwrap();
+        // the lowest lateral modes: heave and pitch on the foundation (omega_b = 0), then bending
+        // (the axial rigid motion and axial modes are left out: the foundation acts in w only)
+        let lateral = sol.modes.iter().filter(|md| {
+            let u: f64 = md.shape.iter().step_by(3).map(|v| v * v).sum();
+            let all: f64 = md.shape.iter().map(|v| v * v).sum();
+            !md.rigid && u < 1e-6 * all
+        });
+        let mut checked = 0;
+        for md in lateral {
+            checked += 1;
+            let zeta = modal_damping(&asm, &md.shape, md.omega);
+            let bending = md.omega * md.omega - kf / m_per_length;
+            let want = if per_beam {
+                beta * bending.max(0.0) / (2.0 * md.omega)
+            } else {
+                beta * md.omega / 2.0
+            };
+            println!(
+                "per beam {per_beam}: mode {} omega {:.3} zeta {zeta:.4e} want {want:.4e}",
+                md.index, md.omega
+            );
+            assert!(
+                (zeta - want).abs() < 1e-6 * beta * md.omega + 1e-3 * want,
+                "{zeta} vs {want}"
+            );
+        }
+        assert!(checked >= 4);
+    }
+    // negative coefficients are bad input naming the beam
+    let bad = text(true).replace("beta = 0.001", "beta = -1.0");
+    let e = schema::parse_model(&bad).unwrap_err().to_string();
+    assert!(e.contains("beam 'pile' rayleigh"), "{e}");
+}

@@ -121,6 +121,19 @@ pub struct VesselFile {
     pub frequency_dependence: FrequencyDependence,
     /// Sectional table CSV for `radiation = "sections"`/`"sections-matched"` or `excitation = "sections"`.
     pub sections: Option<String>,
+    /// Structural damping of the generated hull beam's elements, D = alpha M + beta K (hydrostatic and
+    /// sea-fastening springs excluded); a named hull takes `rayleigh` on its `[[beam]]`.
+    pub rayleigh: Option<HullDamping>,
+}
+
+/// Rayleigh coefficients of the hull's structural damping.
+#[derive(Debug, Clone, Copy, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct HullDamping {
+    #[serde(default)]
+    pub alpha: f64,
+    #[serde(default)]
+    pub beta: f64,
 }
 
 impl VesselFile {

@@ -4,7 +4,7 @@
 use crate::config::{HydroFormat, Hydrostatics, ScenarioText, VesselFile};
 use crate::error::{Result, VesselError};
 use shipcargo_beam::schema::{
-    BeamFile, MaterialFile, ModelFile, SectionFile, SegmentFile, TheoryFile,
+    BeamFile, MaterialFile, ModelFile, RayleighFile, SectionFile, SegmentFile, TheoryFile,
 };
 use shipcargo_beam::{At, Dof, Foundation, Model};
 use shipcargo_hydro::fit::{match_supplied, FitOptions, HeaveMoments};
@@ -196,6 +196,10 @@ pub fn generated_hull(vf: &VesselFile, st: &StationTable) -> Result<BeamFile> {
         section: first,
         nonstructural_mass: segments_mass0,
         segment: segments,
+        rayleigh: vf.rayleigh.map(|r| RayleighFile {
+            alpha: r.alpha,
+            beta: r.beta,
+        }),
     })
 }
 
@@ -218,6 +222,12 @@ pub fn base_model(
             })?;
     let hull = match &vf.beam {
         Some(name) => {
+            if vf.rayleigh.is_some() {
+                return Err(VesselError::input(
+                    "vessel.rayleigh",
+                    format!("applies to a generated hull; give rayleigh on [[beam]] '{name}'"),
+                ));
+            }
             if !file.beam.iter().any(|b| &b.name == name) {
                 let have: Vec<&str> = file.beam.iter().map(|b| b.name.as_str()).collect();
                 return Err(VesselError::input(
