@@ -1,9 +1,10 @@
 //! Benchmarks that print their figures (run: cargo bench -p shipcargo-coupled). One thread.
 //! The two-way base case (reference vessel, four 74 m piles lumped as one beam, three saddles, H = 15):
-//! build, one sea state (static + periodic), and a 300-point frequency scan 0.2-1.5 rad/s at 3 m waves
-//! solved point by point from the previous point's solution (natural continuation; no fold passing), for the
-//! nonlinear model and its linear variant; then four separate piles side by side (12 saddles).
-use shipcargo_coupled::CoupledModel;
+//! build, one sea state (static + periodic), and a 300-point frequency sweep 0.2-1.5 rad/s at 3 m waves
+//! (pseudo-arclength continuation, with and without stability; the linear variant on the same grid); then
+//! four separate piles side by side (12 saddles).
+use shipcargo_coupled::config::SweepParameter;
+use shipcargo_coupled::{CoupledModel, SweepSettings};
 use std::time::Instant;
 
 fn scenario(dir: &std::path::Path, piles: usize) -> std::path::PathBuf {
@@ -51,28 +52,50 @@ fn main() {
             let t = Instant::now();
             let r = m.run(0.6, 3.0).unwrap();
             let one = t.elapsed().as_secs_f64();
-            let omegas: Vec<f64> = (0..300).map(|i| 0.2 + 1.3 * i as f64 / 299.0).collect();
-            let t = Instant::now();
-            let mut failed = 0;
-            for &w in &omegas {
-                if m.run(w, 3.0).is_err() {
-                    failed += 1;
+            // a sweep 0.2-1.5 rad/s at 3 m: continuation from a first step of 0.005 rad/s (the step adapts
+            // to the response; about 300 points), the linear variant on a grid of 300 points
+            for stability in [false, true] {
+                if linear && stability {
+                    continue;
                 }
+                let st = SweepSettings {
+                    parameter: SweepParameter::Omega,
+                    from: 0.2,
+                    to: 1.5,
+                    step: if linear { 1.3 / 299.0 } else { 0.005 },
+                    step_max: None,
+                    max_points: None,
+                    omega: f64::NAN,
+                    amplitude: 3.0,
+                    stability,
+                };
+                let t = Instant::now();
+                let s = m.sweep(&st, &mut |_| true).unwrap();
+                let wall = t.elapsed().as_secs_f64();
+                let cont = s.timings.map_or(0.0, |t| t.total_s);
+                println!(
+                    "{} pile beam(s), {} saddles, {} DOFs, {}{}: build {:.0} ms, one sea state {:.1} ms ({} Newton \
+                     iterations); sweep {} points in {:.2} s ({:.1} ms per point; continuation {:.2} s, of it \
+                     frequency data {:.2} s, stability {:.2} s; summaries {:.2} s), {} folds, complete {}",
+                    piles,
+                    m.saddles.len(),
+                    r.coefficients.len() / (2 * r.harmonics + 1),
+                    if linear { "linear" } else { "nonlinear" },
+                    if stability { " with stability" } else { "" },
+                    1e3 * build,
+                    1e3 * one,
+                    r.newton.map_or(0, |n| n.iterations),
+                    s.points.len(),
+                    wall,
+                    1e3 * wall / s.points.len() as f64,
+                    cont,
+                    s.timings.map_or(0.0, |t| t.frequency_data_s),
+                    s.timings.map_or(0.0, |t| t.stability_s),
+                    wall - cont,
+                    s.folds.len(),
+                    s.complete(),
+                );
             }
-            let scan = t.elapsed().as_secs_f64();
-            println!(
-                "{} pile beam(s), {} saddles, {} DOFs, {}: build {:.0} ms, one sea state {:.1} ms ({} Newton iterations), \
-                 300-point scan {:.2} s ({:.1} ms per point, {failed} failed)",
-                piles,
-                m.saddles.len(),
-                r.coefficients.len() / (2 * r.harmonics + 1),
-                if linear { "linear" } else { "nonlinear" },
-                1e3 * build,
-                1e3 * one,
-                r.newton.map_or(0, |n| n.iterations),
-                scan,
-                1e3 * scan / 300.0
-            );
         }
     }
     let _ = std::fs::remove_dir_all(&dir);

@@ -2,6 +2,7 @@
 //! summaries a naval architect reads (saddle forces over a period, detachment, cargo and hull moments).
 
 use crate::model::{Contact, CoupledModel, ModelSystem};
+use faer::Mat;
 use num_complex::Complex64 as C64;
 use shipcargo_beam::Dof;
 use shipcargo_hbm::linear::LinearSolver;
@@ -200,7 +201,7 @@ fn beam_result(
     n: usize,
     h: usize,
     items: f64,
-    table: &[f64],
+    table: &Mat<f64>,
 ) -> BeamResult {
     let elems: Vec<&shipcargo_beam::Element> =
         asm.elements.iter().filter(|e| e.beam == beam).collect();
@@ -236,31 +237,41 @@ fn beam_result(
         .iter()
         .map(|&d| (0..nb).map(|b| coef[b * n + d]).collect())
         .collect();
+    // samples over the period of every node's moment and deflection: one product with the basis table
+    let cols = |v: &[Vec<f64>]| Mat::<f64>::from_fn(nb, v.len(), |b, i| v[i][b]);
+    let moments = table * cols(&mc);
+    let deflections = table * cols(&wc);
+    let ns = table.nrows();
     let (mut best, mut at, mut stress, mut defl) = (0.0f64, 0.0, None, 0.0f64);
     let (x0, x1) = (bd.x[0], bd.x[bd.x.len() - 1]);
-    let mut w = vec![0.0; wc.len()];
     let mut moment_max = vec![f64::NEG_INFINITY; mc.len()];
     let mut moment_min = vec![f64::INFINITY; mc.len()];
-    for row in table.chunks_exact(nb) {
-        for (i, m) in mc.iter().enumerate() {
-            let v = dot(m, row) / items;
+    for i in 0..mc.len() {
+        for &m in moments.col_as_slice(i) {
+            let v = m / items;
             moment_max[i] = moment_max[i].max(v);
             moment_min[i] = moment_min[i].min(v);
-            if v.abs() > best {
-                best = v.abs();
-                at = nodes_x[i];
-                // the section of a `count` beam is count times one item's, so M c / I of the lumped beam
-                // (v items / I) is one item's stress
-                stress = fibre[i].map(|cf| v.abs() * cf * items);
-            }
         }
-        for (wi, c) in w.iter_mut().zip(&wc) {
-            *wi = dot(c, row);
+        let peak = moment_max[i].abs().max(moment_min[i].abs());
+        if peak > best {
+            best = peak;
+            at = nodes_x[i];
+            // the section of a `count` beam is count times one item's, so M c / I of the lumped beam
+            // (M items / I) is one item's stress
+            stress = fibre[i].map(|cf| peak * cf * items);
         }
-        let (w0, w1) = (w[0], w[w.len() - 1]);
-        for (x, wi) in bd.x.iter().zip(&w) {
-            let chord = w0 + (w1 - w0) * (x - x0) / (x1 - x0);
-            defl = defl.max((wi - chord).abs());
+    }
+    // deflection relative to the chord through the end nodes, at every sample
+    let (first, last) = (
+        deflections.col_as_slice(0),
+        deflections.col_as_slice(wc.len() - 1),
+    );
+    for (i, x) in bd.x.iter().enumerate() {
+        let xi = (x - x0) / (x1 - x0);
+        let col = deflections.col_as_slice(i);
+        for j in 0..ns {
+            let chord = first[j] + (last[j] - first[j]) * xi;
+            defl = defl.max((col[j] - chord).abs());
         }
     }
     BeamResult {
@@ -417,6 +428,8 @@ impl CoupledModel {
         let n = stat.len();
         let linear = self.elements.is_empty();
         let table = basis_table(h, fine_samples(h));
+        let nb = 2 * h + 1;
+        let tmat = Mat::<f64>::from_fn(table.len() / nb, nb, |j, b| table[j * nb + b]);
         let static_saddles = self
             .saddles
             .iter()
@@ -459,7 +472,7 @@ impl CoupledModel {
             let (tc, ts) = dof_series(hc, nv, h, t_ref);
             pitch_cos = tc.into_iter().map(pitch_from_theta).collect();
             pitch_sin = ts.into_iter().map(pitch_from_theta).collect();
-            let mut b = beam_result(&v.assembly, v.hull, hc, nv, h, 1.0, &table);
+            let mut b = beam_result(&v.assembly, v.hull, hc, nv, h, 1.0, &tmat);
             b.max_abs_moment_at -= v.settings.origin;
             b.x.iter_mut().for_each(|x| *x -= v.settings.origin);
             hull = Some(b);
@@ -491,7 +504,7 @@ impl CoupledModel {
                 .iter()
                 .map(|c| {
                     let b = cargo_asm.dofs.beam_index(&c.beam).expect("cargo beam");
-                    beam_result(cargo_asm, b, coef, n, h, c.count as f64, &table)
+                    beam_result(cargo_asm, b, coef, n, h, c.count as f64, &tmat)
                 })
                 .collect(),
             hull,
