@@ -11,6 +11,8 @@ echo "== cargo clippy"
 cargo clippy --workspace --all-targets --quiet -- -D warnings
 echo "== cargo test"
 cargo test --workspace
+echo "== docs/validation.md names existing tests"
+"${PYTHON:-python3}" scripts/validation.py --check
 if [ -f python/run_tests.sh ]; then
     echo "== python"
     bash python/run_tests.sh

@@ -336,9 +336,22 @@ report += ["", "## 4. Coupled eigenfrequencies", "",
            "`eigenfrequencies.png`, `eigenfrequencies.csv`: the 12 lowest modes with every contact closed, dry "
            "and wet (self-consistent added mass), classified by the hull's share of the kinetic energy (hull > "
            "0.9, cargo < 0.1, coupled between). The first mode with the cargo carrying most of the energy:", "",
-           "| saddle stiffness | first cargo-dominated mode, dry rad/s | wet rad/s |", "|---|---|---|"]
+           "| saddle stiffness | first cargo-dominated mode, dry rad/s | wet rad/s | lowest wave harmonic k that reaches it (k omega <= 1.5 rad/s) |",
+           "|---|---|---|---|"]
 for f, d, w in zip(factors, first_cargo["dry"], first_cargo["wet"]):
-    report.append(f"| {f:g} x | {d:.2f} | {w:.2f} |")
+    k = "-" if math.isnan(w) else str(math.ceil(w / 1.5))
+    report.append(f"| {f:g} x | {d:.2f} | {w:.2f} | {k} |")
+w_soft = first_cargo["wet"][0]
+w_base = first_cargo["wet"][factors.index(1.0)]
+in_band = any(w <= 1.5 for w in first_cargo["wet"] + first_cargo["dry"] if not math.isnan(w))
+report += ["",
+           f"{'A' if in_band else 'No'} cargo-dominated mode lies in the wave band 0.2-1.5 rad/s for the saddle "
+           f"stiffnesses studied. The lowest, {w_soft:.2f} rad/s on saddles {1 / factors[0]:g} times softer than the "
+           f"base case's, is reached by the waves' harmonic k = {math.ceil(w_soft / 1.5)} at the top of the band (a "
+           "superharmonic resonance, which the harmonic balance resolves with its H = 15 harmonics). On the base "
+           f"case's saddles the first cargo-dominated mode is at {w_base:.1f} rad/s, {w_base / 1.5:.0f} times the top "
+           "of the band; the modes below it are the hull's and the hull's coupled with the piles' bending "
+           "(`eigenfrequencies.csv`)."]
 
 # ---------------------------------------------------------------------------------------------------
 # Discussion: every difference from the thesis, with the numbers that explain it

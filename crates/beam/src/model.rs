@@ -190,6 +190,38 @@ pub struct Prescribed {
     pub value: f64,
 }
 
+/// Environment variable that raises (or lowers) [`DEFAULT_MAX_ELEMENTS`].
+pub const MAX_ELEMENTS_VAR: &str = "SHIPCARGO_MAX_ELEMENTS";
+
+/// Largest number of beam elements a model may have unless [`MAX_ELEMENTS_VAR`] says otherwise: assembly,
+/// element records and a sparse factorisation take about [`BYTES_PER_ELEMENT`] each, so the default stays
+/// near a third of a 24 GB machine.
+pub const DEFAULT_MAX_ELEMENTS: usize = 2_000_000;
+
+/// Memory per beam element of an assembled and factorised model (triplets of K, M, D, the element record
+/// with its 6 x 6 matrices, sparse matrices and LU fill of a banded system), measured order of magnitude.
+pub const BYTES_PER_ELEMENT: f64 = 4.0e3;
+
+/// The element limit in force ([`MAX_ELEMENTS_VAR`] or [`DEFAULT_MAX_ELEMENTS`]).
+pub fn max_elements() -> usize {
+    std::env::var(MAX_ELEMENTS_VAR)
+        .ok()
+        .and_then(|v| v.trim().parse::<f64>().ok())
+        .filter(|v| v.is_finite() && *v >= 1.0)
+        .map_or(DEFAULT_MAX_ELEMENTS, |v| v as usize)
+}
+
+/// "3.2 GB", "12 TB": an estimate in words.
+pub fn memory_text(bytes: f64) -> String {
+    let units = [("TB", 1e12), ("GB", 1e9), ("MB", 1e6), ("kB", 1e3)];
+    for (u, f) in units {
+        if bytes >= f {
+            return format!("{:.1} {u}", bytes / f);
+        }
+    }
+    format!("{bytes:.0} B")
+}
+
 /// Rayleigh damping D += alpha M + beta K (model level: on the assembled, unconstrained matrices, springs and
 /// foundations included; per beam: on that beam's element matrices only).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -351,12 +383,36 @@ impl Model {
         self.beams.iter().find(|b| b.name == name)
     }
 
+    /// Refuses a model whose mesh would exceed [`max_elements`] before anything is allocated: a typo in an
+    /// element size (1e-9 for 1e-1) must not take the machine's memory.
+    fn check_size(&self) -> Result<(), ModelError> {
+        let limit = max_elements();
+        let mut total = 0.0f64;
+        for b in &self.beams {
+            let ctx = format!("beam '{}'", b.name);
+            positive(&ctx, "length", b.length)?;
+            positive(&ctx, "element_size", b.element_size)?;
+            let n = (b.length / b.element_size).ceil();
+            total += n;
+            if total > limit as f64 {
+                return Err(ModelError::new(format!(
+                    "{ctx}: element_size {:e} gives {n:.1e} elements (about {}); the limit is {limit:e} elements \
+                     in the model (set {MAX_ELEMENTS_VAR} to raise it)",
+                    b.element_size,
+                    memory_text(n * BYTES_PER_ELEMENT)
+                )));
+            }
+        }
+        Ok(())
+    }
+
     /// Checks every field; the first problem found is returned with the field and value named.
     pub fn validate(&self) -> Result<(), ModelError> {
         non_negative("model", "gravity", self.gravity)?;
         if self.beams.is_empty() {
             return Err(ModelError::new("model: at least one [[beam]] is required"));
         }
+        self.check_size()?;
         for (i, b) in self.beams.iter().enumerate() {
             if b.name.is_empty() {
                 return Err(ModelError::new(format!(

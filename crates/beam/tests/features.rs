@@ -233,6 +233,7 @@ stiffness = [{kf}, {kf}]
             !md.rigid && u < 1e-6 * all
         });
         let mut checked = 0;
+        let mut worst_rel = 0.0f64;
         for md in lateral {
             checked += 1;
             let zeta = modal_damping(&asm, &md.shape, md.omega);
@@ -246,15 +247,49 @@ stiffness = [{kf}, {kf}]
                 "per beam {per_beam}: mode {} omega {:.3} zeta {zeta:.4e} want {want:.4e}",
                 md.index, md.omega
             );
+            // (the rigid-body modes on the foundation have no bending to damp: round-off only)
+            if want > 1e-6 {
+                worst_rel = worst_rel.max((zeta - want).abs() / want);
+            }
             assert!(
                 (zeta - want).abs() < 1e-6 * beta * md.omega + 1e-3 * want,
                 "{zeta} vs {want}"
             );
         }
         assert!(checked >= 4);
+        if per_beam {
+            println!(
+                "VALIDATION|beam|beam rayleigh on a free beam on an elastic foundation: modal damping of {checked} lateral modes|zeta = beta omega_b^2 / (2 omega) (the foundation undamped)|{worst_rel:.1e}|1e-3|beam/tests/features.rs::beam_rayleigh_damps_its_own_elements_only"
+            );
+        }
     }
     // negative coefficients are bad input naming the beam
     let bad = text(true).replace("beta = 0.001", "beta = -1.0");
     let e = schema::parse_model(&bad).unwrap_err().to_string();
     assert!(e.contains("beam 'pile' rayleigh"), "{e}");
+}
+
+#[test]
+fn a_mesh_beyond_the_element_limit_is_refused_before_anything_is_built() {
+    // 10 m at 1e-9 m: 1e10 elements, about 40 TB; refused at once, naming the beam, the field and the limit
+    let text = r#"
+[[beam]]
+name = "p"
+length = 10.0
+element_size = 1e-9
+material = { youngs_modulus = 205e9, poisson = 0.3, density = 7850 }
+section = { kind = "tube", diameter = 1.0, thickness = 0.01 }
+"#;
+    let t = std::time::Instant::now();
+    let e = schema::parse_model(text).unwrap_err().to_string();
+    assert!(t.elapsed().as_secs_f64() < 1.0);
+    assert!(
+        e.contains("beam 'p': element_size 1e-9 gives 1.0e10 elements")
+            && e.contains("TB")
+            && e.contains("SHIPCARGO_MAX_ELEMENTS"),
+        "{e}"
+    );
+    // a model just under the default limit passes the check (it is not assembled here)
+    let ok = text.replace("element_size = 1e-9", "element_size = 1e-5");
+    schema::parse_model(&ok).unwrap();
 }

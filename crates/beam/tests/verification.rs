@@ -9,6 +9,18 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
 
+/// One row of docs/validation.md: scripts/validation.py collects these lines from the test output.
+fn validation(check: &str, reference: &str, result: String, tolerance: &str, test: &str) {
+    println!("VALIDATION|beam|{check}|{reference}|{result}|{tolerance}|beam/tests/verification.rs::{test}");
+}
+
+fn worst(a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| rel(*x, *y))
+        .fold(0.0, f64::max)
+}
+
 /// Roots of cos(x) cosh(x) = 1 (free-free Euler-Bernoulli beam), by bisection near (2n + 1) pi / 2.
 fn free_free_roots(n: usize) -> Vec<f64> {
     (1..=n)
@@ -88,6 +100,19 @@ fn strip_free_free_table_f3() {
     }
     // Rigid modes are zero-frequency relative to the first elastic one.
     assert!(sol.modes[2].omega < 1e-3 * sol.modes[3].omega);
+    validation(
+        "strip 1.044 m free-free, Euler-Bernoulli, first 3 elastic modes (thesis Table F.3)",
+        "analytic (cos x cosh x = 1); thesis 24.13 / 66.51 / 130.39 Hz",
+        format!(
+            "{:.4} / {:.4} / {:.4} Hz; {:.1e} from analytic",
+            fe[0],
+            fe[1],
+            fe[2],
+            worst(&fe[..3], &analytic)
+        ),
+        "1e-3",
+        "strip_free_free_table_f3",
+    );
 }
 
 #[test]
@@ -116,6 +141,21 @@ fn strip_pinned_pinned_table_f3() {
         );
         assert!(rel(m.frequency_hz, thesis[i]) < 1e-3);
     }
+    let fe: Vec<f64> = sol.modes.iter().map(|m| m.frequency_hz).collect();
+    let analytic: Vec<f64> = (1..=3).map(|n| (n as f64 * PI).powi(2) * c).collect();
+    validation(
+        "strip pinned-pinned, Euler-Bernoulli, first 3 modes",
+        "(n pi)^2 / (2 pi L^2) sqrt(EI / rho A); thesis 10.64 / 42.57 / 95.79 Hz",
+        format!(
+            "{:.4} / {:.4} / {:.4} Hz; {:.1e}",
+            fe[0],
+            fe[1],
+            fe[2],
+            worst(&fe, &analytic)
+        ),
+        "1e-3",
+        "strip_pinned_pinned_table_f3",
+    );
 }
 
 #[test]
@@ -204,6 +244,19 @@ fn thick_simply_supported_timoshenko_closed_form() {
             rel(eb[n], exact[n])
         );
     }
+    validation(
+        "thick simply supported beam, L/h = 5, Timoshenko, first 3 bending modes",
+        "Timoshenko frequency equation with rotary inertia",
+        format!(
+            "{:.1e} (Euler-Bernoulli {:+.0} / {:+.0} / {:+.0} %)",
+            worst(&timo, &exact),
+            100.0 * (eb[0] / exact[0] - 1.0),
+            100.0 * (eb[1] / exact[1] - 1.0),
+            100.0 * (eb[2] / exact[2] - 1.0)
+        ),
+        "5e-3",
+        "thick_simply_supported_timoshenko_closed_form",
+    );
 }
 
 #[test]
@@ -240,6 +293,13 @@ fn cantilever_uniform_load_tip_deflection_and_root_forces() {
         .unwrap()
         .1;
     assert!(rel(rw, -q * l) < 1e-9);
+    validation(
+        "cantilever under uniform load, Timoshenko, tip deflection",
+        "q L^4 / (8 EI) + q L^2 / (2 kappa G A)",
+        format!("{:.6} mm; {:.1e}", tip * 1e3, rel(tip, exact)),
+        "1e-3",
+        "cantilever_uniform_load_tip_deflection_and_root_forces",
+    );
 }
 
 fn monopile() -> BeamProperties {
@@ -286,6 +346,13 @@ fn monopile_on_middle_saddle_hand_calculation() {
     // The saddle carries the whole weight: spring force = q L (compression positive).
     assert!(rel(sol.spring_forces[0], q * l) < 1e-9);
     assert!(rel(w(37.0), -q * l / k) < 1e-9);
+    validation(
+        "74 m monopile resting on the middle saddle only, end deflection",
+        "two cantilevers L/2: q a^4 / (8 EI) + q a^2 / (2 kappa G A); thesis' beam tool 12 mm",
+        format!("{:.4} mm; {:.1e}", fe * 1e3, rel(fe, hand)),
+        "1e-3",
+        "monopile_on_middle_saddle_hand_calculation",
+    );
 }
 
 /// Three saddles at 0.2 / 0.5 / 0.8 L on a rigid deck, by the force method: the middle reaction R2 is the
@@ -326,6 +393,19 @@ fn monopile_three_saddles_force_method() {
         "{} {} vs {r1}",
         f[0],
         f[2]
+    );
+    validation(
+        "monopile on three saddles (0.2/0.5/0.8 L, 1.1 GN/m, rigid deck), reactions",
+        "force method with the saddle flexibilities",
+        format!(
+            "{:.1} / {:.1} / {:.1} kN; {:.1e}",
+            f[0] / 1e3,
+            f[1] / 1e3,
+            f[2] / 1e3,
+            rel(f[1], r2).max(rel(f[0], r1))
+        ),
+        "1e-3",
+        "monopile_three_saddles_force_method",
     );
     // Stress consistent with M c / I at the section of the largest moment.
     let e = sol

@@ -94,7 +94,7 @@ pub fn run(args: &HbmArgs) -> Result<(), CliError> {
         .map_err(to_cli);
     bar.finish_and_clear();
     let branch = branch?;
-    std::fs::write(&args.out, branch_csv(&branch))
+    shipcargo_store::write_text_atomic(&args.out, &branch_csv(&branch))
         .map_err(|e| CliError::failed(format!("hbm: cannot write {}: {e}", args.out.display())))?;
     let note = branch.termination.message();
     if args.json {

@@ -212,6 +212,7 @@ fn harmonic_balance_orbit_is_kept_by_newmark() {
         }
         (hi, lo)
     };
+    let (mut worst_force, mut worst_open) = (0.0f64, 0.0f64);
     for (s, hbm) in model.saddles.iter().zip(&r.saddles) {
         let (ic, ih) = (local[s.cargo_w].unwrap(), local[s.hull_w].unwrap());
         let f: Vec<f64> = hist[..steps]
@@ -257,5 +258,10 @@ fn harmonic_balance_orbit_is_kept_by_newmark() {
             s.name,
             hbm.open_fraction
         );
+        worst_force = worst_force.max(emax.abs()).max(emin.abs());
+        worst_open = worst_open.max((open - hbm.open_fraction).abs());
     }
+    println!(
+        "VALIDATION|coupled|box hull with a pile on three saddles, frozen hydro, 2.5 m waves, the saddles lifting off, H = 40|Newmark (T/2048) on the same equations, started on the HBM orbit|low-pass force extremes {worst_force:.1e} of the range; open fractions {worst_open:.3} apart|5e-3; 0.02|coupled/tests/newmark.rs::harmonic_balance_orbit_is_kept_by_newmark"
+    );
 }

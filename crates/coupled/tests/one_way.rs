@@ -75,6 +75,10 @@ fn heaving_deck_accelerates_the_cargo_as_a_rigid_body() {
     let want = -mass * omega * omega * z;
     println!("sum of dynamic saddle forces {total:.6e} N vs -m w^2 Z = {want:.6e} N");
     assert!((total.re / want - 1.0).abs() < 2e-3 && total.im.abs() < 1e-3 * want.abs());
+    println!(
+        "VALIDATION|coupled|one-way, every saddle base heaving Z cos(omega t) at 0.6 rad/s|rigid cargo: the dynamic saddle forces sum to -m omega^2 Z|{:.1e}|2e-3|coupled/tests/one_way.rs::heaving_deck_accelerates_the_cargo_as_a_rigid_body",
+        (total.re / want - 1.0).abs()
+    );
     // the static forces still carry the weight
     let s: f64 = r.static_saddles.iter().map(|s| s.1 * 4.0).sum();
     assert!((s / (mass * 9.81) - 1.0).abs() < 1e-9);
@@ -152,4 +156,10 @@ fn one_way_and_two_way_converge_as_the_hull_stiffens() {
     }
     assert!(diffs[1] < diffs[0] && diffs[2] < diffs[1], "{diffs:?}");
     assert!(diffs[2] < 0.02, "{diffs:?}");
+    println!(
+        "VALIDATION|coupled|one-way vs two-way, linear, hull EI and GA x 1 / 30 / 1000|the two must converge as the hull stiffens|first-harmonic saddle forces {:.1} % / {:.2} % / {:.2} % apart|decreasing, < 2 %|coupled/tests/one_way.rs::one_way_and_two_way_converge_as_the_hull_stiffens",
+        100.0 * diffs[0],
+        100.0 * diffs[1],
+        100.0 * diffs[2]
+    );
 }

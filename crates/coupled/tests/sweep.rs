@@ -91,6 +91,10 @@ fn frequency_sweep_points_solve_their_own_sea_state() {
         worst = worst.max(d);
     }
     assert!(worst < 1e-6, "sweep points vs single runs: {worst}");
+    println!(
+        "VALIDATION|coupled|two-way base case swept 0.4-1.0 rad/s at 4.5 m ({} points, {lift} with the middle saddle open), the wave load evaluated along the branch|single runs at the points' frequencies (fixed excitation, independent Newton)|{worst:.1e}|1e-6|coupled/tests/sweep.rs::frequency_sweep_points_solve_their_own_sea_state",
+        s.points.len()
+    );
 }
 
 #[test]
@@ -383,6 +387,11 @@ fn unstable_orbits_past_the_fold_are_left_by_newmark_and_stable_ones_kept() {
     let measured = (left[9] / left[3]).powf(1.0 / 6.0);
     println!("growth per period: Newmark {measured:.3}, Hill {per_period:.3}");
     assert!((measured / per_period - 1.0).abs() < 0.1);
+    println!(
+        "VALIDATION|coupled|one-way pile on heaving saddle bases: lift-off softens the resonance, fold at {:.2} rad/s; the orbit past it started in Newmark (penalty springs impose the deck)|Hill's leading Floquet multiplier per period; the stable orbit kept|growth {measured:.3} vs {per_period:.3} per period; stable orbit kept to {:.0e}|10 %; 5e-2|coupled/tests/sweep.rs::unstable_orbits_past_the_fold_are_left_by_newmark_and_stable_ones_kept",
+        fold.omega,
+        kept.iter().cloned().fold(0.0, f64::max)
+    );
     assert!(left.last().unwrap() > &(10.0 * kept.last().unwrap()));
 }
 

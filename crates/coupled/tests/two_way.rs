@@ -81,6 +81,11 @@ fn static_saddle_forces_carry_the_cargo_weight() {
             pile_weight()
         );
         assert!((total / pile_weight() - 1.0).abs() < 1e-9, "{total}");
+        println!(
+            "VALIDATION|coupled|two-way base-case static saddle forces, {}|sum = the piles' weight|{:.1e}|1e-9|coupled/tests/two_way.rs::static_saddle_forces_carry_the_cargo_weight",
+            if linear { "linear variant" } else { "nonlinear" },
+            (total / pile_weight() - 1.0).abs()
+        );
         assert!(r.static_saddles.iter().all(|(_, f)| *f > 0.0));
         // One pile's bending stress is its moment times c / I of one tube.
         let c = &r.cargo[0];
@@ -117,6 +122,10 @@ fn closed_contacts_give_the_linear_variant() {
         diff / scale
     );
     assert!(diff < 1e-8 * scale);
+    println!(
+        "VALIDATION|coupled|two-way nonlinear model while every contact stays closed (2 cm waves)|direct complex solve of the linear variant|{:.1e}|1e-8|coupled/tests/two_way.rs::closed_contacts_give_the_linear_variant",
+        diff / scale
+    );
     for (a, b) in nl.saddles.iter().zip(&li.saddles) {
         assert!((a.force_max - b.force_max).abs() < 1e-6 * b.force_max.abs());
     }
@@ -209,6 +218,9 @@ fn a_vanishing_cargo_leaves_the_hull_alone() {
         "two-way hull with a vanishing cargo vs the hull alone: heave {eh:.2e}, pitch {ep:.2e}"
     );
     assert!(eh < 1e-4 && ep < 1e-4);
+    println!(
+        "VALIDATION|coupled|two-way with the cargo's density and stiffness / 1e6: hull heave and pitch at 0.6 rad/s|the hull alone (vessel crate RAO)|{eh:.1e} / {ep:.1e}|1e-4|coupled/tests/two_way.rs::a_vanishing_cargo_leaves_the_hull_alone"
+    );
 }
 
 #[test]

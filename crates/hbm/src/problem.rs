@@ -206,6 +206,69 @@ fn czero() -> C64 {
     C64::new(0.0, 0.0)
 }
 
+/// Environment variable with the memory limit, in GB, of one harmonic balance problem.
+pub const MAX_MEMORY_VAR: &str = "SHIPCARGO_MAX_MEMORY_GB";
+
+/// Default memory limit of one problem, GB: half of a 24 GB machine.
+pub const DEFAULT_MAX_MEMORY_GB: f64 = 12.0;
+
+/// Most AFT samples per period (a typo such as samples = 1e9 must not allocate gigabytes of FFT buffers).
+pub const MAX_SAMPLES: usize = 1 << 22;
+
+fn max_memory_bytes() -> f64 {
+    std::env::var(MAX_MEMORY_VAR)
+        .ok()
+        .and_then(|v| v.trim().parse::<f64>().ok())
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .unwrap_or(DEFAULT_MAX_MEMORY_GB)
+        * 1e9
+}
+
+/// Memory estimate of a problem before anything is allocated: per harmonic the factorisation (a few times
+/// the pattern's entries, complex) and the receptances Y_k, H_k and their derivatives; the dense Newton
+/// Jacobian of the formulation (and of the full one for dense Hill stability, not counted here).
+fn check_size(
+    settings: &HbmSettings,
+    free: usize,
+    elements: usize,
+    nnz: usize,
+) -> Result<(), HbmError> {
+    if settings.samples > MAX_SAMPLES {
+        return Err(HbmError::input(
+            "hbm.samples",
+            format!(
+                "{} samples per period exceed the limit {MAX_SAMPLES}",
+                settings.samples
+            ),
+        ));
+    }
+    let h = settings.harmonics as f64;
+    let (nc, ne) = (free as f64, elements as f64);
+    let per_harmonic = 16.0 * (8.0 * nnz as f64 + 2.0 * nc * (ne + 1.0) + 2.0 * ne * ne);
+    let unknowns = (2.0 * h + 1.0)
+        * match settings.formulation {
+            Formulation::Condensed => ne,
+            Formulation::Full => nc,
+        };
+    let bytes = (h + 1.0) * per_harmonic + 8.0 * unknowns * unknowns;
+    let limit = max_memory_bytes();
+    if bytes > limit {
+        return Err(HbmError::input(
+            "hbm.harmonics",
+            format!(
+                "{} harmonics with {free} free DOFs and {elements} nonlinear elements ({:?} formulation, {:.1e} \
+                 unknowns) need about {:.1} GB; the limit is {:.1} GB (set {MAX_MEMORY_VAR} to raise it)",
+                settings.harmonics,
+                settings.formulation,
+                unknowns,
+                bytes / 1e9,
+                limit / 1e9
+            ),
+        ));
+    }
+    Ok(())
+}
+
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
@@ -250,6 +313,12 @@ impl HbmProblem {
         if settings.harmonics == 0 {
             return Err(HbmError::input("hbm.harmonics", "must be at least 1"));
         }
+        check_size(
+            &settings,
+            n.saturating_sub(imposed_dofs.len()),
+            elements.len(),
+            linear.pattern().row_idx().len(),
+        )?;
         let basis = FourierBasis::new(settings.harmonics, settings.samples)?;
         let mut imposed = imposed_dofs.to_vec();
         imposed.sort_unstable();

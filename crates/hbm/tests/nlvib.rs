@@ -138,6 +138,12 @@ fn duffing_peak_and_folds_match_nlvib() {
         peak.value, peak.omega
     );
     assert!(rel(peak.value, ra) < 1e-3 && rel(peak.omega, rw) < 1e-3);
+    println!(
+        "VALIDATION|hbm|Duffing oscillator (NLvib example 1): refined peak amplitude and frequency, {} folds|NLvib (MATLAB) run of the same system|{:.1e} / {:.1e}|1e-3|hbm/tests/nlvib.rs::duffing_peak_and_folds_match_nlvib",
+        branch.folds.len(),
+        rel(peak.value, ra),
+        rel(peak.omega, rw)
+    );
     // hardening Duffing: two turning points, the upper one right at the peak, and stability changes there
     assert_eq!(branch.folds.len(), 2, "{:?}", branch.folds);
     assert!(rel(branch.folds[0].omega, rw) < 1e-2);
@@ -182,6 +188,13 @@ fn two_dof_cubic_peaks_match_nlvib() {
             );
             assert!(rel(peak.value, ra) < 1e-3, "{name} amplitude");
             assert!(rel(peak.omega, rw) < 1e-3, "{name} frequency");
+            if *name == "a_fund_dof1" {
+                println!(
+                    "VALIDATION|hbm|2-DOF cubic oscillator (NLvib example 2), {formulation:?} formulation: peak of DOF 1|NLvib|{:.1e} / {:.1e}|1e-3|hbm/tests/nlvib.rs::two_dof_cubic_peaks_match_nlvib",
+                    rel(peak.value, ra),
+                    rel(peak.omega, rw)
+                );
+            }
         }
         assert!(branch.folds.len() >= 2, "{:?}", branch.folds);
         check_polished_points(&p, &polished("02_2dof_cubic_hb_polished.csv"));

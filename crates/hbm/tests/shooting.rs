@@ -251,6 +251,9 @@ fn verdicts_agree_with_shooting_on_the_contact_example() {
     assert!(compared >= 35);
     assert!(bad.iter().all(|&w| w > 1.22 && w < 1.27), "{bad:?}");
     assert!(agree + 5 >= compared, "{agree} of {compared}");
+    println!(
+        "VALIDATION|hbm|Hill stability verdicts along the 2-DOF contact branch|shooting (Floquet multipliers of the time-integrated monodromy matrix)|{agree} of {compared} agree (the rest on the bent peak, 1.22-1.27 rad/s)|all but 5|hbm/tests/shooting.rs::verdicts_agree_with_shooting_on_the_contact_example"
+    );
 }
 
 #[test]

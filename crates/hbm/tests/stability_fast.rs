@@ -77,6 +77,10 @@ fn fast_hill_equals_dense_hill_on_the_two_dof_contact_examples() {
             dense.timings.stability_s
         );
         assert!(n_unstable > 10);
+        println!(
+            "VALIDATION|hbm|reduced-basis shift-invert Hill vs dense Hill, {name}: {} points, {n_unstable} unstable|dense Hill matrix on all free DOFs|same verdicts and stability changes; critical exponents to {worst:.1e}|1e-9 omega|hbm/tests/stability_fast.rs::fast_hill_equals_dense_hill_on_the_two_dof_contact_examples",
+            fast.points.len()
+        );
     }
     // The NLvib example passes fold, period-doubling and Neimark-Sacker regions.
     let sp = spec("hbm-2dof-nlvib-unilateral.toml");

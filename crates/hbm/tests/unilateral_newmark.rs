@@ -85,6 +85,7 @@ fn hbm_matches_newmark_on_both_sides_of_the_folds() {
     println!("folds between {f_lo} and {f_hi}");
     let nm = newmark_system(&spec);
     let mut compared = 0;
+    let mut worst = 0.0f64;
     // below the lower fold, inside the hysteresis band (both stable branches), above the upper fold
     for omega in [0.90, 1.04, 0.5 * (f_lo + f_hi), 1.22, 1.32] {
         let sols = solutions_at(&branch, omega);
@@ -125,6 +126,7 @@ fn hbm_matches_newmark_on_both_sides_of_the_folds() {
                 let nm_peak = tail.iter().fold(0.0f64, |m, q| m.max(q[i].abs()));
                 let r = (nm_peak - pk[i]).abs() / pk[i];
                 println!("omega {omega:.4} stable={stable} dof {}: HBM peak {:.6} Newmark {:.6} ({:.2e})", i + 1, pk[i], nm_peak, r);
+                worst = worst.max(r);
                 assert!(
                     r < 0.01,
                     "omega {omega} dof {}: HBM {} vs Newmark {}",
@@ -137,6 +139,9 @@ fn hbm_matches_newmark_on_both_sides_of_the_folds() {
         }
     }
     assert!(compared >= 5, "compared only {compared} stable solutions");
+    println!(
+        "VALIDATION|hbm|2-DOF unilateral contact, H = 21: peaks of {compared} stable orbits below, inside and above the hysteresis band|Newmark (average acceleration, T/2048, 250 periods from the perturbed orbit)|{worst:.1e}|1e-2|hbm/tests/unilateral_newmark.rs::hbm_matches_newmark_on_both_sides_of_the_folds"
+    );
 }
 
 #[test]
@@ -268,4 +273,9 @@ fn orbit_that_hill_calls_unstable_is_left_by_newmark() {
         pk[1], nm_peak
     );
     assert!((nm_peak - pk[1]).abs() / pk[1] > 0.01);
+    println!(
+        "VALIDATION|hbm|orbit Hill calls unstable (Neimark-Sacker, 0.98 rad/s): Newmark from the orbit drifts away|Newmark; dense vs reduced Hill|peak {:.1} % off the orbit; critical Re equal to {:.0e}|> 1 % drift; 1e-9|hbm/tests/unilateral_newmark.rs::orbit_that_hill_calls_unstable_is_left_by_newmark",
+        100.0 * (nm_peak - pk[1]).abs() / pk[1],
+        (fast.critical.0 - st.critical.0).abs()
+    );
 }

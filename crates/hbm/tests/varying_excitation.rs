@@ -169,6 +169,10 @@ fn frequency_sweep_of_an_unbalance_follows_its_receptance() {
         worst = worst.max((pt.amplitude[0] - exact).abs() / exact);
     }
     assert!(worst < 1e-8, "amplitude vs receptance: worst {worst}");
+    println!(
+        "VALIDATION|hbm|frequency sweep with an excitation that varies with omega (unbalance m e omega^2), {} points|closed-form receptance|{worst:.1e}|1e-8|hbm/tests/varying_excitation.rs::frequency_sweep_of_an_unbalance_follows_its_receptance",
+        branch.points.len()
+    );
     // the sweep crosses the resonance sqrt(k/m) = 2 rad/s
     let wn = (k / m).sqrt();
     assert!(

@@ -41,6 +41,7 @@ fn box_in_waves_heave_variant_implies_the_froude_krylov_pitch_moment() {
     let (l, b, t) = (150.0, 36.0, 6.0);
     // 21 stations as in the thesis; short waves are integrated on sub-intervals, not at the stations
     let st = box_stations(21, l, b, t);
+    let mut worst = 0.0f64;
     for &omega in &[0.1, 0.3, 0.6, 0.9, 1.2, 2.0] {
         for &beta in &[std::f64::consts::PI, 0.0, 2.0] {
             let k = wave_number(omega, WaterDepth::Infinite, G).unwrap();
@@ -66,6 +67,9 @@ fn box_in_waves_heave_variant_implies_the_froude_krylov_pitch_moment() {
             );
             assert!((d.heave_force - f3).norm() < tol * f3.norm());
             let scale = RHO * G * b * l * l;
+            worst = worst
+                .max((d.amplitude / (RHO * G) - 1.0).abs())
+                .max((d.pitch_moment - f5).norm() / scale);
             assert!(
                 (d.pitch_moment - f5).norm() < tol * scale,
                 "w {omega} beta {beta}: {} vs {f5}",
@@ -108,6 +112,9 @@ fn box_in_waves_heave_variant_implies_the_froude_krylov_pitch_moment() {
             }
         }
     }
+    println!(
+        "VALIDATION|hydro|heave-matched pressure distribution on a box barge, 0.1-2 rad/s, three headings (thesis eq. E.9-E.10)|the Froude-Krylov pressure rho g and pitch moment in closed form|{worst:.1e}|1e-9|hydro/tests/pressure_box.rs::box_in_waves_heave_variant_implies_the_froude_krylov_pitch_moment"
+    );
 }
 
 #[test]

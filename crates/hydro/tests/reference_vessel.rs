@@ -97,6 +97,10 @@ fn wamit_files_agree_with_the_dump_to_1e6() {
         worst[0], worst[1], worst[2], worst[3]
     );
     assert!(worst.iter().all(|w| *w < 1e-6), "{worst:?}");
+    println!(
+        "VALIDATION|hydro|reference vessel WAMIT files read back (A, B, C, X)|Capytaine's own dump of the same run|{:.1e} / {:.1e} / {:.1e} / {:.1e}|1e-6|hydro/tests/reference_vessel.rs::wamit_files_agree_with_the_dump_to_1e6",
+        worst[0], worst[1], worst[2], worst[3]
+    );
 }
 
 /// C33 = rho g A_wp, C35 = -rho g int x b dx, C55 = rho g (I_wp + V (z_B - z_G)) with the waterplane from
@@ -136,6 +140,12 @@ fn hydrostatics_match_hand_formulas() {
     println!("C33/hand {r33:.5}, C35/hand {r35:.5}, C55/hand {r55:.5}");
     assert!((r33 - 1.0).abs() < 5e-3 && (r55 - 1.0).abs() < 5e-3 && (r35 - 1.0).abs() < 1e-2);
     assert!((c[2][4] - c[4][2]).abs() < 1e-9 * c[4][4]);
+    println!(
+        "VALIDATION|hydro|reference vessel hydrostatics C33, C35, C55|rho g A_wp, -rho g int x b, rho g (I_wp + V (z_B - z_G)) from the station table|{:.1e} / {:.1e} / {:.1e}|5e-3 / 1e-2 / 5e-3 (trapezoid on 43 stations)|hydro/tests/reference_vessel.rs::hydrostatics_match_hand_formulas",
+        (r33 - 1.0).abs(),
+        (r35 - 1.0).abs(),
+        (r55 - 1.0).abs()
+    );
 }
 
 /// Long waves on the real hull: heave RAO -> 1, pitch RAO -> i k cos(beta), with the dump's mass matrix.
@@ -194,4 +204,8 @@ fn reference_vessel_long_wave_raos() {
         "{heave_err:?} {pitch_err:?}"
     );
     assert!(heave_err[0] < heave_err[3] && pitch_err[0] < pitch_err[3]);
+    println!(
+        "VALIDATION|hydro|reference vessel rigid-body RAO in long waves (0.1 rad/s)|heave -> 1, pitch -> i k cos(beta)|{:.1e} / {:.1e}|3e-2, decreasing with omega|hydro/tests/reference_vessel.rs::reference_vessel_long_wave_raos",
+        heave_err[0], pitch_err[0]
+    );
 }

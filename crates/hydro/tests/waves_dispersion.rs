@@ -54,17 +54,22 @@ fn bisection(omega: f64, h: f64) -> f64 {
 
 #[test]
 fn agrees_with_independent_bisection() {
+    let mut worst = 0.0f64;
     for &h in &[1.0, 12.0, 30.0, 250.0] {
         for i in 1..=40 {
             let omega = 0.05 * i as f64;
             let k = wave_number(omega, WaterDepth::Finite(h), G).unwrap();
             let kb = bisection(omega, h);
+            worst = worst.max((k - kb).abs() / kb);
             assert!(
                 (k - kb).abs() / kb < 1e-13,
                 "h = {h}, w = {omega}: {k} vs bisection {kb}"
             );
         }
     }
+    println!(
+        "VALIDATION|hydro|finite-depth dispersion omega^2 = g k tanh(k h), h 1-250 m, 0.05-2 rad/s|independent bisection|{worst:.1e}|1e-13|hydro/tests/waves_dispersion.rs::agrees_with_independent_bisection"
+    );
 }
 
 #[test]

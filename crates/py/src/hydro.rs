@@ -338,7 +338,7 @@ impl PyHydro {
             .is_some_and(|e| e.eq_ignore_ascii_case("json"))
         {
             let text = self.db.to_json().map_err(|e| hydro_error(e, "database"))?;
-            std::fs::write(&path, text).map_err(|e| crate::errors::file_error(&shown, e))
+            shipcargo_store::write_text_atomic(&path, &text).map_err(|e| store_error(e, &shown))
         } else {
             shipcargo_store::save_hydro_database(&path, &self.db)
                 .map_err(|e| store_error(e, &shown))

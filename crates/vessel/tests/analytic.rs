@@ -62,6 +62,7 @@ fn wet_bending_frequencies_of_a_uniform_floating_beam() {
     ];
     let modes = v.modes(5, ModeKind::Frozen(1.0)).unwrap();
     let rigid = (c / (m + a)).sqrt();
+    let mut worst = 0.0f64;
     for mode in &modes[..2] {
         let e = mode.omega / rigid - 1.0;
         println!(
@@ -79,7 +80,11 @@ fn wet_bending_frequencies_of_a_uniform_floating_beam() {
             mode.index, mode.omega, want, e
         );
         assert!(e.abs() < 1e-3, "mode {}: {e}", mode.index);
+        worst = worst.max(e.abs());
     }
+    println!(
+        "VALIDATION|vessel|uniform floating free-free beam with added mass: first 3 wet bending modes|omega^2 = (EI k^4 + rho g b) / (m + a)|{worst:.1e}|1e-3|vessel/tests/analytic.rs::wet_bending_frequencies_of_a_uniform_floating_beam"
+    );
     // Dry modes carry no added mass.
     let dry = v.modes(3, ModeKind::Dry).unwrap();
     let want = ((ei * (roots[0] / l).powi(4) + c) / m).sqrt();
@@ -132,6 +137,11 @@ fn floating_beam_under_a_point_load_matches_hetenyi() {
             -sw.deflection[mid], w, sw.moment[mid], m
         );
         assert!(ew.abs() < 5e-3 && em.abs() < 5e-3);
+        println!(
+            "VALIDATION|vessel|floating beam under a midship point load, lambda L = {lam_l}|Hetenyi (1946), beam on an elastic foundation|w {:.1e}, M {:.1e}|5e-3|vessel/tests/analytic.rs::floating_beam_under_a_point_load_matches_hetenyi",
+            ew.abs(),
+            em.abs()
+        );
     }
 }
 

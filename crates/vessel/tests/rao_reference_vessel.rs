@@ -57,6 +57,13 @@ fn stiff_hull_with_two_moment_load_reproduces_the_database_rao() {
     );
     assert!(ha < 0.01 && hp < 1.0, "heave misses by {ha} / {hp} deg");
     assert!(pa < 0.01 && pp < 1.0, "pitch misses by {pa} / {pp} deg");
+    println!(
+        "VALIDATION|vessel|reference vessel hull 1000x stiffer, fitted radiation and hydrostatics, pressure-both load, heave and pitch RAO 0.2-1.5 rad/s|the database's rigid-body RAO|heave {:.2} % / {:.2} deg, pitch {:.2} % / {:.2} deg|1 % / 1 deg|vessel/tests/rao_reference_vessel.rs::stiff_hull_with_two_moment_load_reproduces_the_database_rao",
+        100.0 * ha,
+        hp,
+        100.0 * pa,
+        pp
+    );
 }
 
 #[test]
@@ -74,6 +81,11 @@ fn single_moment_pressure_variants_miss_the_database_rao() {
         // The unmatched moment is off by tens of percent somewhere in the band (the thesis' failure).
         let other = 1 - matched;
         assert!(m[other].0 > 0.1, "{variant}: {m:?}");
+        println!(
+            "VALIDATION|vessel|the same with the thesis' single-moment load {variant} (its fig. E.20/E.22)|the database's rigid-body RAO (must miss)|misses by {:.0} % in {}|> 10 %|vessel/tests/rao_reference_vessel.rs::single_moment_pressure_variants_miss_the_database_rao",
+            100.0 * m[other].0,
+            ["heave", "pitch"][other]
+        );
     }
 }
 
@@ -115,4 +127,7 @@ fn what_is_left_is_the_databases_own_asymmetry() {
     }
     println!("stiff hull vs symmetrised database RAO: {worst:.2e}");
     assert!(worst < 1e-3, "{worst}");
+    println!(
+        "VALIDATION|vessel|stiff hull RAO vs the database's RAO with symmetrised (3,5)/(5,3) coefficients|database rigid-body equations, reciprocal|{worst:.1e}|1e-3|vessel/tests/rao_reference_vessel.rs::what_is_left_is_the_databases_own_asymmetry"
+    );
 }
