@@ -247,6 +247,18 @@ impl SystemSpec {
         }
         check_square("stiffness", &self.system.stiffness, n, true)?;
         check_square("mass", &self.system.mass, n, true)?;
+        // a negative diagonal entry makes the mass matrix indefinite: kinetic energy below zero
+        for (i, row) in self.system.mass.iter().enumerate() {
+            if row[i] < 0.0 {
+                return Err(HbmError::input(
+                    format!("system.mass[{i}][{i}]"),
+                    format!(
+                        "{} is negative: a mass matrix must be positive semi-definite",
+                        row[i]
+                    ),
+                ));
+            }
+        }
         if let Some(d) = &self.system.damping {
             check_square("damping", d, n, false)?;
         }

@@ -26,11 +26,11 @@ pub enum HydroError {
     #[error("invalid hydrodynamic database: {0}")]
     Invalid(String),
     /// A frequency outside the tabulated range was requested without an extrapolation rule.
-    #[error("omega = {omega} rad/s is outside the tabulated range [{min}, {max}] rad/s (no extrapolation allowed)")]
+    #[error("omega = {omega} rad/s is outside the tabulated range [{min:.6}, {max:.6}] rad/s (no extrapolation allowed)")]
     OutOfRange { omega: f64, min: f64, max: f64 },
     /// A heading that is not in the database was requested.
     #[error(
-        "heading {heading} rad ({deg:.3} deg) is not in the database (available: {available})"
+        "heading {heading:.6} rad ({deg:.3} deg) is not in the database (available: {available})"
     )]
     UnknownHeading {
         heading: f64,

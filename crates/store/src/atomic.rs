@@ -31,6 +31,22 @@ fn temp_path(path: &Path) -> Result<PathBuf> {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
+    // Name the destination, not the temporary file, when its directory is not there.
+    if !dir.is_dir() {
+        return Err(io_err(
+            path,
+            std::io::Error::new(
+                std::io::ErrorKind::NotFound,
+                format!("the directory {} does not exist", dir.display()),
+            ),
+        ));
+    }
+    if path.is_dir() {
+        return Err(io_err(
+            path,
+            std::io::Error::new(std::io::ErrorKind::IsADirectory, "is a directory"),
+        ));
+    }
     let n = COUNTER.fetch_add(1, Ordering::Relaxed);
     Ok(dir.join(format!(
         ".{}.{}-{}.tmp",
