@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from typing import Any
 
 import numpy as np
@@ -14,14 +15,18 @@ def jsonable(value: Any, argument: str) -> Any:
     """Converts numpy arrays/scalars and nested containers into JSON-ready Python objects, dropping
     ``None`` values of dicts (absent optional fields)."""
     if isinstance(value, dict):
-        return {str(k): jsonable(v, f"{argument}.{k}") for k, v in value.items() if v is not None}
+        return {str(k): jsonable(v, f"{argument}.{k}" if argument else str(k))
+                for k, v in value.items() if v is not None}
     if isinstance(value, (list, tuple)):
         return [jsonable(v, f"{argument}[{i}]") for i, v in enumerate(value)]
     if isinstance(value, np.ndarray):
         if np.iscomplexobj(value):
             raise InputError(f"{argument}: complex values are not accepted here", argument)
-        return value.tolist()
-    if isinstance(value, (np.floating,)):
+        return jsonable(value.tolist(), argument)
+    if isinstance(value, (np.floating, float)) and not isinstance(value, bool):
+        if not math.isfinite(value):
+            # JSON has no NaN or infinity: name the field here rather than fail on a parser message
+            raise InputError(f"{argument}: {float(value)} is not a finite number", argument)
         return float(value)
     if isinstance(value, (np.integer,)):
         return int(value)
@@ -33,8 +38,9 @@ def jsonable(value: Any, argument: str) -> Any:
 
 
 def dumps(value: Any, argument: str) -> str:
-    # allow_nan=False would reject NaN with a generic message; the Rust validation names the field.
-    return json.dumps(jsonable(value, argument))
+    # non-finite numbers are refused by jsonable with the field's name
+    # the fields of a table are named from its keys (beam[0].length, system.mass[0][0])
+    return json.dumps(jsonable(value, "" if isinstance(value, dict) else argument), allow_nan=False)
 
 
 def matrix(value: Any, argument: str) -> np.ndarray:

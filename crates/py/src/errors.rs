@@ -145,3 +145,33 @@ pub fn beam_solve_error(e: SolveError, argument: &str) -> PyErr {
 pub fn json_error(argument: &str, e: serde_json::Error) -> PyErr {
     input_error(argument, format!("{argument}: {e}"))
 }
+
+/// One call of a Python progress callback from a long computation running without the GIL: takes the GIL,
+/// stops on Ctrl-C (the KeyboardInterrupt is kept in `raised`), fills the info dict with `fill` and calls
+/// `progress(info)`; returns false (stop) when the callback returns False or raises (kept in `raised`).
+pub fn report_progress(
+    progress: &Option<Py<PyAny>>,
+    raised: &mut Option<PyErr>,
+    fill: impl FnOnce(&Bound<'_, PyDict>) -> PyResult<()>,
+) -> bool {
+    Python::attach(|py| {
+        if let Err(e) = py.check_signals() {
+            *raised = Some(e);
+            return false;
+        }
+        let Some(f) = progress else { return true };
+        let call = || -> PyResult<bool> {
+            let d = PyDict::new(py);
+            fill(&d)?;
+            let r = f.bind(py).call1((d,))?;
+            Ok(r.is_none() || r.is_truthy()?)
+        };
+        match call() {
+            Ok(go_on) => go_on,
+            Err(e) => {
+                *raised = Some(e);
+                false
+            }
+        }
+    })
+}

@@ -371,31 +371,14 @@ pub fn hbm_continue(
     let mut raised: Option<PyErr> = None;
     let result = py.detach(|| {
         let mut cb = |p: &shipcargo_hbm::Progress| -> bool {
-            Python::attach(|py| {
-                if let Err(e) = py.check_signals() {
-                    raised = Some(e);
-                    return false;
-                }
-                let Some(f) = &progress else { return true };
-                let call = || -> PyResult<bool> {
-                    let d = PyDict::new(py);
-                    d.set_item("index", p.index)?;
-                    d.set_item("omega", p.point.omega)?;
-                    d.set_item("excitation_scale", p.point.lambda)?;
-                    d.set_item("amplitude", p.point.amplitude.clone())?;
-                    d.set_item("stable", p.point.stable)?;
-                    d.set_item("newton_iterations", p.point.newton_iterations)?;
-                    d.set_item("fraction", p.fraction)?;
-                    let r = f.bind(py).call1((d,))?;
-                    Ok(r.is_none() || r.is_truthy()?)
-                };
-                match call() {
-                    Ok(go_on) => go_on,
-                    Err(e) => {
-                        raised = Some(e);
-                        false
-                    }
-                }
+            crate::errors::report_progress(&progress, &mut raised, |d| {
+                d.set_item("index", p.index)?;
+                d.set_item("omega", p.point.omega)?;
+                d.set_item("excitation_scale", p.point.lambda)?;
+                d.set_item("amplitude", p.point.amplitude.clone())?;
+                d.set_item("stable", p.point.stable)?;
+                d.set_item("newton_iterations", p.point.newton_iterations)?;
+                d.set_item("fraction", p.fraction)
             })
         };
         spec.run(&mut cb)

@@ -122,28 +122,11 @@ impl PyScenario {
         let mut raised: Option<PyErr> = None;
         let result = py.detach(|| {
             let mut cb = |p: &shipcargo_coupled::SweepProgress| -> bool {
-                Python::attach(|py| {
-                    if let Err(e) = py.check_signals() {
-                        raised = Some(e);
-                        return false;
-                    }
-                    let Some(f) = &progress else { return true };
-                    let call = || -> PyResult<bool> {
-                        let d = PyDict::new(py);
-                        d.set_item("index", p.index)?;
-                        d.set_item("omega", p.omega)?;
-                        d.set_item("amplitude", p.amplitude)?;
-                        d.set_item("fraction", p.fraction)?;
-                        let r = f.bind(py).call1((d,))?;
-                        Ok(r.is_none() || r.is_truthy()?)
-                    };
-                    match call() {
-                        Ok(go_on) => go_on,
-                        Err(e) => {
-                            raised = Some(e);
-                            false
-                        }
-                    }
+                crate::errors::report_progress(&progress, &mut raised, |d| {
+                    d.set_item("index", p.index)?;
+                    d.set_item("omega", p.omega)?;
+                    d.set_item("amplitude", p.amplitude)?;
+                    d.set_item("fraction", p.fraction)
                 })
             };
             m.sweep(&settings, &mut cb)
