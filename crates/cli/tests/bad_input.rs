@@ -120,13 +120,13 @@ fn cases() -> Vec<Case> {
             let b = text("data/examples/monopile-three-saddles.toml");
             let start = b.find("[[beam]]").unwrap();
             let end = b.find("[[spring]]").unwrap();
-            t.extend_from_slice(b[start..end].as_bytes());
+            t.extend_from_slice(&b.as_bytes()[start..end]);
             t
         }),
         st("no [[beam]] at all", b"gravity = 9.81\n".to_vec()),
         st("mechanism: no supports or springs", {
             let b = text("data/examples/monopile-three-saddles.toml");
-            b[..b.find("[[spring]]").unwrap()].as_bytes().to_vec()
+            b.as_bytes()[..b.find("[[spring]]").unwrap()].to_vec()
         }),
         st(
             "truncated file (unterminated string)",
