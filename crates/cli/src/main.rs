@@ -10,6 +10,7 @@ mod hbm_cmd;
 mod hydro_cmd;
 mod hydro_fit_cmd;
 mod output;
+mod study_cmd;
 mod vessel_cmd;
 
 use clap::{Parser, Subcommand};
@@ -41,6 +42,8 @@ enum Command {
     Run(coupled_cmd::RunArgs),
     /// Ship-cargo scenario swept over wave frequency or amplitude (continuation with folds and stability).
     Sweep(coupled_cmd::SweepArgs),
+    /// Parametric grid or Monte Carlo study over a scenario: cases in parallel into one resumable HDF5 file.
+    Study(study_cmd::StudyArgs),
     /// Coupled eigenfrequencies of a ship-cargo scenario (contacts closed), with the hull's energy share.
     Modes(coupled_cmd::ModesArgs),
 }
@@ -74,6 +77,7 @@ fn main() -> ExitCode {
         Command::Run(args) => coupled_cmd::run(&args),
         Command::Sweep(args) => coupled_cmd::sweep(&args),
         Command::Modes(args) => coupled_cmd::modes(&args),
+        Command::Study(args) => study_cmd::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,307 @@
+//! `shipcargo study`: a grid over a one-way pile on moving saddle bases, against direct runs of the edited
+//! scenarios; a study killed halfway (SIGKILL) and resumed equals an uninterrupted one; bad study input is
+//! refused before any case runs; a failing case is recorded and the study goes on.
+
+mod common;
+use common::{root, run};
+use std::path::Path;
+
+const PILE: &str = r#"
+mode = "one-way"
+gravity = 9.81
+rayleigh = { alpha = 0.0, beta = 1e-4 }
+[[beam]]
+name = "pile"
+length = 74.0
+element_size = 4.0
+material = { youngs_modulus = 205e9, poisson = 0.3, density = 7850 }
+section = { kind = "tube", diameter = 8.0, thickness = 0.08 }
+
+[[cargo]]
+beam = "pile"
+position = 48.5
+count = 4
+
+[[saddle]]
+name = "S1"
+cargo = "pile"
+at = 14.8
+stiffness = 1.1e9
+damping = 2e6
+
+[[saddle]]
+name = "S2"
+cargo = "pile"
+at = 37.0
+stiffness = 1.1e9
+damping = 2e6
+
+[[saddle]]
+name = "S3"
+cargo = "pile"
+at = 59.2
+stiffness = 1.1e9
+damping = 2e6
+
+[[deck_motion]]
+saddle = "S1"
+cos = 0.002
+[[deck_motion]]
+saddle = "S2"
+cos = -0.002
+[[deck_motion]]
+saddle = "S3"
+cos = 0.002
+
+[waves]
+omega = 20.0
+amplitude = 1.0
+
+[analysis]
+harmonics = 8
+"#;
+
+fn write(dir: &Path, grid: &str) -> std::path::PathBuf {
+    std::fs::write(dir.join("pile.toml"), PILE).unwrap();
+    let p = dir.join("study.toml");
+    std::fs::write(&p, format!("base = \"pile.toml\"\n{grid}")).unwrap();
+    p
+}
+
+const GRID: &str = r#"
+[[grid]]
+path = "saddle.S2.stiffness"
+from = 1.1e8
+to = 1.1e10
+count = 5
+scale = "log"
+
+[[grid]]
+path = "saddle.S2.gap"
+values = [0.0, 0.001, 0.002]
+
+[run]
+linear = [false, true]
+"#;
+
+/// (name, parameters, status, saddle_force_max) of every case, sorted by name.
+fn cases(h5: &Path) -> Vec<(String, String, String, Vec<f64>)> {
+    let py = format!(
+        "import h5py, json\nf = h5py.File({:?})\nfor k in sorted(f['cases']):\n    g = f['cases'][k]\n    v = list(g['saddle_force_max'][()]) if 'saddle_force_max' in g else []\n    print(k, '|', g.attrs['parameters'], '|', g.attrs['status'], '|', json.dumps(v))\n",
+        h5.display().to_string()
+    );
+    let out = std::process::Command::new("python3")
+        .arg("-c")
+        .arg(py)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| {
+            let p: Vec<&str> = l.split(" | ").collect();
+            let v: Vec<f64> = serde_json::from_str(p[3]).unwrap();
+            (p[0].to_string(), p[1].to_string(), p[2].to_string(), v)
+        })
+        .collect()
+}
+
+#[test]
+fn study_cases_equal_direct_runs_and_a_killed_study_resumes_to_the_same_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = write(dir.path(), GRID);
+    let full = dir.path().join("full.h5");
+    let (code, out, err) = run(&[
+        "study",
+        study.to_str().unwrap(),
+        "--out",
+        full.to_str().unwrap(),
+        "--jobs",
+        "2",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("30 cases"), "{out}");
+    let all = cases(&full);
+    assert_eq!(all.len(), 30);
+    assert!(all.iter().all(|c| c.2 == "complete"));
+    // the first grid varies slowest, then the second, then the variant: case 15 = stiffness index 2 (1.1e9,
+    // the middle of the log axis), gap index 1 (1 mm), linear; checked against a direct run of its scenario
+    let (name, params, _, forces) = &all[15];
+    let p: serde_json::Value = serde_json::from_str(params).unwrap();
+    assert_eq!(name, "case-000015");
+    assert_eq!(p["linear"], true);
+    assert_eq!(p["saddle.S2.gap"], 0.001);
+    let k = p["saddle.S2.stiffness"].as_f64().unwrap();
+    assert!((k / 1.1e9 - 1.0).abs() < 1e-12, "{k}");
+    let edited = PILE
+        .replacen(
+            "at = 37.0\nstiffness = 1.1e9",
+            &format!("at = 37.0\nstiffness = {k:e}\ngap = 0.001"),
+            1,
+        )
+        .replacen("mode = \"one-way\"", "mode = \"one-way\"\nlinear = true", 1);
+    std::fs::write(dir.path().join("direct.toml"), &edited).unwrap();
+    let (code, json, err) = run(&[
+        "run",
+        dir.path().join("direct.toml").to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let j: serde_json::Value = serde_json::from_str(&json).unwrap();
+    for (i, f) in forces.iter().enumerate() {
+        let d = j["saddles"][i]["force_max"].as_f64().unwrap();
+        assert!(
+            (f - d).abs() < 1e-9 * d.abs(),
+            "saddle {i}: study {f} vs run {d}"
+        );
+    }
+
+    // a longer study, killed after a few cases (SIGKILL), then resumed: the same file as an uninterrupted run
+    let study = write(dir.path(), &GRID.replace("count = 5", "count = 60"));
+    let full = dir.path().join("full-long.h5");
+    let (code, _, err) = run(&[
+        "study",
+        study.to_str().unwrap(),
+        "--out",
+        full.to_str().unwrap(),
+        "--jobs",
+        "2",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let all = cases(&full);
+    assert_eq!(all.len(), 360);
+    let part = dir.path().join("part.h5");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_shipcargo"))
+        .args([
+            "study",
+            study.to_str().unwrap(),
+            "--out",
+            part.to_str().unwrap(),
+            "--jobs",
+            "1",
+        ])
+        .current_dir(root())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let t = std::time::Instant::now();
+    loop {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+        let n = if part.exists() { cases(&part).len() } else { 0 };
+        if n >= 5 || t.elapsed().as_secs() > 60 {
+            break;
+        }
+    }
+    child.kill().unwrap();
+    let _ = child.wait();
+    let before = cases(&part).len();
+    assert!((1..360).contains(&before), "{before} cases before the kill");
+    // without --resume an existing file is refused
+    let (code, _, err) = run(&[
+        "study",
+        study.to_str().unwrap(),
+        "--out",
+        part.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("--resume"), "{err}");
+    let (code, out, err) = run(&[
+        "study",
+        study.to_str().unwrap(),
+        "--out",
+        part.to_str().unwrap(),
+        "--resume",
+        "--jobs",
+        "2",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains(&format!("{} already in the file", before)),
+        "{out}"
+    );
+    let resumed = cases(&part);
+    assert_eq!(resumed.len(), 360);
+    for (a, b) in all.iter().zip(&resumed) {
+        assert_eq!(a.0, b.0);
+        assert_eq!(a.1, b.1);
+        assert_eq!(a.2, b.2);
+        assert_eq!(a.3, b.3, "{}", a.0);
+    }
+    println!("killed after {before} of 360 cases; resumed to the same 360");
+}
+
+#[test]
+fn bad_study_input_is_refused_before_any_case_and_failing_cases_are_recorded() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s.h5");
+    for (grid, want) in [
+        ("[[grid]]\npath = \"saddle.S9.stiffness\"\nvalues = [1e9]\n", "no [[saddle]] named 'S9'"),
+        ("[[grid]]\npath = \"saddle.S2.stiffness\"\nvalues = []\n", "grid[0] (saddle.S2.stiffness).values: is empty"),
+        ("[[grid]]\npath = \"saddle.S2.stiffness\"\nvalues = [\"stiff\"]\n", "is a float in the scenario"),
+        (
+            "[[random]]\npath = \"saddle.S2.gap\"\ndistribution = \"normal\"\nmean = 0.0\nstd = -1.0\nsamples = 10\n",
+            "random[0] (saddle.S2.gap).std: -1 must be > 0",
+        ),
+        ("[[grid]]\npath = \"saddle.S2.stifness\"\nvalues = [1e9]\n", "stifness"),
+    ] {
+        let study = write(dir.path(), grid);
+        let (code, _, err) = run(&["study", study.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+        assert_eq!(code, 2, "{grid}: {err}");
+        assert!(err.contains(want), "{grid}: {err}");
+        assert!(!out.exists(), "nothing may be written before the input is checked");
+    }
+    // one value makes the model invalid: that case fails with its message, the others complete
+    let study = write(
+        dir.path(),
+        "[[grid]]\npath = \"saddle.S2.stiffness\"\nvalues = [1.1e9, -1.0, 2.2e9]\n",
+    );
+    let (code, _, err) = run(&[
+        "study",
+        study.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let c = cases(&out);
+    assert_eq!(
+        c.iter().map(|x| x.2.as_str()).collect::<Vec<_>>(),
+        ["complete", "failed", "complete"]
+    );
+}
+
+#[test]
+fn monte_carlo_draws_are_reproducible_from_the_seed() {
+    let dir = tempfile::tempdir().unwrap();
+    let mc = "[[random]]\npath = \"saddle.S2.gap\"\ndistribution = \"uniform\"\nlow = -0.002\nhigh = 0.002\nsamples = 6\nseed = 7\n";
+    let study = write(dir.path(), mc);
+    let (a, b) = (dir.path().join("a.h5"), dir.path().join("b.h5"));
+    for p in [&a, &b] {
+        let (code, _, err) = run(&[
+            "study",
+            study.to_str().unwrap(),
+            "--out",
+            p.to_str().unwrap(),
+            "--jobs",
+            "2",
+        ]);
+        assert_eq!(code, 0, "{err}");
+    }
+    let (ca, cb) = (cases(&a), cases(&b));
+    assert_eq!(ca.len(), 6);
+    assert_eq!(ca, cb);
+    let gaps: Vec<f64> = ca
+        .iter()
+        .map(|c| {
+            serde_json::from_str::<serde_json::Value>(&c.1).unwrap()["saddle.S2.gap"]
+                .as_f64()
+                .unwrap()
+        })
+        .collect();
+    assert!(gaps.iter().all(|g| (-0.002..0.002).contains(g)));
+    assert!(gaps.windows(2).any(|w| w[0] != w[1]));
+}

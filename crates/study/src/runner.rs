@@ -1,0 +1,370 @@
+//! Running the cases: the base scenario edited per case, the coupled model built and solved, the maxima a
+//! sea-fastening study compares kept as arrays, and every case appended to the study file as it finishes.
+
+use crate::cases::{expand, toml_to_json, Case};
+use crate::config::{Analysis, Study};
+use crate::edit::set_path;
+use crate::{Result, StudyError};
+use rayon::prelude::*;
+use shipcargo_coupled::{CoupledModel, RunResult, SweepSettings};
+use shipcargo_store::ndarray::{ArrayD, IxDyn};
+use shipcargo_store::{ArrayResult, AttrValue, CaseRecord, CaseResult, CaseStatus, StudyFile};
+use std::collections::{BTreeMap, HashSet};
+use std::path::Path;
+use std::sync::Mutex;
+use std::time::Instant;
+
+/// The scenario text of a case: the base with the case's values, mode and variant set.
+pub fn case_scenario(study: &Study, case: &Case) -> Result<toml::Table> {
+    let mut t: toml::Table = toml::from_str(&study.base_text).map_err(|e| {
+        StudyError::input(
+            "base",
+            format!("{}: {}", study.base_path.display(), e.message()),
+        )
+    })?;
+    for (i, (p, v)) in case.values.iter().enumerate() {
+        set_path(&mut t, p, v.clone(), &format!("values[{i}] ({p})"))?;
+    }
+    if let Some(m) = &case.mode {
+        t.insert("mode".into(), toml::Value::String(m.clone()));
+    }
+    if let Some(l) = case.linear {
+        t.insert("linear".into(), toml::Value::Boolean(l));
+    }
+    Ok(t)
+}
+
+fn array(v: Vec<f64>, units: &str, description: &str) -> CaseResult {
+    let n = v.len();
+    CaseResult::Array(ArrayResult {
+        data: ArrayD::from_shape_vec(IxDyn(&[n]), v).expect("1-D"),
+        units: units.into(),
+        description: description.into(),
+    })
+}
+
+/// The kept outputs of one sea state (or the largest over a sweep's points).
+fn maxima(points: &[RunResult]) -> BTreeMap<String, CaseResult> {
+    let ns = points[0].saddles.len();
+    let nc = points[0].cargo.len();
+    let over = |f: &dyn Fn(&RunResult, usize) -> f64, n: usize, max: bool| -> Vec<f64> {
+        (0..n)
+            .map(|j| {
+                points.iter().map(|p| f(p, j)).fold(
+                    if max {
+                        f64::NEG_INFINITY
+                    } else {
+                        f64::INFINITY
+                    },
+                    if max { f64::max } else { f64::min },
+                )
+            })
+            .collect()
+    };
+    let mut r = BTreeMap::new();
+    r.insert(
+        "saddle_force_max".into(),
+        array(
+            over(&|p, j| p.saddles[j].force_max, ns, true),
+            "N",
+            "largest saddle force per item",
+        ),
+    );
+    r.insert(
+        "saddle_force_min".into(),
+        array(
+            over(&|p, j| p.saddles[j].force_min, ns, false),
+            "N",
+            "smallest saddle force per item",
+        ),
+    );
+    r.insert(
+        "saddle_gap_max".into(),
+        array(
+            over(&|p, j| p.saddles[j].gap_max, ns, true),
+            "m",
+            "largest saddle opening",
+        ),
+    );
+    r.insert(
+        "saddle_open_fraction".into(),
+        array(
+            over(&|p, j| p.saddles[j].open_fraction, ns, true),
+            "1",
+            "largest share of the period a saddle is open",
+        ),
+    );
+    r.insert(
+        "cargo_max_abs_moment".into(),
+        array(
+            over(&|p, j| p.cargo[j].max_abs_moment, nc, true),
+            "N m",
+            "largest cargo bending moment per item",
+        ),
+    );
+    r.insert(
+        "cargo_max_bending_stress".into(),
+        array(
+            over(
+                &|p, j| p.cargo[j].max_bending_stress.unwrap_or(f64::NAN),
+                nc,
+                true,
+            ),
+            "Pa",
+            "largest bending stress of one item",
+        ),
+    );
+    if points[0].hull.is_some() {
+        r.insert(
+            "hull_max_abs_moment".into(),
+            array(
+                over(
+                    &|p, _| p.hull.as_ref().map_or(f64::NAN, |h| h.max_abs_moment),
+                    1,
+                    true,
+                ),
+                "N m",
+                "largest hull bending moment",
+            ),
+        );
+    }
+    // 1 stable everywhere, 0 unstable somewhere, NaN not computed
+    let stable = if points.iter().all(|p| p.stable.is_some()) {
+        if points.iter().all(|p| p.stable == Some(true)) {
+            1.0
+        } else {
+            0.0
+        }
+    } else {
+        f64::NAN
+    };
+    r.insert(
+        "stable".into(),
+        array(
+            vec![stable],
+            "1",
+            "Hill stability: 1 stable, 0 unstable, NaN not computed",
+        ),
+    );
+    r
+}
+
+/// Runs one case; a failure is a failed case with its message, not an error of the study.
+pub fn run_case(study: &Study, case: &Case) -> CaseRecord {
+    let t0 = Instant::now();
+    let base_dir = study
+        .base_path
+        .parent()
+        .unwrap_or(Path::new("."))
+        .to_path_buf();
+    let mut input = serde_json::Value::Null;
+    let outcome = (|| -> std::result::Result<BTreeMap<String, CaseResult>, String> {
+        let table = case_scenario(study, case).map_err(|e| e.to_string())?;
+        input = toml_to_json(&toml::Value::Table(table.clone()));
+        let text = toml::to_string(&table).map_err(|e| e.to_string())?;
+        let s = shipcargo_vessel::ScenarioText::parse(&text, &case.name, &base_dir)
+            .map_err(|e| e.to_string())?;
+        let m = CoupledModel::from_scenario(&s).map_err(|e| e.to_string())?;
+        let run = &study.file.run;
+        match run.analysis {
+            Analysis::Run => {
+                let w = m
+                    .tables
+                    .waves
+                    .ok_or("the scenario has no [waves] (omega, amplitude)")?;
+                let r = m
+                    .run_with(w.omega, w.amplitude, run.stability)
+                    .map_err(|e| e.to_string())?;
+                Ok(maxima(std::slice::from_ref(&r)))
+            }
+            Analysis::Sweep => {
+                let mut st = SweepSettings::from_tables(&m.tables)
+                    .ok_or("the scenario has no [sweep] (from, to, step)")?;
+                st.stability = run.stability;
+                let sw = m.sweep(&st, &mut |_| true).map_err(|e| e.to_string())?;
+                if let Some(t) = &sw.termination {
+                    return Err(format!("sweep stopped early: {t}"));
+                }
+                let mut r = maxima(&sw.points);
+                r.insert(
+                    "sweep_folds".into(),
+                    array(
+                        vec![sw.folds.len() as f64],
+                        "1",
+                        "turning points of the branch",
+                    ),
+                );
+                Ok(r)
+            }
+            Analysis::Modes => {
+                let kind = if run.dry {
+                    shipcargo_vessel::ModeKind::Dry
+                } else {
+                    shipcargo_vessel::ModeKind::SelfConsistent
+                };
+                let modes = m
+                    .modes(run.modes.unwrap_or(10), kind)
+                    .map_err(|e| e.to_string())?;
+                let mut r = BTreeMap::new();
+                r.insert(
+                    "omega".into(),
+                    array(
+                        modes.iter().map(|x| x.omega).collect(),
+                        "rad/s",
+                        "coupled eigenfrequencies",
+                    ),
+                );
+                r.insert(
+                    "hull_energy_fraction".into(),
+                    array(
+                        modes.iter().map(|x| x.hull_energy_fraction).collect(),
+                        "1",
+                        "share of the mode's kinetic energy in the hull",
+                    ),
+                );
+                Ok(r)
+            }
+        }
+    })();
+    let (status, results) = match outcome {
+        Ok(r) => (CaseStatus::Complete, r),
+        Err(e) => (CaseStatus::Failed(e), BTreeMap::new()),
+    };
+    CaseRecord {
+        name: case.name.clone(),
+        parameters: case.parameters(),
+        input,
+        status,
+        elapsed_s: Some(t0.elapsed().as_secs_f64()),
+        results,
+    }
+}
+
+/// What the progress callback sees after every case.
+pub struct StudyProgress<'a> {
+    pub done: usize,
+    pub total: usize,
+    pub case: &'a CaseRecord,
+}
+
+/// How a study ended.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StudySummary {
+    pub total: usize,
+    /// Cases found in the file already (resume) and not run again.
+    pub skipped: usize,
+    pub completed: usize,
+    pub failed: usize,
+    pub wall_time_s: f64,
+}
+
+/// Runs the study into `out` with `jobs` threads. With `resume`, the cases already in `out` are kept and
+/// not run again; without, an existing `out` is an error. Every case is checked for bad paths before any
+/// runs (the first case's scenario must parse).
+pub fn run_study(
+    study: &Study,
+    out: &Path,
+    jobs: usize,
+    resume: bool,
+    progress: &(dyn Fn(&StudyProgress) + Sync),
+) -> Result<StudySummary> {
+    let t0 = Instant::now();
+    let cases = expand(study);
+    if cases.is_empty() {
+        return Err(StudyError::input("grid", "the study has no cases"));
+    }
+    // bad paths and values are input errors of the study, before anything runs
+    for c in [&cases[0], &cases[cases.len() - 1]] {
+        let t = case_scenario(study, c)?;
+        let text = toml::to_string(&t).map_err(|e| StudyError::input("base", e.to_string()))?;
+        let dir = study.base_path.parent().unwrap_or(Path::new("."));
+        let s = shipcargo_vessel::ScenarioText::parse(&text, "study", dir)
+            .map_err(|e| StudyError::input("base", e.to_string()))?;
+        shipcargo_coupled::ScenarioTables::from_scenario(&s)
+            .map_err(|e| StudyError::input("grid", format!("{}: {e}", c.name)))?;
+    }
+    if out.exists() && !resume {
+        return Err(StudyError::input(
+            "out",
+            format!(
+                "{} exists: give --resume to finish it, or another file",
+                out.display()
+            ),
+        ));
+    }
+    let mut meta = BTreeMap::new();
+    meta.insert(
+        "base".into(),
+        AttrValue::Text(study.base_path.display().to_string()),
+    );
+    meta.insert("study_toml".into(), AttrValue::Text(study_text(study)));
+    meta.insert("n_cases".into(), AttrValue::Int(cases.len() as i64));
+    let file = StudyFile::open_or_create(
+        out,
+        &study.name,
+        study.file.description.as_deref().unwrap_or(""),
+        &meta,
+    )?;
+    let have: HashSet<String> = file.cases()?.into_iter().map(|c| c.name).collect();
+    let pending: Vec<&Case> = cases.iter().filter(|c| !have.contains(&c.name)).collect();
+    let skipped = cases.len() - pending.len();
+    let file = Mutex::new(file);
+    let done = Mutex::new((skipped, 0usize, 0usize));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()
+        .map_err(|e| StudyError::input("jobs", e.to_string()))?;
+    let written: Result<()> = pool.install(|| {
+        pending.par_iter().try_for_each(|c| -> Result<()> {
+            let rec = run_case(study, c);
+            let f = file.lock().unwrap_or_else(|e| e.into_inner());
+            f.append_case(&rec, false)?;
+            drop(f);
+            let mut d = done.lock().unwrap_or_else(|e| e.into_inner());
+            d.0 += 1;
+            match rec.status {
+                CaseStatus::Complete => d.1 += 1,
+                CaseStatus::Failed(_) => d.2 += 1,
+            }
+            progress(&StudyProgress {
+                done: d.0,
+                total: cases.len(),
+                case: &rec,
+            });
+            Ok(())
+        })
+    });
+    written?;
+    let (_, completed, failed) = *done.lock().unwrap_or_else(|e| e.into_inner());
+    Ok(StudySummary {
+        total: cases.len(),
+        skipped,
+        completed,
+        failed,
+        wall_time_s: t0.elapsed().as_secs_f64(),
+    })
+}
+
+/// The study as TOML with every grid's values spelled out (stored with the results so the file documents
+/// its own input).
+fn study_text(study: &Study) -> String {
+    let mut t = toml::Table::new();
+    t.insert("base".into(), toml::Value::String(study.file.base.clone()));
+    t.insert("name".into(), toml::Value::String(study.name.clone()));
+    let grid: Vec<toml::Value> = study
+        .file
+        .grid
+        .iter()
+        .map(|g| {
+            let mut e = toml::Table::new();
+            e.insert("path".into(), toml::Value::String(g.path.clone()));
+            e.insert(
+                "values".into(),
+                toml::Value::Array(crate::cases::axis_values(g)),
+            );
+            toml::Value::Table(e)
+        })
+        .collect();
+    t.insert("grid".into(), toml::Value::Array(grid));
+    toml::to_string(&t).unwrap_or_default()
+}
