@@ -8,7 +8,7 @@ secs=${1:-600}
 shift || true
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-    targets=(beam_model hbm_system scenario wamit_radiation wamit_wave wamit_hydrostatics csv_table)
+    targets=(beam_model hbm_system scenario study wamit_radiation wamit_wave wamit_hydrostatics csv_table)
 fi
 RUSTC_BOOTSTRAP=1 cargo fuzz build -O -s none >/dev/null 2>&1 || { echo "fuzz build failed" >&2; exit 1; }
 mkdir -p ../target/fuzz-logs

@@ -281,6 +281,24 @@ fn cases() -> Vec<Case> {
             2,
         ),
         c(
+            "study: a path that is not in the scenario",
+            vec![
+                ("s.toml", scenario("x", "x")),
+                ("study.toml", b"base = \"s.toml\"\n[[grid]]\npath = \"saddle.S9.stiffness\"\nvalues = [1e9]\n".to_vec()),
+            ],
+            &["study", "{dir}/study.toml", "--out", "{dir}/st.h5"],
+            2,
+        ),
+        c(
+            "study: a distribution with a negative spread",
+            vec![
+                ("s.toml", scenario("x", "x")),
+                ("study.toml", b"base = \"s.toml\"\n[[random]]\npath = \"waves.amplitude\"\ndistribution = \"normal\"\nmean = 3.0\nstd = -1.0\nsamples = 10\n".to_vec()),
+            ],
+            &["study", "{dir}/study.toml", "--out", "{dir}/st.h5"],
+            2,
+        ),
+        c(
             "an output path that is a directory",
             vec![(
                 "s.toml",

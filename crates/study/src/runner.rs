@@ -22,8 +22,15 @@ pub fn case_scenario(study: &Study, case: &Case) -> Result<toml::Table> {
             format!("{}: {}", study.base_path.display(), e.message()),
         )
     })?;
+    let n_grid = study.file.grid.len();
     for (i, (p, v)) in case.values.iter().enumerate() {
-        set_path(&mut t, p, v.clone(), &format!("values[{i}] ({p})"))?;
+        // the values are the grids' in order, then the random entries'
+        let entry = if i < n_grid {
+            format!("grid[{i}] ({p})")
+        } else {
+            format!("random[{}] ({p})", i - n_grid)
+        };
+        set_path(&mut t, p, v.clone(), &entry)?;
     }
     if let Some(m) = &case.mode {
         t.insert("mode".into(), toml::Value::String(m.clone()));
