@@ -24,7 +24,7 @@ fn to_cli(e: HbmError) -> CliError {
     }
 }
 
-/// CSV with the columns of issue 3: omega, stable, newton_iterations, then per DOF i (1-based)
+/// CSV with the columns documented in docs/hbm.md: omega, stable, newton_iterations, then per DOF i (1-based)
 /// a1_dof{i}, peak_dof{i}, dof{i}_c0, dof{i}_c1, dof{i}_s1, ..., dof{i}_cH, dof{i}_sH.
 pub fn branch_csv(branch: &Branch) -> String {
     let n = branch.n_dof;

@@ -1,5 +1,5 @@
 #![allow(clippy::needless_range_loop)]
-//! `shipcargo hbm`: runs the schema example of issue 3 and rejects bad input with exit code 2.
+//! `shipcargo hbm`: runs the schema example of docs/hbm.md and rejects bad input with exit code 2.
 mod common;
 use common::run;
 
