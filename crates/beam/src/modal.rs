@@ -92,7 +92,28 @@ impl Assembly {
         let kff = part.reduce(&self.stiffness);
         let mff = part.reduce(&self.mass);
         let nmodes = opt.modes.min(nf);
-        let (values, vectors, method) = if nf <= opt.dense_limit || 2 * nmodes + 8 >= nf {
+        let dense = nf <= opt.dense_limit || 2 * nmodes + 8 >= nf;
+        // Memory before anything is allocated: dense K, M, work and vectors (4 n^2), or the subspace
+        // iteration's blocks (about 6 n (2 m + 8)); refused beyond the limit with the estimate.
+        let (nf64, m64) = (nf as f64, nmodes as f64);
+        let bytes = 8.0
+            * if dense {
+                4.0 * nf64 * nf64
+            } else {
+                6.0 * nf64 * (2.0 * m64 + 8.0)
+            };
+        let limit = crate::model::max_memory_bytes();
+        if bytes > limit {
+            return Err(SolveError::Invalid(format!(
+                "modes: {nmodes} modes of {nf} free DOFs ({} eigensolver) need about {}; the limit is {} \
+                 (set {} to raise it)",
+                if dense { "dense" } else { "subspace" },
+                crate::model::memory_text(bytes),
+                crate::model::memory_text(limit),
+                crate::model::MAX_MEMORY_VAR
+            )));
+        }
+        let (values, vectors, method) = if dense {
             let (v, x) = dense_eigen(
                 &kff,
                 &mff,

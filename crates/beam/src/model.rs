@@ -211,6 +211,20 @@ pub fn max_elements() -> usize {
         .map_or(DEFAULT_MAX_ELEMENTS, |v| v as usize)
 }
 
+/// Environment variable with the memory limit, in GB, of one solve (modal analysis here, one harmonic
+/// balance problem in shipcargo-hbm).
+pub const MAX_MEMORY_VAR: &str = "SHIPCARGO_MAX_MEMORY_GB";
+
+/// The memory limit in force, bytes: [`MAX_MEMORY_VAR`] or 12 GB (half of a 24 GB machine).
+pub fn max_memory_bytes() -> f64 {
+    std::env::var(MAX_MEMORY_VAR)
+        .ok()
+        .and_then(|v| v.trim().parse::<f64>().ok())
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .unwrap_or(12.0)
+        * 1e9
+}
+
 /// "3.2 GB", "12 TB": an estimate in words.
 pub fn memory_text(bytes: f64) -> String {
     let units = [("TB", 1e12), ("GB", 1e9), ("MB", 1e6), ("kB", 1e3)];

@@ -136,6 +136,12 @@ fn cases() -> Vec<Case> {
             "not UTF-8",
             vec![0x5b, 0x5b, 0x62, 0xff, 0xfe, 0x5d, 0x5d, 0x0a],
         ),
+        c(
+            "more modes than memory (200 000 modes of a 100 000-element beam)",
+            vec![("m.toml", beam("element_size = 1.0", "element_size = 7.4e-4"))],
+            &["modal", "{dir}/m.toml", "--modes", "200000"],
+            2,
+        ),
         c("missing file", vec![], &["static", "{dir}/nothing.toml"], 2),
         c(
             "a directory where a file is expected",
@@ -347,7 +353,7 @@ fn every_bad_input_ends_with_one_clear_line_and_the_table_is_current() {
          `FileError` (`.filename`) or `SolverError` (docs/python.md); its own table is \
          [bad-input-python.md](bad-input-python.md).\n\n\
          Size limits, checked before anything is allocated: a model may have 2e6 beam elements \
-         (`SHIPCARGO_MAX_ELEMENTS` raises it; about 4 kB per element), one harmonic balance problem about \
+         (`SHIPCARGO_MAX_ELEMENTS` raises it; about 4 kB per element), one harmonic balance problem or modal analysis about \
          12 GB (`SHIPCARGO_MAX_MEMORY_GB`), and 4 194 304 AFT samples per period.\n\n\
          | # | input | command | exit | message |\n|---|---|---|---|---|\n",
     );
