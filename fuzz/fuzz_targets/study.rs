@@ -10,7 +10,7 @@ fuzz_target!(|data: &[u8]| {
     let Ok(study) = shipcargo_study::Study::from_str_in(&text, &dir, "fuzz.toml") else {
         return;
     };
-    if shipcargo_study::cases::count(&study).unwrap_or(usize::MAX) <= 1000 {
+    if shipcargo_study::cases::count(&study) <= 1000 {
         for case in shipcargo_study::expand(&study) {
             let _ = shipcargo_study::runner::case_scenario(&study, &case);
         }

@@ -3,7 +3,6 @@
 //! re-run study draws the same values.
 
 use crate::config::{DistributionKind, GridFile, RandomFile, Scale, Study};
-use crate::Result;
 use rand::SeedableRng;
 use rand_distr::{Distribution, LogNormal, Normal, Uniform};
 use std::collections::BTreeMap;
@@ -113,7 +112,7 @@ fn variants(s: &Study) -> Vec<(Option<String>, Option<bool>)> {
 }
 
 /// Number of cases, without building them.
-pub fn count(s: &Study) -> Result<usize> {
+pub fn count(s: &Study) -> usize {
     let mut n: usize = 1;
     for g in &s.file.grid {
         let k = g.values.as_ref().map_or(g.count.unwrap_or(0), |v| v.len());
@@ -122,7 +121,7 @@ pub fn count(s: &Study) -> Result<usize> {
     if let Some(r) = s.file.random.first() {
         n = n.saturating_mul(r.samples);
     }
-    Ok(n.saturating_mul(variants(s).len()))
+    n.saturating_mul(variants(s).len())
 }
 
 /// Every case of the study, in order.

@@ -256,7 +256,7 @@ impl Study {
                 }
             }
         }
-        let total = crate::cases::count(self)?;
+        let total = crate::cases::count(self);
         if total > MAX_CASES {
             return bad(
                 "grid".into(),
