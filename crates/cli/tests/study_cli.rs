@@ -110,6 +110,24 @@ fn cases(h5: &Path) -> Vec<(String, String, String, Vec<f64>)> {
         .collect()
 }
 
+/// Cases finished by a study that may still run or was killed: those in the file plus those in its
+/// journal (one complete file per case; temporary files start with '.').
+fn finished(h5: &Path) -> usize {
+    let mut journal = h5.as_os_str().to_owned();
+    journal.push(".journal");
+    let names: std::collections::BTreeSet<String> = std::fs::read_dir(&journal)
+        .map(|rd| {
+            rd.flatten()
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .filter(|n| n.ends_with(".h5") && !n.starts_with('.'))
+                .map(|n| n.trim_end_matches(".h5").to_string())
+                .collect()
+        })
+        .unwrap_or_default();
+    let in_file: std::collections::BTreeSet<String> = cases(h5).into_iter().map(|c| c.0).collect();
+    names.union(&in_file).count()
+}
+
 #[test]
 fn study_cases_equal_direct_runs_and_a_killed_study_resumes_to_the_same_file() {
     let dir = tempfile::tempdir().unwrap();
@@ -192,14 +210,14 @@ fn study_cases_equal_direct_runs_and_a_killed_study_resumes_to_the_same_file() {
     let t = std::time::Instant::now();
     loop {
         std::thread::sleep(std::time::Duration::from_millis(50));
-        let n = if part.exists() { cases(&part).len() } else { 0 };
+        let n = if part.exists() { finished(&part) } else { 0 };
         if n >= 5 || t.elapsed().as_secs() > 60 {
             break;
         }
     }
     child.kill().unwrap();
     let _ = child.wait();
-    let before = cases(&part).len();
+    let before = finished(&part);
     assert!((1..360).contains(&before), "{before} cases before the kill");
     // without --resume an existing file is refused
     let (code, _, err) = run(&[
@@ -304,4 +322,155 @@ fn monte_carlo_draws_are_reproducible_from_the_seed() {
         .collect();
     assert!(gaps.iter().all(|g| (-0.002..0.002).contains(g)));
     assert!(gaps.windows(2).any(|w| w[0] != w[1]));
+}
+
+/// The base case (reference vessel) with its three saddles replaced by `layout`: (at, stiffness, outer).
+fn base_case_with(layout: &[(f64, f64, bool)]) -> String {
+    let base = std::fs::read_to_string(root().join("data/scenarios/base-case.toml")).unwrap();
+    let vessel = root().join("data/reference-vessel");
+    let base = base.replace("../reference-vessel", &vessel.display().to_string());
+    let head = &base[..base.find("[[saddle]]").unwrap()];
+    let tail = &base[base.find("[[lashing]]").unwrap()..];
+    let mut s = head.to_string();
+    for (i, (at, k, outer)) in layout.iter().enumerate() {
+        s += &format!(
+            "[[saddle]]\nname = \"S{}\"\ncargo = \"pile\"\nat = {at:?}\nstiffness = {k:e}\n",
+            i + 1
+        );
+        if *outer {
+            s += "linear_stiffness = 6.5e3\nrotational_stiffness = 1.46e6\n";
+        }
+        s += "\n";
+    }
+    s + tail
+}
+
+#[test]
+fn generated_saddle_layouts_equal_hand_written_ones_and_xarray_labels_the_axes() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = root().join("data/scenarios/base-case.toml");
+    let study = dir.path().join("saddles.toml");
+    std::fs::write(
+        &study,
+        format!(
+            r#"base = {:?}
+[[grid]]
+generator = "saddles"
+values = [2, 4]
+[[grid]]
+path = "saddle.*.stiffness"
+values = [1.1e8, 1.1e9]
+[run]
+mode = ["one-way", "two-way"]
+"#,
+            base.display().to_string()
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("saddles.h5");
+    let (code, text, err) = run(&[
+        "study",
+        study.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(text.contains("8 cases"), "{text}");
+    assert!(
+        !Path::new(&format!("{}.journal", out.display())).exists(),
+        "the journal is merged and removed"
+    );
+    // the labelled arrays, read by xarray
+    let py = format!(
+        r#"import xarray as xr, json
+ds = xr.open_dataset({:?}, engine="h5netcdf")
+f = ds["saddle_force_max"]
+assert f.dims == ("saddles.count", "saddle.*.stiffness", "mode", "saddle"), f.dims
+assert list(ds["saddles.count"].values) == [2, 4]
+assert list(ds["mode"].values) == ["one-way", "two-way"]
+assert ds["saddle_force_max"].attrs["units"] == "N"
+def js(a):
+    return json.dumps(a.values.tolist()).replace("NaN", "null")
+print(js(f.sel({{"saddles.count": 4, "saddle.*.stiffness": 1.1e9}})))
+print(js(f.sel({{"saddles.count": 2, "saddle.*.stiffness": 1.1e8, "mode": "two-way"}})))
+print(int(ds["case_index"].sel({{"saddles.count": 4, "saddle.*.stiffness": 1.1e9, "mode": "two-way"}})))
+"#,
+        out.display().to_string()
+    );
+    let o = std::process::Command::new("python3")
+        .arg("-c")
+        .arg(py)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let lines: Vec<String> = String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .map(String::from)
+        .collect();
+    let four: Vec<Vec<Option<f64>>> = serde_json::from_str(&lines[0]).unwrap();
+    let two: Vec<Option<f64>> = serde_json::from_str(&lines[1]).unwrap();
+    let four: Vec<Vec<f64>> = four
+        .iter()
+        .map(|r| r.iter().map(|v| v.unwrap_or(f64::NAN)).collect())
+        .collect();
+    let two: Vec<f64> = two.iter().map(|v| v.unwrap_or(f64::NAN)).collect();
+    assert_eq!(lines[2], "7", "case number of the last grid point");
+    // the same layouts written by hand: four saddles from 14.8 m to 59.2 m, the ends with the outer
+    // saddles' k_z and k_theta, the interior ones the middle saddle's properties
+    let direct = |layout: &[(f64, f64, bool)], mode: &str| -> Vec<f64> {
+        let p = dir.path().join("direct.toml");
+        std::fs::write(&p, base_case_with(layout)).unwrap();
+        let (code, json, err) = run(&[
+            "run",
+            p.to_str().unwrap(),
+            "--mode",
+            mode,
+            "--json",
+            "--no-stability",
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let j: serde_json::Value = serde_json::from_str(&json).unwrap();
+        j["saddles"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["force_max"].as_f64().unwrap())
+            .collect()
+    };
+    let k = 1.1e9;
+    let l4 = [
+        (14.8, k, true),
+        (29.6, k, false),
+        (44.4, k, false),
+        (59.2, k, true),
+    ];
+    for (m, mode) in ["one-way", "two-way"].iter().enumerate() {
+        let d = direct(&l4, mode);
+        for (i, f) in d.iter().enumerate() {
+            let s = four[m][i];
+            assert!(
+                (s - f).abs() < 1e-9 * f,
+                "{mode} saddle {i}: study {s} vs hand-written {f}"
+            );
+        }
+        assert!(
+            four[m][4..].iter().all(|v| v.is_nan()),
+            "padding: {:?}",
+            four[m]
+        );
+    }
+    let d = direct(&[(14.8, 1.1e8, true), (59.2, 1.1e8, true)], "two-way");
+    for i in 0..2 {
+        assert!(
+            (two[i] - d[i]).abs() < 1e-9 * d[i],
+            "two saddles: {} vs {}",
+            two[i],
+            d[i]
+        );
+    }
+    println!(
+        "4 generated saddles at 1.1 GN/m, one-way / two-way F_max: {:.3?} / {:.3?} MN",
+        four[0][..4].iter().map(|v| v / 1e6).collect::<Vec<_>>(),
+        four[1][..4].iter().map(|v| v / 1e6).collect::<Vec<_>>()
+    );
 }

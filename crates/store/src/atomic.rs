@@ -99,6 +99,25 @@ where
     Ok(())
 }
 
+/// As [`write_atomic`] without the fsync: the rename still makes the file appear whole or not at all to
+/// readers and survives the writer being killed (SIGKILL), but a power cut may lose or truncate it. For
+/// files that can be recomputed (a study's journaled cases: a journal file that cannot be read is a case
+/// to run again), where an fsync per file would cost more than the computation.
+pub fn write_atomic_unsynced<F>(path: impl AsRef<Path>, fill: F) -> Result<()>
+where
+    F: FnOnce(&hdf5::File) -> Result<()>,
+{
+    let path = path.as_ref();
+    let tmp = temp_path(path)?;
+    let mut guard = TempGuard(Some(tmp.clone()));
+    let file = hdf5::File::create(&tmp).ctx(|| format!("creating {}", tmp.display()))?;
+    fill(&file)?;
+    file.close().ctx(|| format!("closing {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).map_err(|e| io_err(path, e))?;
+    guard.0 = None;
+    Ok(())
+}
+
 /// Writes a text file (CSV, JSON) atomically: a reader sees the old content or all of the new one.
 pub fn write_text_atomic(path: impl AsRef<Path>, text: &str) -> Result<()> {
     let path = path.as_ref();

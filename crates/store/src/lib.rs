@@ -14,6 +14,7 @@ mod error;
 mod h5util;
 mod hbm;
 mod hydro;
+mod labelled;
 mod modal;
 mod record;
 mod study;
@@ -26,6 +27,7 @@ pub use hbm::{
     PointColumn, PointTable, SolutionRecord,
 };
 pub use hydro::{load_hydro_database, save_hydro_database, HydroRecord, WaveRecord, DOF_NAMES};
+pub use labelled::{Axis, Coordinates};
 pub use modal::ModalRecord;
 pub use record::{kind_of, Record, CREATED_BY, SCHEMA_VERSION};
 pub use study::{ArrayResult, CaseRecord, CaseResult, CaseStatus, CaseSummary, StudyFile};

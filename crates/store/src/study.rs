@@ -2,9 +2,11 @@
 //! attributes, a status (`complete` / `failed` with the error text) and any number of results.
 //! Cases are appended one at a time, each append atomic (copy, add, rename), so a study interrupted
 //! halfway keeps every case finished before the interruption and can be resumed by skipping the names
-//! already present.
+//! already present. A long study writes each case first into a journal beside the file (one small file per
+//! case, also atomic) and merges the journal into the study file in batches: the cost of a case then does
+//! not grow with the number already stored (an append copies the whole file).
 
-use crate::atomic::{modify_atomic, open_read};
+use crate::atomic::{modify_atomic, open_read, write_atomic_unsynced};
 use crate::error::{invalid, schema, Context, Result, StoreError};
 use crate::h5util::{
     create_group, get_attr_map, get_scalar, get_str, has_attr, open_group, read_ds, set_attr_map,
@@ -296,6 +298,104 @@ impl StudyFile {
             }
             case.write_into(&cases, next_index)
         })
+    }
+
+    /// The journal directory beside the file: `<file>.journal/`, one `<case>.h5` per case not yet merged.
+    pub fn journal_dir(&self) -> PathBuf {
+        let mut s = self.path.as_os_str().to_owned();
+        s.push(".journal");
+        PathBuf::from(s)
+    }
+
+    /// Writes one case into the journal as its own file (temporary file and rename: a reader or a resumed
+    /// study sees the whole case or none of it, also after SIGKILL). No fsync per case: after a power cut
+    /// a journal file may be unreadable, and [`Self::merge_journal`] then drops it, so the case runs again.
+    /// `index` orders the case among the study's.
+    pub fn journal_case(&self, case: &CaseRecord, index: u64) -> Result<()> {
+        check_name("case.name", &case.name)?;
+        let dir = self.journal_dir();
+        std::fs::create_dir_all(&dir).map_err(|e| StoreError::Io {
+            path: dir.clone(),
+            source: e,
+        })?;
+        write_atomic_unsynced(dir.join(format!("{}.h5", case.name)), |f| {
+            tag_root(f)?;
+            tag(f, "study")?;
+            let cases = create_group(f, "cases")?;
+            case.write_into(&cases, index)
+        })
+    }
+
+    /// The journaled cases: (name, file), sorted by name.
+    pub fn journal_entries(&self) -> Result<Vec<(String, PathBuf)>> {
+        let dir = self.journal_dir();
+        if !dir.is_dir() {
+            return Ok(Vec::new());
+        }
+        let mut out = Vec::new();
+        let rd = std::fs::read_dir(&dir).map_err(|e| StoreError::Io {
+            path: dir.clone(),
+            source: e,
+        })?;
+        for entry in rd.flatten() {
+            let name = entry.file_name().to_string_lossy().into_owned();
+            // temporary files of an interrupted write start with '.'
+            if let Some(stem) = name.strip_suffix(".h5").filter(|_| !name.starts_with('.')) {
+                out.push((stem.to_string(), entry.path()));
+            }
+        }
+        out.sort();
+        Ok(out)
+    }
+
+    /// Moves every journaled case into the study file in one atomic rewrite, then deletes the journal
+    /// files (a case already in the file, merged before an interruption, is not added twice). Returns the
+    /// number of cases added.
+    pub fn merge_journal(&self) -> Result<usize> {
+        let entries = self.journal_entries()?;
+        if entries.is_empty() {
+            return Ok(0);
+        }
+        let mut added = 0;
+        modify_atomic(&self.path, |file, _| {
+            check_kind(file, "study")?;
+            let cases = open_group(file, "cases")?;
+            for (name, path) in &entries {
+                if cases.link_exists(name) {
+                    continue;
+                }
+                // unreadable (cut short by a power loss): not added, so a resumed study runs it again
+                let read = (|| -> Result<(u64, CaseRecord)> {
+                    let f = open_read(path)?;
+                    let g = open_group(&open_group(&f, "cases")?, name)?;
+                    let index = get_scalar::<i64>(&g, "case_index")? as u64;
+                    Ok((index, CaseRecord::read_from(&g)?))
+                })();
+                if let Ok((index, case)) = read {
+                    case.write_into(&cases, index)?;
+                    added += 1;
+                }
+            }
+            Ok(())
+        })?;
+        for (_, path) in &entries {
+            std::fs::remove_file(path).map_err(|e| StoreError::Io {
+                path: path.clone(),
+                source: e,
+            })?;
+        }
+        // temporary files left by a write that was killed (this process writes under the same lock as it
+        // merges, so none of them is in flight)
+        if let Ok(rd) = std::fs::read_dir(self.journal_dir()) {
+            for e in rd.flatten() {
+                let n = e.file_name().to_string_lossy().into_owned();
+                if n.starts_with('.') && n.ends_with(".tmp") {
+                    let _ = std::fs::remove_file(e.path());
+                }
+            }
+        }
+        let _ = std::fs::remove_dir(self.journal_dir());
+        Ok(added)
     }
 
     /// Names and statuses of all cases, in the order they were first appended.

@@ -12,11 +12,30 @@ pub enum Scale {
     Log,
 }
 
-/// One grid axis: explicit `values`, or `count` values from `from` to `to`.
+/// Generated sea-fastening layouts along a grid axis.
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Generator {
+    /// `values` are numbers of saddles, placed evenly on one cargo (edit::place_saddles).
+    Saddles,
+}
+
+/// One grid axis: explicit `values`, or `count` values from `from` to `to`; or a `generator` with its
+/// `values` (numbers of saddles) and its placement (`cargo`, `first`, `last`).
 #[derive(Debug, Clone, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct GridFile {
+    /// Dotted path into the scenario; for a generator its label in the case parameters (default
+    /// `saddles.CARGO.count`).
+    #[serde(default)]
     pub path: String,
+    pub generator: Option<Generator>,
+    /// The cargo whose saddles a generator places (optional when the scenario's saddles hold one cargo).
+    pub cargo: Option<String>,
+    /// Positions on the cargo (m) of the first and last generated saddle; default: the base scenario's
+    /// outermost saddles of that cargo.
+    pub first: Option<f64>,
+    pub last: Option<f64>,
     pub values: Option<Vec<toml::Value>>,
     pub from: Option<f64>,
     pub to: Option<f64>,
@@ -139,12 +158,20 @@ impl Study {
 
     /// Parses study text whose relative paths are relative to `dir`; `source` names it in errors.
     pub fn from_str_in(text: &str, dir: &Path, source: &str) -> Result<Self> {
-        let file: StudyFileToml = toml::from_str(text).map_err(|e| {
+        let mut file: StudyFileToml = toml::from_str(text).map_err(|e| {
             StudyError::input(
                 "study",
                 format!("{source}: {}", e.message().replace('\n', " ")),
             )
         })?;
+        for g in &mut file.grid {
+            if g.generator.is_some() && g.path.is_empty() {
+                g.path = match &g.cargo {
+                    Some(c) => format!("saddles.\"{c}\".count"),
+                    None => "saddles.count".into(),
+                };
+            }
+        }
         let base_path = dir.join(&file.base);
         let base_text = std::fs::read_to_string(&base_path).map_err(|e| {
             StudyError::input("base", format!("{}: cannot read: {e}", base_path.display()))
@@ -168,6 +195,40 @@ impl Study {
         let bad = |f: String, m: String| Err(StudyError::input(f, m));
         for (i, g) in self.file.grid.iter().enumerate() {
             let f = format!("grid[{i}] ({})", g.path);
+            if g.generator.is_none() {
+                if g.path.is_empty() {
+                    return bad(format!("grid[{i}].path"), "is required".into());
+                }
+                for (k, v) in [
+                    ("cargo", g.cargo.is_some()),
+                    ("first", g.first.is_some()),
+                    ("last", g.last.is_some()),
+                ] {
+                    if v {
+                        return bad(
+                            format!("{f}.{k}"),
+                            "belongs to generator = \"saddles\"".into(),
+                        );
+                    }
+                }
+            } else {
+                let ok = g
+                    .values
+                    .as_ref()
+                    .is_some_and(|v| v.iter().all(|x| x.as_integer().is_some_and(|n| n >= 2)));
+                if !ok {
+                    return bad(
+                        format!("{f}.values"),
+                        "generator = \"saddles\" needs values = [numbers of saddles, each >= 2]"
+                            .into(),
+                    );
+                }
+                for (k, v) in [("first", g.first), ("last", g.last)] {
+                    if v.is_some_and(|x| !x.is_finite()) {
+                        return bad(format!("{f}.{k}"), "must be finite".into());
+                    }
+                }
+            }
             match (&g.values, g.from, g.to, g.count) {
                 (Some(v), None, None, None) => {
                     if v.is_empty() {

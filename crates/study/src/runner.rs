@@ -3,12 +3,14 @@
 
 use crate::cases::{expand, toml_to_json, Case};
 use crate::config::{Analysis, Study};
-use crate::edit::set_path;
+use crate::edit::{place_saddles, set_path};
 use crate::{Result, StudyError};
 use rayon::prelude::*;
 use shipcargo_coupled::{CoupledModel, RunResult, SweepSettings};
 use shipcargo_store::ndarray::{ArrayD, IxDyn};
-use shipcargo_store::{ArrayResult, AttrValue, CaseRecord, CaseResult, CaseStatus, StudyFile};
+use shipcargo_store::{
+    ArrayResult, AttrValue, Axis, CaseRecord, CaseResult, CaseStatus, Coordinates, StudyFile,
+};
 use std::collections::{BTreeMap, HashSet};
 use std::path::Path;
 use std::sync::Mutex;
@@ -30,7 +32,13 @@ pub fn case_scenario(study: &Study, case: &Case) -> Result<toml::Table> {
         } else {
             format!("random[{}] ({p})", i - n_grid)
         };
-        set_path(&mut t, p, v.clone(), &entry)?;
+        match study.file.grid.get(i).filter(|_| i < n_grid) {
+            Some(g) if g.generator.is_some() => {
+                let n = v.as_integer().expect("checked") as usize;
+                place_saddles(&mut t, g.cargo.as_deref(), n, g.first, g.last, &entry)?;
+            }
+            _ => set_path(&mut t, p, v.clone(), &entry)?,
+        }
     }
     if let Some(m) = &case.mode {
         t.insert("mode".into(), toml::Value::String(m.clone()));
@@ -247,6 +255,10 @@ pub fn run_case(study: &Study, case: &Case) -> CaseRecord {
     }
 }
 
+/// How often (s) the journaled cases are merged into the study file while a study runs, so that a reader
+/// of the file sees the progress; every case is safe in the journal as soon as it finishes.
+const MERGE_INTERVAL_S: f64 = 30.0;
+
 /// What the progress callback sees after every case.
 pub struct StudyProgress<'a> {
     pub done: usize,
@@ -312,10 +324,15 @@ pub fn run_study(
         study.file.description.as_deref().unwrap_or(""),
         &meta,
     )?;
-    let have: HashSet<String> = file.cases()?.into_iter().map(|c| c.name).collect();
+    // a resumed study: the cases the interrupted run journaled count as done
+    file.merge_journal()?;
+    let listed = file.cases()?;
+    let next_index = listed.iter().map(|c| c.case_index + 1).max().unwrap_or(0);
+    let have: HashSet<String> = listed.into_iter().map(|c| c.name).collect();
     let pending: Vec<&Case> = cases.iter().filter(|c| !have.contains(&c.name)).collect();
     let skipped = cases.len() - pending.len();
-    let file = Mutex::new(file);
+    // (file, next case index, time of the last merge of the journal)
+    let file = Mutex::new((file, next_index, Instant::now()));
     let done = Mutex::new((skipped, 0usize, 0usize));
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))
@@ -324,8 +341,13 @@ pub fn run_study(
     let written: Result<()> = pool.install(|| {
         pending.par_iter().try_for_each(|c| -> Result<()> {
             let rec = run_case(study, c);
-            let f = file.lock().unwrap_or_else(|e| e.into_inner());
-            f.append_case(&rec, false)?;
+            let mut f = file.lock().unwrap_or_else(|e| e.into_inner());
+            f.0.journal_case(&rec, f.1)?;
+            f.1 += 1;
+            if f.2.elapsed().as_secs_f64() > MERGE_INTERVAL_S {
+                f.0.merge_journal()?;
+                f.2 = Instant::now();
+            }
             drop(f);
             let mut d = done.lock().unwrap_or_else(|e| e.into_inner());
             d.0 += 1;
@@ -341,7 +363,15 @@ pub fn run_study(
             Ok(())
         })
     });
+    // merge also after a failed write, so that every journaled case is in the file
+    let merged = file
+        .into_inner()
+        .unwrap_or_else(|e| e.into_inner())
+        .0
+        .merge_journal();
     written?;
+    merged?;
+    labelled(study, &cases, out)?;
     let (_, completed, failed) = *done.lock().unwrap_or_else(|e| e.into_inner());
     Ok(StudySummary {
         total: cases.len(),
@@ -350,6 +380,77 @@ pub fn run_study(
         failed,
         wall_time_s: t0.elapsed().as_secs_f64(),
     })
+}
+
+/// The labelled arrays over the study's axes (store::labelled): the grid axes (named by their paths), the
+/// Monte Carlo sample, then the listed variants, in the order the cases are numbered.
+fn labelled(study: &Study, cases: &[Case], out: &Path) -> Result<()> {
+    let mut axes = Vec::new();
+    let name = |p: &str| p.replace('/', "_");
+    for g in &study.file.grid {
+        let v = crate::cases::axis_values(g);
+        let numbers: Option<Vec<f64>> = v
+            .iter()
+            .map(|x| x.as_float().or_else(|| x.as_integer().map(|i| i as f64)))
+            .collect();
+        let values = match numbers {
+            Some(n) => Coordinates::Numbers(n),
+            None => Coordinates::Texts(
+                v.iter()
+                    .map(|x| x.as_str().map_or_else(|| x.to_string(), String::from))
+                    .collect(),
+            ),
+        };
+        let description = if g.generator.is_some() {
+            "number of saddles, placed evenly".to_string()
+        } else {
+            format!("scenario value {}", g.path)
+        };
+        axes.push(Axis {
+            name: name(&g.path),
+            values,
+            description,
+        });
+    }
+    let mut extras = Vec::new();
+    if let Some(r) = study.file.random.first() {
+        axes.push(Axis {
+            name: "sample".into(),
+            values: Coordinates::Numbers((0..r.samples).map(|i| i as f64).collect()),
+            description: "Monte Carlo sample".into(),
+        });
+        for r in &study.file.random {
+            extras.push((
+                name(&r.path),
+                "sample".to_string(),
+                crate::cases::draws(r),
+                format!("drawn value of {} ({:?})", r.path, r.distribution).to_lowercase(),
+            ));
+        }
+    }
+    if let Some(m) = &study.file.run.mode {
+        axes.push(Axis {
+            name: "mode".into(),
+            values: Coordinates::Texts(m.to_vec()),
+            description: "coupling: two-way or one-way".into(),
+        });
+    }
+    if let Some(l) = &study.file.run.linear {
+        axes.push(Axis {
+            name: "linear".into(),
+            values: Coordinates::Numbers(
+                l.to_vec()
+                    .iter()
+                    .map(|&b| if b { 1.0 } else { 0.0 })
+                    .collect(),
+            ),
+            description: "1: every contact a linear spring; 0: the nonlinear laws".into(),
+        });
+    }
+    let names: Vec<String> = cases.iter().map(|c| c.name.clone()).collect();
+    let file = StudyFile::open(out)?;
+    file.write_labelled(&axes, &names, &extras)?;
+    Ok(())
 }
 
 /// The study as TOML with every grid's values spelled out (stored with the results so the file documents
@@ -365,6 +466,17 @@ fn study_text(study: &Study) -> String {
         .map(|g| {
             let mut e = toml::Table::new();
             e.insert("path".into(), toml::Value::String(g.path.clone()));
+            if g.generator.is_some() {
+                e.insert("generator".into(), toml::Value::String("saddles".into()));
+                if let Some(c) = &g.cargo {
+                    e.insert("cargo".into(), toml::Value::String(c.clone()));
+                }
+                for (k, v) in [("first", g.first), ("last", g.last)] {
+                    if let Some(x) = v {
+                        e.insert(k.into(), toml::Value::Float(x));
+                    }
+                }
+            }
             e.insert(
                 "values".into(),
                 toml::Value::Array(crate::cases::axis_values(g)),

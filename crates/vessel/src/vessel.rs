@@ -15,6 +15,7 @@ use shipcargo_hbm::linear::LinearSolver;
 use shipcargo_hydro::pressure::{attenuation, StationTable, GL6};
 use shipcargo_hydro::waves::{wave_number, WaterDepth};
 use shipcargo_hydro::{HydroDatabase, Interpolation};
+use std::sync::{Arc, Mutex};
 
 /// Settings of a built vessel (the `[vessel]` table with its defaults resolved).
 #[derive(Debug, Clone, PartialEq)]
@@ -159,7 +160,12 @@ impl Vessel {
             ));
         }
         let heading = vf.heading_deg.to_radians();
-        let db = hull::load_database(&vf, scenario)?;
+        let cache_key = hydro_cache_key(&vf, scenario);
+        let cached = cache_key.as_ref().and_then(|k| hydro_cache_get(k));
+        let db = match &cached {
+            Some((db, _)) => db.clone(),
+            None => hull::load_database(&vf, scenario)?,
+        };
         let stations = hull::load_stations(&vf, scenario)?;
         let rho = vf.rho.unwrap_or(db.rho);
         if !(rho.is_finite() && rho > 0.0) {
@@ -225,7 +231,16 @@ impl Vessel {
         let (c, note) = hull::hydrostatic_per_metre(vf.hydrostatics, &stations, &db, rho)?;
         notes.extend(note);
         let hydrostatic = Distribution::linear(&stations.x, &c);
-        let radiation = radiation_model(vf.radiation, &db, &stations.x, sections.as_ref())?;
+        let radiation = match cached {
+            Some((_, r)) => r,
+            None => {
+                let r = radiation_model(vf.radiation, &db, &stations.x, sections.as_ref())?;
+                if let Some(k) = cache_key {
+                    hydro_cache_put(k, &db, &r);
+                }
+                r
+            }
+        };
         notes.extend(radiation.notes.iter().cloned());
         let mut mesh: Vec<f64> = Vec::new();
         if let Some(t) = &sections {
@@ -771,4 +786,79 @@ impl Vessel {
             buoyancy,
         })
     }
+}
+
+/// The hydrodynamic database and the radiation fits of a vessel depend only on the files and the options
+/// named below, not on the cargo; a study builds the same vessel for hundreds of cases, and the fits are
+/// most of a build. Keyed by the resolved paths with each file's size and modification time, so an edited
+/// file is read again.
+type HydroCacheEntry = (String, Arc<(HydroDatabase, RadiationModel)>);
+static HYDRO_CACHE: Mutex<Vec<HydroCacheEntry>> = Mutex::new(Vec::new());
+const HYDRO_CACHE_SIZE: usize = 8;
+
+/// Size and modification time of a file, or of every file in a directory (CSV tables).
+fn file_signature(path: &std::path::Path) -> Option<String> {
+    let one = |p: &std::path::Path| -> Option<String> {
+        let m = std::fs::metadata(p).ok()?;
+        let t = m
+            .modified()
+            .ok()?
+            .duration_since(std::time::UNIX_EPOCH)
+            .ok()?
+            .as_nanos();
+        Some(format!("{}:{}:{t}", p.display(), m.len()))
+    };
+    let many = |dir: &std::path::Path, keep: &dyn Fn(&str) -> bool| -> Option<String> {
+        let mut parts: Vec<String> = std::fs::read_dir(dir)
+            .ok()?
+            .flatten()
+            .filter(|e| keep(&e.file_name().to_string_lossy()))
+            .filter_map(|e| one(&e.path()))
+            .collect();
+        parts.sort();
+        (!parts.is_empty()).then(|| parts.join(";"))
+    };
+    if path.is_dir() {
+        many(path, &|_| true)
+    } else if path.is_file() {
+        one(path)
+    } else {
+        // a WAMIT file set named by its stem: stem.1, stem.3, stem.hst, ...
+        let stem = format!("{}.", path.file_name()?.to_string_lossy());
+        let dir = path
+            .parent()
+            .filter(|p| !p.as_os_str().is_empty())
+            .unwrap_or(std::path::Path::new("."));
+        many(dir, &|n| n.starts_with(&stem))
+    }
+}
+
+fn hydro_cache_key(vf: &VesselFile, scenario: &ScenarioText) -> Option<String> {
+    let mut key = format!("{:?}|{:?}|{:?}|", vf.hydro_format, vf.radiation, vf.rho);
+    key += &file_signature(&scenario.resolve(&vf.hydro))?;
+    key += "|";
+    key += &file_signature(&scenario.resolve(&vf.stations))?;
+    if let Some(p) = &vf.sections {
+        key += "|";
+        key += &file_signature(&scenario.resolve(p))?;
+    }
+    Some(key)
+}
+
+fn hydro_cache_get(key: &str) -> Option<(HydroDatabase, RadiationModel)> {
+    let c = HYDRO_CACHE.lock().unwrap_or_else(|e| e.into_inner());
+    c.iter()
+        .find(|(k, _)| k == key)
+        .map(|(_, v)| (v.0.clone(), v.1.clone()))
+}
+
+fn hydro_cache_put(key: String, db: &HydroDatabase, r: &RadiationModel) {
+    let mut c = HYDRO_CACHE.lock().unwrap_or_else(|e| e.into_inner());
+    if c.iter().any(|(k, _)| *k == key) {
+        return;
+    }
+    if c.len() >= HYDRO_CACHE_SIZE {
+        c.remove(0);
+    }
+    c.push((key, Arc::new((db.clone(), r.clone()))));
 }
