@@ -13,7 +13,40 @@ fn main() {
         "study bench: {} cores available",
         std::thread::available_parallelism().map_or(1, |n| n.get())
     );
-    for (mode, jobs) in [("one-way", 1usize), ("one-way", 2), ("two-way", 1), ("two-way", 2)] {
+    // one case's parts: building the model (scenario, vessel with cached hydro fits, cargo, contacts) and
+    // solving it (static state, then Newton from it at the sea state)
+    for mode in ["one-way", "two-way"] {
+        let m_of = if mode == "one-way" {
+            shipcargo_coupled::config::Mode::OneWay
+        } else {
+            shipcargo_coupled::config::Mode::TwoWay
+        };
+        let m = shipcargo_coupled::CoupledModel::from_path_with(&base, Some(m_of), None).unwrap();
+        let n = 20;
+        let t = Instant::now();
+        for _ in 0..n {
+            shipcargo_coupled::CoupledModel::from_path_with(&base, Some(m_of), None).unwrap();
+        }
+        let build = t.elapsed().as_secs_f64() / n as f64;
+        let t = Instant::now();
+        let mut iters = 0;
+        for _ in 0..n {
+            let r = m.run(0.6, 3.0).unwrap();
+            iters = r.newton.as_ref().map_or(0, |nw| nw.iterations);
+        }
+        let solve = t.elapsed().as_secs_f64() / n as f64;
+        println!(
+            "base case {mode}: build {:.1} ms, solve {:.1} ms ({iters} Newton iterations from the static state)",
+            1e3 * build,
+            1e3 * solve
+        );
+    }
+    for (mode, jobs) in [
+        ("one-way", 1usize),
+        ("one-way", 2),
+        ("two-way", 1),
+        ("two-way", 2),
+    ] {
         let text = format!(
             r#"base = {:?}
 name = "saddles-x-stiffness"

@@ -327,19 +327,26 @@ impl Vessel {
             for_each_entry(a, |i, j, x| v[index.get(i, j).expect("in pattern")] += x);
             v
         };
+        // Pattern positions of every hull element's 6 x 6 block, looked up once: a distribution is
+        // scattered for every radiation frequency (a and b), and the lookups dominated a vessel build.
+        let slots: Vec<[usize; 36]> = hull_elements
+            .iter()
+            .map(|&e| {
+                let d = asm.elements[e].dofs;
+                std::array::from_fn(|rc| index.get(d[rc / 6], d[rc % 6]).expect("in pattern"))
+            })
+            .collect();
         let foundation = |dist: &Distribution| {
             let mut v = vec![0.0; index.len()];
-            for &e in hull_elements {
+            for (&e, slot) in hull_elements.iter().zip(&slots) {
                 let el = &asm.elements[e];
                 let (c0, c1) = dist.on_interval(el.x[0] - origin, el.x[1] - origin);
                 if c0 == 0.0 && c1 == 0.0 {
                     continue;
                 }
                 let m = element::foundation_matrix(Dof::W, el.length(), el.phi, c0, c1);
-                for r in 0..6 {
-                    for c in 0..6 {
-                        v[index.get(el.dofs[r], el.dofs[c]).expect("in pattern")] += m[(r, c)];
-                    }
+                for (rc, &p) in slot.iter().enumerate() {
+                    v[p] += m[(rc / 6, rc % 6)];
                 }
             }
             v
