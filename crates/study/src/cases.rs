@@ -17,6 +17,8 @@ pub struct Case {
     pub grid_index: Vec<usize>,
     /// Monte Carlo sample (None without `[[random]]`).
     pub sample: Option<usize>,
+    /// Values of the further paths of grids with several `paths`: (grid, path, value).
+    pub zipped: Vec<(usize, String, toml::Value)>,
     pub mode: Option<String>,
     pub linear: Option<bool>,
 }
@@ -25,7 +27,8 @@ impl Case {
     /// The parameters as JSON (path -> value, plus mode, linear, sample), stored with the case.
     pub fn parameters(&self) -> serde_json::Value {
         let mut m = BTreeMap::new();
-        for (p, v) in &self.values {
+        let pairs = self.values.iter().map(|(p, v)| (p, v));
+        for (p, v) in pairs.chain(self.zipped.iter().map(|(_, p, v)| (p, v))) {
             m.insert(p.clone(), toml_to_json(v));
         }
         if let Some(mo) = &self.mode {
@@ -45,9 +48,20 @@ pub fn toml_to_json(v: &toml::Value) -> serde_json::Value {
     serde_json::to_value(v).unwrap_or(serde_json::Value::Null)
 }
 
-/// The values of one grid axis.
+/// The values of one grid axis (with several `paths`: the first path's).
 pub fn axis_values(g: &GridFile) -> Vec<toml::Value> {
     if let Some(v) = &g.values {
+        if g.paths.is_some() {
+            return v
+                .iter()
+                .map(|x| {
+                    x.as_array()
+                        .and_then(|a| a.first())
+                        .cloned()
+                        .expect("checked")
+                })
+                .collect();
+        }
         return v.clone();
     }
     let (a, b, n) = (
@@ -68,6 +82,21 @@ pub fn axis_values(g: &GridFile) -> Vec<toml::Value> {
             })
         })
         .collect()
+}
+
+/// The values the further `paths` of a grid take at its point `i` (empty for a grid of one path).
+pub fn zipped_values(g: &GridFile, i: usize) -> Vec<(String, toml::Value)> {
+    match (&g.paths, &g.values) {
+        (Some(p), Some(v)) => {
+            let a = v[i].as_array().expect("checked");
+            p.iter()
+                .skip(1)
+                .cloned()
+                .zip(a.iter().skip(1).cloned())
+                .collect()
+        }
+        _ => Vec::new(),
+    }
 }
 
 /// The draws of one random entry.
@@ -155,6 +184,18 @@ pub fn expand(s: &Study) -> Vec<Case> {
                         values.push((r.path.clone(), toml::Value::Float(d[sample])));
                     }
                 }
+                let zipped = s
+                    .file
+                    .grid
+                    .iter()
+                    .zip(&idx)
+                    .enumerate()
+                    .flat_map(|(gi, (g, &i))| {
+                        zipped_values(g, i)
+                            .into_iter()
+                            .map(move |(p, v)| (gi, p, v))
+                    })
+                    .collect();
                 let index = out.len();
                 out.push(Case {
                     index,
@@ -162,6 +203,7 @@ pub fn expand(s: &Study) -> Vec<Case> {
                     values,
                     grid_index: idx.clone(),
                     sample: samples.map(|_| sample),
+                    zipped,
                     mode: mode.clone(),
                     linear: *linear,
                 });

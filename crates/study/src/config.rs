@@ -29,6 +29,9 @@ pub struct GridFile {
     /// `saddles.CARGO.count`).
     #[serde(default)]
     pub path: String,
+    /// Several paths set together along one axis (a length and the saddle positions that scale with it):
+    /// `values` are then arrays of one value per path; the axis is labelled by the first path.
+    pub paths: Option<Vec<String>>,
     pub generator: Option<Generator>,
     /// The cargo whose saddles a generator places (optional when the scenario's saddles hold one cargo).
     pub cargo: Option<String>,
@@ -165,6 +168,11 @@ impl Study {
             )
         })?;
         for g in &mut file.grid {
+            if let Some(p) = g.paths.as_ref().and_then(|p| p.first()) {
+                if g.path.is_empty() {
+                    g.path = p.clone();
+                }
+            }
             if g.generator.is_some() && g.path.is_empty() {
                 g.path = match &g.cargo {
                     Some(c) => format!("saddles.\"{c}\".count"),
@@ -195,6 +203,29 @@ impl Study {
         let bad = |f: String, m: String| Err(StudyError::input(f, m));
         for (i, g) in self.file.grid.iter().enumerate() {
             let f = format!("grid[{i}] ({})", g.path);
+            if let Some(paths) = &g.paths {
+                if paths.is_empty() || g.generator.is_some() {
+                    return bad(
+                        format!("grid[{i}].paths"),
+                        "needs at least one path, and no generator".into(),
+                    );
+                }
+                let ok = g.values.as_ref().is_some_and(|v| {
+                    !v.is_empty()
+                        && v.iter()
+                            .all(|x| x.as_array().is_some_and(|a| a.len() == paths.len()))
+                });
+                if !ok {
+                    return bad(
+                        format!("{f}.values"),
+                        format!(
+                            "with paths = [{} paths], values must be arrays of {} values each",
+                            paths.len(),
+                            paths.len()
+                        ),
+                    );
+                }
+            }
             if g.generator.is_none() {
                 if g.path.is_empty() {
                     return bad(format!("grid[{i}].path"), "is required".into());

@@ -39,6 +39,9 @@ pub fn case_scenario(study: &Study, case: &Case) -> Result<toml::Table> {
             }
             _ => set_path(&mut t, p, v.clone(), &entry)?,
         }
+        for (_, zp, zv) in case.zipped.iter().filter(|z| z.0 == i) {
+            set_path(&mut t, zp, zv.clone(), &format!("grid[{i}] ({zp})"))?;
+        }
     }
     if let Some(m) = &case.mode {
         t.insert("mode".into(), toml::Value::String(m.clone()));
@@ -413,6 +416,22 @@ fn labelled(study: &Study, cases: &[Case], out: &Path) -> Result<()> {
         });
     }
     let mut extras = Vec::new();
+    for g in &study.file.grid {
+        if let (Some(paths), Some(values)) = (&g.paths, &g.values) {
+            for (j, p) in paths.iter().enumerate().skip(1) {
+                let v: Option<Vec<f64>> = values
+                    .iter()
+                    .map(|x| {
+                        let y = &x.as_array().expect("checked")[j];
+                        y.as_float().or_else(|| y.as_integer().map(|i| i as f64))
+                    })
+                    .collect();
+                if let Some(v) = v {
+                    extras.push((name(p), name(&g.path), v, format!("scenario value {p}")));
+                }
+            }
+        }
+    }
     if let Some(r) = study.file.random.first() {
         axes.push(Axis {
             name: "sample".into(),
@@ -466,6 +485,12 @@ fn study_text(study: &Study) -> String {
         .map(|g| {
             let mut e = toml::Table::new();
             e.insert("path".into(), toml::Value::String(g.path.clone()));
+            if let Some(p) = &g.paths {
+                e.insert(
+                    "paths".into(),
+                    toml::Value::Array(p.iter().cloned().map(toml::Value::String).collect()),
+                );
+            }
             if g.generator.is_some() {
                 e.insert("generator".into(), toml::Value::String("saddles".into()));
                 if let Some(c) = &g.cargo {
@@ -479,7 +504,10 @@ fn study_text(study: &Study) -> String {
             }
             e.insert(
                 "values".into(),
-                toml::Value::Array(crate::cases::axis_values(g)),
+                toml::Value::Array(match (&g.paths, &g.values) {
+                    (Some(_), Some(v)) => v.clone(),
+                    _ => crate::cases::axis_values(g),
+                }),
             );
             toml::Value::Table(e)
         })
