@@ -10,6 +10,7 @@ mod errors;
 mod hbm;
 mod hydro;
 mod scenario;
+mod study;
 mod vessel;
 
 use pyo3::prelude::*;
@@ -37,5 +38,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scenario::PyScenario>()?;
     m.add_class::<scenario::PyRun>()?;
     m.add_class::<scenario::PySweep>()?;
+    m.add_function(wrap_pyfunction!(study::study_case_names, m)?)?;
+    m.add_function(wrap_pyfunction!(study::study_run_case, m)?)?;
+    m.add_function(wrap_pyfunction!(study::study_run, m)?)?;
+    m.add_class::<study::PyStudyWriter>()?;
     Ok(())
 }

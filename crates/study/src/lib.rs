@@ -16,7 +16,9 @@ pub mod runner;
 
 pub use cases::{expand, Case};
 pub use config::{Analysis, Study};
-pub use runner::{run_case, run_study, StudyProgress, StudySummary};
+pub use runner::{
+    record_from_json, record_to_json, run_case, run_study, StudyProgress, StudyRun, StudySummary,
+};
 
 /// Errors of a study: bad input (exit 2 before any case runs) or the study file.
 #[derive(Debug, thiserror::Error)]

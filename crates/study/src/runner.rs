@@ -262,6 +262,81 @@ pub fn run_case(study: &Study, case: &Case) -> CaseRecord {
 /// of the file sees the progress; every case is safe in the journal as soon as it finishes.
 const MERGE_INTERVAL_S: f64 = 30.0;
 
+/// A case record as JSON, to move it between processes (a distributed run's workers return this):
+/// `{"name", "parameters", "input", "status": "complete" | "failed", "error", "elapsed_s",
+/// "results": {name: {"data": [...], "units", "description"}}}`. Only array results (what a study keeps).
+pub fn record_to_json(rec: &CaseRecord) -> serde_json::Value {
+    let results: serde_json::Map<String, serde_json::Value> = rec
+        .results
+        .iter()
+        .filter_map(|(k, r)| match r {
+            CaseResult::Array(a) => Some((
+                k.clone(),
+                serde_json::json!({
+                    "data": a.data.iter().map(|v| if v.is_finite() { serde_json::json!(v) } else { serde_json::Value::Null }).collect::<Vec<_>>(),
+                    "units": a.units,
+                    "description": a.description,
+                }),
+            )),
+            _ => None,
+        })
+        .collect();
+    let (status, error) = match &rec.status {
+        CaseStatus::Complete => ("complete", String::new()),
+        CaseStatus::Failed(e) => ("failed", e.clone()),
+    };
+    serde_json::json!({
+        "name": rec.name,
+        "parameters": rec.parameters,
+        "input": rec.input,
+        "status": status,
+        "error": error,
+        "elapsed_s": rec.elapsed_s,
+        "results": results,
+    })
+}
+
+/// The inverse of [`record_to_json`] (null data values are NaN).
+pub fn record_from_json(v: &serde_json::Value) -> Result<CaseRecord> {
+    let bad = |m: &str| StudyError::input("case record", m.to_string());
+    let name = v["name"]
+        .as_str()
+        .ok_or_else(|| bad("no 'name'"))?
+        .to_string();
+    let status = match v["status"].as_str() {
+        Some("complete") => CaseStatus::Complete,
+        Some("failed") => CaseStatus::Failed(v["error"].as_str().unwrap_or("").to_string()),
+        _ => return Err(bad("'status' must be \"complete\" or \"failed\"")),
+    };
+    let mut results = BTreeMap::new();
+    if let Some(m) = v["results"].as_object() {
+        for (k, r) in m {
+            let data: Vec<f64> = r["data"]
+                .as_array()
+                .ok_or_else(|| bad("a result without 'data'"))?
+                .iter()
+                .map(|x| x.as_f64().unwrap_or(f64::NAN))
+                .collect();
+            results.insert(
+                k.clone(),
+                array(
+                    data,
+                    r["units"].as_str().unwrap_or(""),
+                    r["description"].as_str().unwrap_or(""),
+                ),
+            );
+        }
+    }
+    Ok(CaseRecord {
+        name,
+        parameters: v["parameters"].clone(),
+        input: v["input"].clone(),
+        status,
+        elapsed_s: v["elapsed_s"].as_f64(),
+        results,
+    })
+}
+
 /// What the progress callback sees after every case.
 pub struct StudyProgress<'a> {
     pub done: usize,
@@ -280,9 +355,124 @@ pub struct StudySummary {
     pub wall_time_s: f64,
 }
 
+/// A study being written: its cases, the file, the cases still to run. The same writer serves the
+/// threads of [`run_study`] and the client of a distributed run (the Python `run_dask`): cases may be
+/// recorded in any order, each is journaled at once, and [`StudyRun::finish`] merges and writes the
+/// labelled arrays.
+pub struct StudyRun {
+    study: Study,
+    cases: Vec<Case>,
+    file: StudyFile,
+    pending: Vec<usize>,
+    next_index: u64,
+    last_merge: Instant,
+    /// Cases found in the file already (resume).
+    pub skipped: usize,
+}
+
+impl StudyRun {
+    /// Checks the study (bad paths and values are input errors before anything runs), creates `out` (or,
+    /// with `resume`, opens it and merges what an interrupted run journaled; without, an existing `out` is
+    /// an error) and lists the cases still to run.
+    pub fn open(study: &Study, out: &Path, resume: bool) -> Result<Self> {
+        let cases = expand(study);
+        if cases.is_empty() {
+            return Err(StudyError::input("grid", "the study has no cases"));
+        }
+        for c in [&cases[0], &cases[cases.len() - 1]] {
+            let t = case_scenario(study, c)?;
+            let text = toml::to_string(&t).map_err(|e| StudyError::input("base", e.to_string()))?;
+            let dir = study.base_path.parent().unwrap_or(Path::new("."));
+            let s = shipcargo_vessel::ScenarioText::parse(&text, "study", dir)
+                .map_err(|e| StudyError::input("base", e.to_string()))?;
+            shipcargo_coupled::ScenarioTables::from_scenario(&s)
+                .map_err(|e| StudyError::input("grid", format!("{}: {e}", c.name)))?;
+        }
+        if out.exists() && !resume {
+            return Err(StudyError::input(
+                "out",
+                format!(
+                    "{} exists: give --resume to finish it, or another file",
+                    out.display()
+                ),
+            ));
+        }
+        let mut meta = BTreeMap::new();
+        meta.insert(
+            "base".into(),
+            AttrValue::Text(study.base_path.display().to_string()),
+        );
+        meta.insert("study_toml".into(), AttrValue::Text(study_text(study)));
+        meta.insert("n_cases".into(), AttrValue::Int(cases.len() as i64));
+        let file = StudyFile::open_or_create(
+            out,
+            &study.name,
+            study.file.description.as_deref().unwrap_or(""),
+            &meta,
+        )?;
+        // a resumed study: the cases the interrupted run journaled count as done
+        file.merge_journal()?;
+        let listed = file.cases()?;
+        let next_index = listed.iter().map(|c| c.case_index + 1).max().unwrap_or(0);
+        let have: HashSet<String> = listed.into_iter().map(|c| c.name).collect();
+        let pending: Vec<usize> = (0..cases.len())
+            .filter(|&i| !have.contains(&cases[i].name))
+            .collect();
+        Ok(StudyRun {
+            study: study.clone(),
+            skipped: cases.len() - pending.len(),
+            cases,
+            file,
+            pending,
+            next_index,
+            last_merge: Instant::now(),
+        })
+    }
+
+    /// Every case of the study, in order.
+    pub fn cases(&self) -> &[Case] {
+        &self.cases
+    }
+
+    /// Indices (into [`Self::cases`]) of the cases still to run.
+    pub fn pending(&self) -> &[usize] {
+        &self.pending
+    }
+
+    /// Keeps one finished case (journal; merged into the file every [`MERGE_INTERVAL_S`]).
+    pub fn record(&mut self, rec: &CaseRecord) -> Result<()> {
+        if !self.cases.iter().any(|c| c.name == rec.name) {
+            return Err(StudyError::input(
+                "case",
+                format!("'{}' is not a case of this study", rec.name),
+            ));
+        }
+        self.file.journal_case(rec, self.next_index)?;
+        self.next_index += 1;
+        if self.last_merge.elapsed().as_secs_f64() > MERGE_INTERVAL_S {
+            self.file.merge_journal()?;
+            self.last_merge = Instant::now();
+        }
+        Ok(())
+    }
+
+    /// Merges the journal into the file and writes the labelled arrays.
+    pub fn finish(self) -> Result<()> {
+        self.file.merge_journal()?;
+        labelled(&self.study, &self.cases, self.file.path())
+    }
+
+    /// Merges the journal without finishing (after a failure, so that every journaled case is in the
+    /// file).
+    pub fn merge(&self) -> Result<()> {
+        self.file.merge_journal()?;
+        Ok(())
+    }
+}
+
 /// Runs the study into `out` with `jobs` threads. With `resume`, the cases already in `out` are kept and
 /// not run again; without, an existing `out` is an error. Every case is checked for bad paths before any
-/// runs (the first case's scenario must parse).
+/// runs (the first and last case's scenarios must parse).
 pub fn run_study(
     study: &Study,
     out: &Path,
@@ -291,51 +481,11 @@ pub fn run_study(
     progress: &(dyn Fn(&StudyProgress) + Sync),
 ) -> Result<StudySummary> {
     let t0 = Instant::now();
-    let cases = expand(study);
-    if cases.is_empty() {
-        return Err(StudyError::input("grid", "the study has no cases"));
-    }
-    // bad paths and values are input errors of the study, before anything runs
-    for c in [&cases[0], &cases[cases.len() - 1]] {
-        let t = case_scenario(study, c)?;
-        let text = toml::to_string(&t).map_err(|e| StudyError::input("base", e.to_string()))?;
-        let dir = study.base_path.parent().unwrap_or(Path::new("."));
-        let s = shipcargo_vessel::ScenarioText::parse(&text, "study", dir)
-            .map_err(|e| StudyError::input("base", e.to_string()))?;
-        shipcargo_coupled::ScenarioTables::from_scenario(&s)
-            .map_err(|e| StudyError::input("grid", format!("{}: {e}", c.name)))?;
-    }
-    if out.exists() && !resume {
-        return Err(StudyError::input(
-            "out",
-            format!(
-                "{} exists: give --resume to finish it, or another file",
-                out.display()
-            ),
-        ));
-    }
-    let mut meta = BTreeMap::new();
-    meta.insert(
-        "base".into(),
-        AttrValue::Text(study.base_path.display().to_string()),
-    );
-    meta.insert("study_toml".into(), AttrValue::Text(study_text(study)));
-    meta.insert("n_cases".into(), AttrValue::Int(cases.len() as i64));
-    let file = StudyFile::open_or_create(
-        out,
-        &study.name,
-        study.file.description.as_deref().unwrap_or(""),
-        &meta,
-    )?;
-    // a resumed study: the cases the interrupted run journaled count as done
-    file.merge_journal()?;
-    let listed = file.cases()?;
-    let next_index = listed.iter().map(|c| c.case_index + 1).max().unwrap_or(0);
-    let have: HashSet<String> = listed.into_iter().map(|c| c.name).collect();
-    let pending: Vec<&Case> = cases.iter().filter(|c| !have.contains(&c.name)).collect();
-    let skipped = cases.len() - pending.len();
-    // (file, next case index, time of the last merge of the journal)
-    let file = Mutex::new((file, next_index, Instant::now()));
+    let run = StudyRun::open(study, out, resume)?;
+    let total = run.cases.len();
+    let skipped = run.skipped;
+    let pending: Vec<Case> = run.pending.iter().map(|&i| run.cases[i].clone()).collect();
+    let run = Mutex::new(run);
     let done = Mutex::new((skipped, 0usize, 0usize));
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))
@@ -344,14 +494,7 @@ pub fn run_study(
     let written: Result<()> = pool.install(|| {
         pending.par_iter().try_for_each(|c| -> Result<()> {
             let rec = run_case(study, c);
-            let mut f = file.lock().unwrap_or_else(|e| e.into_inner());
-            f.0.journal_case(&rec, f.1)?;
-            f.1 += 1;
-            if f.2.elapsed().as_secs_f64() > MERGE_INTERVAL_S {
-                f.0.merge_journal()?;
-                f.2 = Instant::now();
-            }
-            drop(f);
+            run.lock().unwrap_or_else(|e| e.into_inner()).record(&rec)?;
             let mut d = done.lock().unwrap_or_else(|e| e.into_inner());
             d.0 += 1;
             match rec.status {
@@ -360,24 +503,24 @@ pub fn run_study(
             }
             progress(&StudyProgress {
                 done: d.0,
-                total: cases.len(),
+                total,
                 case: &rec,
             });
             Ok(())
         })
     });
-    // merge also after a failed write, so that every journaled case is in the file
-    let merged = file
-        .into_inner()
-        .unwrap_or_else(|e| e.into_inner())
-        .0
-        .merge_journal();
-    written?;
-    merged?;
-    labelled(study, &cases, out)?;
+    let run = run.into_inner().unwrap_or_else(|e| e.into_inner());
+    match written {
+        Ok(()) => run.finish()?,
+        Err(e) => {
+            // every journaled case into the file before reporting the failure
+            let _ = run.merge();
+            return Err(e);
+        }
+    }
     let (_, completed, failed) = *done.lock().unwrap_or_else(|e| e.into_inner());
     Ok(StudySummary {
-        total: cases.len(),
+        total,
         skipped,
         completed,
         failed,
