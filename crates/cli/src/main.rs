@@ -5,6 +5,7 @@
 
 mod beam_cmd;
 mod coupled_cmd;
+mod design_cmd;
 mod error;
 mod hbm_cmd;
 mod hydro_cmd;
@@ -44,6 +45,9 @@ enum Command {
     Sweep(coupled_cmd::SweepArgs),
     /// Parametric grid or Monte Carlo study over a scenario: cases in parallel into one resumable HDF5 file.
     Study(study_cmd::StudyArgs),
+    /// Sea-fastening design search: the fewest saddles that meet the force and stress limits, then the
+    /// lowest force; the Pareto front.
+    Design(design_cmd::DesignArgs),
     /// Coupled eigenfrequencies of a ship-cargo scenario (contacts closed), with the hull's energy share.
     Modes(coupled_cmd::ModesArgs),
 }
@@ -78,6 +82,7 @@ fn main() -> ExitCode {
         Command::Sweep(args) => coupled_cmd::sweep(&args),
         Command::Modes(args) => coupled_cmd::modes(&args),
         Command::Study(args) => study_cmd::run(&args),
+        Command::Design(args) => design_cmd::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

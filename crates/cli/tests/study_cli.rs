@@ -474,3 +474,137 @@ print(int(ds["case_index"].sel({{"saddles.count": 4, "saddle.*.stiffness": 1.1e9
         four[1][..4].iter().map(|v| v / 1e6).collect::<Vec<_>>()
     );
 }
+
+#[test]
+fn design_search_finds_the_fewest_saddles_and_its_design_reruns_to_the_same_forces() {
+    let dir = tempfile::tempdir().unwrap();
+    let base = root().join("data/scenarios/base-case.toml");
+    let design = dir.path().join("design.toml");
+    std::fs::write(
+        &design,
+        format!(
+            r#"base = {:?}
+mode = "two-way"
+[limits]
+saddle_force = 6.0e6
+bending_stress = 30e6
+[search]
+saddles = [2, 3, 4]
+stiffness = {{ from = 1.1e7, to = 1.1e10 }}
+grid = 7
+iterations = 12
+"#,
+            base.display().to_string()
+        ),
+    )
+    .unwrap();
+    let csv = dir.path().join("designs.csv");
+    let (code, json, err) = run(&[
+        "design",
+        design.to_str().unwrap(),
+        "--json",
+        "--csv",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let j: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let chosen = &j["chosen"];
+    let n = chosen["saddles"].as_u64().unwrap();
+    let k = chosen["stiffness"].as_f64().unwrap();
+    let f = chosen["saddle_force_max"].as_f64().unwrap();
+    let s = chosen["bending_stress_max"].as_f64().unwrap();
+    assert!(f <= 6.0e6 && s <= 30e6, "{chosen}");
+    // the search stops at the first count with a feasible design: 4 is never tried
+    let ev = j["evaluations"].as_array().unwrap();
+    assert!(ev.iter().all(|d| d["saddles"].as_u64().unwrap() <= n));
+    assert!(std::fs::read_to_string(&csv).unwrap().lines().count() == ev.len() + 1);
+    // independent check 1: the chosen design written by hand and run directly
+    let at: Vec<f64> = (0..n)
+        .map(|i| 14.8 + (59.2 - 14.8) * i as f64 / (n - 1) as f64)
+        .collect();
+    let layout: Vec<(f64, f64, bool)> = at
+        .iter()
+        .enumerate()
+        .map(|(i, &x)| (x, k, i == 0 || i as u64 == n - 1))
+        .collect();
+    let p = dir.path().join("chosen.toml");
+    std::fs::write(&p, base_case_with(&layout)).unwrap();
+    let (code, out, err) = run(&["run", p.to_str().unwrap(), "--json", "--no-stability"]);
+    assert_eq!(code, 0, "{err}");
+    let r: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let f_run = r["saddles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x["force_max"].as_f64().unwrap())
+        .fold(0.0f64, f64::max);
+    let s_run = r["cargo"][0]["max_bending_stress"].as_f64().unwrap();
+    assert!(
+        (f_run - f).abs() < 1e-9 * f,
+        "F_max: search {f} vs run {f_run}"
+    );
+    assert!(
+        (s_run - s).abs() < 1e-9 * s,
+        "sigma: search {s} vs run {s_run}"
+    );
+    // independent check 2: a study over the fewer saddles and a finer stiffness grid finds nothing feasible,
+    // and at the chosen count nothing better than the chosen design
+    let study = dir.path().join("check.toml");
+    std::fs::write(
+        &study,
+        format!(
+            r#"base = {:?}
+[[grid]]
+generator = "saddles"
+values = [{}, {n}]
+[[grid]]
+path = "saddle.*.stiffness"
+from = 1.1e7
+to = 1.1e10
+count = 25
+scale = "log"
+[run]
+mode = "two-way"
+"#,
+            base.display().to_string(),
+            n - 1
+        ),
+    )
+    .unwrap();
+    let h5 = dir.path().join("check.h5");
+    let (code, _, err) = run(&[
+        "study",
+        study.to_str().unwrap(),
+        "--out",
+        h5.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let py = format!(
+        r#"import xarray as xr
+ds = xr.open_dataset({:?}, engine="h5netcdf")
+f = ds.saddle_force_max.max("saddle").squeeze()
+s = ds.cargo_max_bending_stress.squeeze()
+ok = (f <= 6.0e6) & (s <= 30e6)
+print(int(ok.isel({{"saddles.count": 0}}).sum()), float(f.isel({{"saddles.count": 1}}).where(ok.isel({{"saddles.count": 1}})).min()))
+"#,
+        h5.display().to_string()
+    );
+    let o = std::process::Command::new("python3")
+        .arg("-c")
+        .arg(py)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let line = String::from_utf8_lossy(&o.stdout).trim().to_string();
+    let mut it = line.split_whitespace();
+    let fewer: usize = it.next().unwrap().parse().unwrap();
+    let best: f64 = it.next().unwrap().parse().unwrap();
+    assert_eq!(fewer, 0, "a feasible design with {} saddles exists", n - 1);
+    assert!(f <= best * (1.0 + 1e-9), "search {f} vs grid best {best}");
+    println!(
+        "design search: {n} saddles, k = {k:.3e} N/m, F_max {:.3} MN, sigma {:.2} MPa; {} evaluations",
+        f / 1e6,
+        s / 1e6,
+        ev.len()
+    );
+}

@@ -11,6 +11,7 @@
 
 pub mod cases;
 pub mod config;
+pub mod design;
 pub mod edit;
 pub mod runner;
 
