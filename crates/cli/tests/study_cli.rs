@@ -608,3 +608,74 @@ print(int(ok.isel({{"saddles.count": 0}}).sum()), float(f.isel({{"saddles.count"
         ev.len()
     );
 }
+
+#[test]
+fn kept_harmonics_and_period_equal_the_direct_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let study = write(
+        dir.path(),
+        "[[grid]]\npath = \"saddle.S2.gap\"\nvalues = [0.0, 0.002]\n[run]\nkeep = [\"harmonics\", \"period\"]\n",
+    );
+    let out = dir.path().join("keep.h5");
+    let (code, _, err) = run(&[
+        "study",
+        study.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let py = format!(
+        r#"import h5py, json
+g = h5py.File({:?})["cases"]["case-000001"]
+print(json.dumps([g["saddle_force_cos"][()].tolist(), g["saddle_force_sin"][()].tolist(), g["saddle_force_period"][()].tolist()]))
+"#,
+        out.display().to_string()
+    );
+    let o = std::process::Command::new("python3")
+        .arg("-c")
+        .arg(py)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Vec<Vec<Vec<f64>>> = serde_json::from_slice(&o.stdout).unwrap();
+    std::fs::write(
+        dir.path().join("direct.toml"),
+        PILE.replacen(
+            "at = 37.0\nstiffness = 1.1e9",
+            "at = 37.0\nstiffness = 1.1e9\ngap = 0.002",
+            1,
+        ),
+    )
+    .unwrap();
+    let (code, json, err) = run(&[
+        "run",
+        dir.path().join("direct.toml").to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let j: serde_json::Value = serde_json::from_str(&json).unwrap();
+    for (i, s) in j["saddles"].as_array().unwrap().iter().enumerate() {
+        let (c, sn): (Vec<f64>, Vec<f64>) = (
+            serde_json::from_value(s["force_cos"].clone()).unwrap(),
+            serde_json::from_value(s["force_sin"].clone()).unwrap(),
+        );
+        let scale = s["force_max"].as_f64().unwrap().abs();
+        for k in 0..c.len() {
+            assert!(
+                (v[0][i][k] - c[k]).abs() <= 1e-9 * scale,
+                "saddle {i} cos {k}"
+            );
+            assert!(
+                (v[1][i][k] - sn[k]).abs() <= 1e-9 * scale,
+                "saddle {i} sin {k}"
+            );
+        }
+        // the period starts at omega t = 0: the sum of the cos coefficients; its largest sample is no
+        // larger than the run's extreme (sampled finer)
+        let f0: f64 = c.iter().sum();
+        assert!((v[2][i][0] - f0).abs() <= 1e-9 * scale);
+        let top = v[2][i].iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        assert!(top <= s["force_max"].as_f64().unwrap() + 1e-9 * scale);
+        assert_eq!(v[2][i].len(), 64);
+    }
+}

@@ -130,7 +130,9 @@ impl StudyFile {
                     let Ok(ds) = g.dataset(&member) else {
                         continue;
                     };
-                    if !has_attr(&ds, "kind") || get_str(&ds, "kind")? != "array" {
+                    // 1-D arrays only (a per-case table, e.g. a force over the period, stays in its case)
+                    if !has_attr(&ds, "kind") || get_str(&ds, "kind")? != "array" || ds.ndim() != 1
+                    {
                         continue;
                     }
                     let Ok(v) = ds.read_raw::<f64>() else {

@@ -120,6 +120,20 @@ pub struct RunFile {
     /// Dry modes (no added mass) for `analysis = "modes"`.
     #[serde(default)]
     pub dry: bool,
+    /// Outputs kept per case besides the maxima (which are always kept): "harmonics" (saddle force and
+    /// gap coefficients, saddle x harmonic), "period" (saddle forces over one period), "points" (a
+    /// sweep's per-point values).
+    #[serde(default)]
+    pub keep: Vec<Keep>,
+}
+
+#[derive(Debug, Clone, Copy, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum Keep {
+    Maxima,
+    Harmonics,
+    Period,
+    Points,
 }
 
 #[derive(Debug, Clone, Deserialize, PartialEq)]

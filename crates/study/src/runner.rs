@@ -2,7 +2,7 @@
 //! sea-fastening study compares kept as arrays, and every case appended to the study file as it finishes.
 
 use crate::cases::{expand, toml_to_json, Case};
-use crate::config::{Analysis, Study};
+use crate::config::{Analysis, Keep, Study};
 use crate::edit::{place_saddles, set_path};
 use crate::{Result, StudyError};
 use rayon::prelude::*;
@@ -50,6 +50,84 @@ pub fn case_scenario(study: &Study, case: &Case) -> Result<toml::Table> {
         t.insert("linear".into(), toml::Value::Boolean(l));
     }
     Ok(t)
+}
+
+/// A (rows x columns) array result.
+fn matrix_result(rows: &[Vec<f64>], units: &str, description: &str) -> CaseResult {
+    let (n, m) = (rows.len(), rows.first().map_or(0, |r| r.len()));
+    let data: Vec<f64> = rows.iter().flat_map(|r| r.iter().copied()).collect();
+    CaseResult::Array(ArrayResult {
+        data: ArrayD::from_shape_vec(IxDyn(&[n, m]), data).expect("rectangular"),
+        units: units.into(),
+        description: description.into(),
+    })
+}
+
+/// Samples of the saddle forces over one period (`keep = ["period"]`).
+const PERIOD_SAMPLES: usize = 64;
+
+/// The outputs a study keeps besides the maxima (`[run] keep`) for one sea state.
+fn kept_run(keep: &[Keep], r: &RunResult, out: &mut BTreeMap<String, CaseResult>) {
+    let rows = |f: &dyn Fn(&shipcargo_coupled::ContactResult) -> Vec<f64>| -> Vec<Vec<f64>> {
+        r.saddles.iter().map(f).collect()
+    };
+    if keep.contains(&Keep::Harmonics) {
+        for (name, v, units, what) in [
+            (
+                "saddle_force_cos",
+                rows(&|s| s.force_cos.clone()),
+                "N",
+                "saddle force cos coefficients (saddle x harmonic k = 0..H)",
+            ),
+            (
+                "saddle_force_sin",
+                rows(&|s| s.force_sin.clone()),
+                "N",
+                "saddle force sin coefficients (saddle x harmonic k = 0..H)",
+            ),
+            (
+                "saddle_gap_cos",
+                rows(&|s| s.gap_cos.clone()),
+                "m",
+                "saddle gap cos coefficients (saddle x harmonic k = 0..H)",
+            ),
+            (
+                "saddle_gap_sin",
+                rows(&|s| s.gap_sin.clone()),
+                "m",
+                "saddle gap sin coefficients (saddle x harmonic k = 0..H)",
+            ),
+        ] {
+            out.insert(name.into(), matrix_result(&v, units, what));
+        }
+    }
+    if keep.contains(&Keep::Period) {
+        // from the force's H harmonics: the series the run's extremes are sampled from
+        let phase: Vec<f64> = (0..PERIOD_SAMPLES)
+            .map(|j| 2.0 * std::f64::consts::PI * j as f64 / PERIOD_SAMPLES as f64)
+            .collect();
+        let series: Vec<Vec<f64>> = r
+            .saddles
+            .iter()
+            .map(|s| {
+                phase
+                    .iter()
+                    .map(|&p| {
+                        (0..s.force_cos.len())
+                            .map(|k| {
+                                s.force_cos[k] * (k as f64 * p).cos()
+                                    + s.force_sin[k] * (k as f64 * p).sin()
+                            })
+                            .sum()
+                    })
+                    .collect()
+            })
+            .collect();
+        out.insert(
+            "saddle_force_period".into(),
+            matrix_result(&series, "N", "saddle force over one period (saddle x sample at omega t = 2 pi j / 64), from its harmonics"),
+        );
+    }
 }
 
 fn array(v: Vec<f64>, units: &str, description: &str) -> CaseResult {
@@ -193,7 +271,9 @@ pub fn run_case(study: &Study, case: &Case) -> CaseRecord {
                 let r = m
                     .run_with(w.omega, w.amplitude, run.stability)
                     .map_err(|e| e.to_string())?;
-                Ok(maxima(std::slice::from_ref(&r)))
+                let mut out = maxima(std::slice::from_ref(&r));
+                kept_run(&run.keep, &r, &mut out);
+                Ok(out)
             }
             Analysis::Sweep => {
                 let mut st = SweepSettings::from_tables(&m.tables)
@@ -204,6 +284,48 @@ pub fn run_case(study: &Study, case: &Case) -> CaseRecord {
                     return Err(format!("sweep stopped early: {t}"));
                 }
                 let mut r = maxima(&sw.points);
+                if run.keep.contains(&Keep::Points) {
+                    let col = |f: &dyn Fn(&RunResult) -> f64| {
+                        sw.points.iter().map(f).collect::<Vec<f64>>()
+                    };
+                    r.insert(
+                        "point_omega".into(),
+                        array(
+                            col(&|p| p.omega),
+                            "rad/s",
+                            "wave frequency of each branch point",
+                        ),
+                    );
+                    r.insert(
+                        "point_amplitude".into(),
+                        array(
+                            col(&|p| p.amplitude),
+                            "m",
+                            "wave amplitude of each branch point",
+                        ),
+                    );
+                    r.insert(
+                        "point_cargo_max_abs_moment".into(),
+                        array(
+                            col(&|p| p.cargo.iter().map(|c| c.max_abs_moment).fold(0.0, f64::max)),
+                            "N m",
+                            "largest cargo bending moment of each branch point",
+                        ),
+                    );
+                    let rows: Vec<Vec<f64>> = sw
+                        .points
+                        .iter()
+                        .map(|p| p.saddles.iter().map(|s| s.force_max).collect())
+                        .collect();
+                    r.insert(
+                        "point_saddle_force_max".into(),
+                        matrix_result(
+                            &rows,
+                            "N",
+                            "largest saddle force per item (branch point x saddle)",
+                        ),
+                    );
+                }
                 r.insert(
                     "sweep_folds".into(),
                     array(
