@@ -305,6 +305,60 @@ fn cases() -> Vec<Case> {
             2,
         ),
         c(
+            "study: a number-of-saddles grid with one saddle",
+            vec![
+                ("s.toml", scenario("x", "x")),
+                ("study.toml", b"base = \"s.toml\"\n[[grid]]\ngenerator = \"saddles\"\nvalues = [1, 3]\n".to_vec()),
+            ],
+            &["study", "{dir}/study.toml", "--out", "{dir}/st.h5"],
+            2,
+        ),
+        c(
+            "study: paths moving together with a value missing",
+            vec![
+                ("s.toml", scenario("x", "x")),
+                ("study.toml", b"base = \"s.toml\"\n[[grid]]\npaths = [\"beam.pile.length\", \"cargo.pile.position\"]\nvalues = [[75.0, 44.0], [80.0]]\n".to_vec()),
+            ],
+            &["study", "{dir}/study.toml", "--out", "{dir}/st.h5"],
+            2,
+        ),
+        c(
+            "study: a generated layout on a cargo without saddles",
+            vec![
+                ("s.toml", scenario("x", "x")),
+                ("study.toml", b"base = \"s.toml\"\n[[grid]]\ngenerator = \"saddles\"\ncargo = \"tower\"\nvalues = [3]\n".to_vec()),
+            ],
+            &["study", "{dir}/study.toml", "--out", "{dir}/st.h5"],
+            2,
+        ),
+        c(
+            "design: a stiffness range that is not positive",
+            vec![
+                ("s.toml", scenario("x", "x")),
+                ("d.toml", b"base = \"s.toml\"\n[limits]\nsaddle_force = 7e6\nbending_stress = 20e6\n[search]\nsaddles = [2, 3]\nstiffness = { from = 0.0, to = 1e9 }\n".to_vec()),
+            ],
+            &["design", "{dir}/d.toml"],
+            2,
+        ),
+        c(
+            "design: a span fraction beyond the middle",
+            vec![
+                ("s.toml", scenario("x", "x")),
+                ("d.toml", b"base = \"s.toml\"\n[limits]\nsaddle_force = 7e6\nbending_stress = 20e6\n[search]\nsaddles = [2, 3]\nstiffness = { from = 1e7, to = 1e9 }\nspan = { from = 0.1, to = 0.6 }\n".to_vec()),
+            ],
+            &["design", "{dir}/d.toml"],
+            2,
+        ),
+        c(
+            "design: limits that are not positive",
+            vec![
+                ("s.toml", scenario("x", "x")),
+                ("d.toml", b"base = \"s.toml\"\n[limits]\nsaddle_force = -7e6\nbending_stress = 20e6\n[search]\nsaddles = [2, 3]\nstiffness = { from = 1e7, to = 1e9 }\n".to_vec()),
+            ],
+            &["design", "{dir}/d.toml"],
+            2,
+        ),
+        c(
             "an output path that is a directory",
             vec![(
                 "s.toml",
