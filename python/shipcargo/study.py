@@ -20,7 +20,7 @@ from typing import Any, Callable, Optional
 
 from . import _core
 
-__all__ = ["Summary", "case_names", "run", "run_dask", "open_dataset"]
+__all__ = ["Summary", "case_names", "run", "run_dask", "open_dataset", "design"]
 
 
 @dataclass(frozen=True)
@@ -106,3 +106,11 @@ def open_dataset(out: "os.PathLike[str] | str"):
     import xarray as xr
 
     return xr.open_dataset(os.fspath(out), engine="h5netcdf")
+
+
+def design(design_file: "os.PathLike[str] | str", jobs: Optional[int] = None) -> dict:
+    """The sea-fastening design search of a design file (``shipcargo design``; docs/study-schema.md):
+    ``{"chosen": design or None, "pareto": [...], "evaluations": [...], "wall_time_s"}``, each design a dict
+    with ``saddles``, ``stiffness`` (N/m), ``first``/``last`` (m on the cargo), ``lashing_pretension``,
+    ``saddle_force_max`` (N), ``bending_stress_max`` (Pa), ``feasible``, ``stage``, ``error``."""
+    return json.loads(_core.design_run(_path(design_file), jobs))

@@ -105,3 +105,26 @@ def test_bad_study_is_an_input_error(tmp_path):
     ok.write_text(STUDY)
     with pytest.raises(shipcargo.InputError, match="study with 12 cases"):
         shipcargo._core.study_run_case(str(ok), 10_000)
+
+
+def test_design_search_from_python_matches_its_feasibility(tmp_path):
+    d = tmp_path / "d.toml"
+    d.write_text(f"""base = {json.dumps(str(BASE))}
+mode = "two-way"
+[limits]
+saddle_force = 6.0e6
+bending_stress = 30e6
+[search]
+saddles = [2, 3]
+stiffness = {{ from = 1.1e7, to = 1.1e10 }}
+grid = 5
+iterations = 0
+""")
+    r = study.design(d)
+    c = r["chosen"]
+    assert c["saddles"] == 3 and c["feasible"]
+    # every evaluation's verdict follows from its numbers and the limits
+    for e in r["evaluations"]:
+        assert e["feasible"] == (e["saddle_force_max"] <= 6.0e6 and e["bending_stress_max"] <= 30e6)
+    assert all(e["saddles"] == 2 and not e["feasible"] for e in r["evaluations"] if e["saddles"] == 2)
+    assert min(e["saddle_force_max"] for e in r["evaluations"] if e["feasible"]) == c["saddle_force_max"]

@@ -42,5 +42,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(study::study_run_case, m)?)?;
     m.add_function(wrap_pyfunction!(study::study_run, m)?)?;
     m.add_class::<study::PyStudyWriter>()?;
+    m.add_function(wrap_pyfunction!(study::design_run, m)?)?;
     Ok(())
 }

@@ -130,3 +130,26 @@ impl PyStudyWriter {
         run.finish().map_err(study_error)
     }
 }
+
+/// Runs the sea-fastening design search of a design file (docs/study-schema.md) on `jobs` threads and
+/// returns its result as JSON: {"chosen", "pareto", "evaluations", "wall_time_s"}.
+#[pyfunction]
+#[pyo3(signature = (path, jobs = None))]
+pub fn design_run(py: Python<'_>, path: PathBuf, jobs: Option<usize>) -> PyResult<String> {
+    let search = shipcargo_study::design::DesignSearch::from_path(&path).map_err(study_error)?;
+    let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if jobs == 0 {
+        return Err(input_error("jobs", "must be at least 1"));
+    }
+    let r = py
+        .detach(|| search.run(jobs, &|_| {}))
+        .map_err(study_error)?;
+    let v = serde_json::json!({
+        "chosen": r.chosen,
+        "pareto": r.pareto,
+        "evaluations": r.evaluations,
+        "wall_time_s": r.wall_time_s,
+    });
+    // NaN (a design whose solve failed) is not JSON
+    Ok(v.to_string().replace("NaN", "null"))
+}
