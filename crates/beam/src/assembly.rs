@@ -22,6 +22,7 @@ pub struct BeamDofs {
 /// Map from (beam, node, DOF kind) to the global DOF index, and back.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DofMap {
+    /// The beams in the model's order, then the standalone nodes (one node, no elements, length 0).
     pub beams: Vec<BeamDofs>,
     len: usize,
 }
@@ -446,6 +447,16 @@ impl Model {
                 length: b.length,
             });
             offset += 3 * nn;
+        }
+        // standalone nodes: one node at x = 0 each, no elements
+        for n in &self.nodes {
+            beams.push(BeamDofs {
+                name: n.clone(),
+                offset,
+                x: vec![0.0],
+                length: 0.0,
+            });
+            offset += 3;
         }
         DofMap { beams, len: offset }
     }

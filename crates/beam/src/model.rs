@@ -261,6 +261,10 @@ pub struct Model {
     pub rayleigh: Option<Rayleigh>,
     /// Extra positions that must be nodes (output points, future contact points).
     pub mesh_points: Vec<At>,
+    /// Standalone nodes off every beam (a saddle's own mass between deck and cargo): one node each with
+    /// u, w and theta, referenced as `At::new(name, 0.0)`, numbered after the beams' nodes. Only springs,
+    /// dampers, masses, loads, supports and prescribed values attach to them.
+    pub nodes: Vec<String>,
 }
 
 impl Model {
@@ -270,6 +274,12 @@ impl Model {
 
     pub fn gravity(&mut self, g: f64) -> &mut Self {
         self.gravity = g;
+        self
+    }
+
+    /// Adds a standalone node (see [`Model::nodes`]).
+    pub fn add_node(&mut self, name: impl Into<String>) -> &mut Self {
+        self.nodes.push(name.into());
         self
     }
 
@@ -427,6 +437,16 @@ impl Model {
             return Err(ModelError::new("model: at least one [[beam]] is required"));
         }
         self.check_size()?;
+        for (i, n) in self.nodes.iter().enumerate() {
+            if n.is_empty()
+                || self.nodes[..i].contains(n)
+                || self.beams.iter().any(|b| b.name == *n)
+            {
+                return Err(ModelError::new(format!(
+                    "node '{n}': the name is empty or used twice (nodes and beams share names)"
+                )));
+            }
+        }
         for (i, b) in self.beams.iter().enumerate() {
             if b.name.is_empty() {
                 return Err(ModelError::new(format!(
@@ -589,6 +609,15 @@ impl Model {
     }
 
     fn check_at(&self, ctx: &str, at: &At) -> Result<(), ModelError> {
+        if self.nodes.contains(&at.beam) {
+            if at.at != 0.0 {
+                return Err(ModelError::new(format!(
+                    "{ctx}: node '{}' is a point: at must be 0, got {}",
+                    at.beam, at.at
+                )));
+            }
+            return Ok(());
+        }
         let b = self.check_beam(ctx, &at.beam)?;
         let tol = 1e-9 * b.length;
         if !(at.at >= -tol && at.at <= b.length + tol) {

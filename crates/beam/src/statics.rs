@@ -110,7 +110,8 @@ impl Assembly {
     }
 
     /// Rigid-body motions of each beam as full DOF vectors, three per beam: translation in u,
-    /// translation in w, small rotation about the beam centre (w = (x - L/2) / (L/2), theta = 2 / L).
+    /// translation in w, small rotation about the beam centre (w = (x - L/2) / (L/2), theta = 2 / L);
+    /// for a standalone node its u, w and theta.
     /// The beam elements have exactly these in their null space.
     pub fn rigid_body_modes(&self) -> Vec<Vec<f64>> {
         let n = self.dofs.len();
@@ -120,6 +121,14 @@ impl Assembly {
             let mut tu = vec![0.0; n];
             let mut tw = vec![0.0; n];
             let mut rot = vec![0.0; n];
+            if b.length == 0.0 {
+                // a standalone node: no elements, each of its DOFs is free of beam stiffness
+                tu[self.dofs.index(bi, 0, Dof::U)] = 1.0;
+                tw[self.dofs.index(bi, 0, Dof::W)] = 1.0;
+                rot[self.dofs.index(bi, 0, Dof::Theta)] = 1.0;
+                out.extend([tu, tw, rot]);
+                continue;
+            }
             for (k, &x) in b.x.iter().enumerate() {
                 tu[self.dofs.index(bi, k, Dof::U)] = 1.0;
                 tw[self.dofs.index(bi, k, Dof::W)] = 1.0;

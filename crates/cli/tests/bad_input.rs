@@ -305,6 +305,15 @@ fn cases() -> Vec<Case> {
             2,
         ),
         c(
+            "a saddle with mass but no support stiffness",
+            vec![(
+                "s.toml",
+                scenario("at = 37.0\nstiffness = 1.1e9", "at = 37.0\nstiffness = 1.1e9\nmass = 2e4"),
+            )],
+            &["run", "{dir}/s.toml", "--no-stability"],
+            2,
+        ),
+        c(
             "study: a number-of-saddles grid with one saddle",
             vec![
                 ("s.toml", scenario("x", "x")),

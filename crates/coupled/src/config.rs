@@ -66,8 +66,28 @@ pub struct SaddleFile {
     pub rotational_stiffness: Option<f64>,
     /// Vertical dashpot, N s/m.
     pub damping: Option<f64>,
+    /// The saddle's own mass, kg (per item): the saddle becomes a node of its own between the deck and
+    /// the cargo (thesis fig. 5.6), on `support_stiffness` to the deck; its deflection is an output.
     pub mass: Option<f64>,
+    /// The saddle's rotary inertia, kg m^2 (per item): gives the saddle node a rotation of its own, on
+    /// `support_rotational_stiffness` to the deck.
     pub rotary_inertia: Option<f64>,
+    /// Stiffness of the saddle structure between the deck and the saddle node, N/m (with `mass`).
+    pub support_stiffness: Option<f64>,
+    /// Rotational stiffness of the saddle structure, N m/rad (with `rotary_inertia`).
+    pub support_rotational_stiffness: Option<f64>,
+}
+
+impl SaddleFile {
+    /// Whether the saddle has a node of its own (mass or rotary inertia given).
+    pub fn has_node(&self) -> bool {
+        self.mass.is_some() || self.rotary_inertia.is_some()
+    }
+
+    /// The name of its node in the beam model.
+    pub fn node_name(&self) -> String {
+        format!("saddle {}", self.name)
+    }
 }
 
 /// Lashing law.

@@ -44,6 +44,9 @@ pub struct Contact {
     pub count: u32,
     /// Saddle (compression positive, g = w_hull - w_cargo) or lashing (tension positive, g = w_cargo - w_hull).
     pub saddle: bool,
+    /// A saddle with a node of its own: `hull_w` is the node's w; this is the deck's w and the support
+    /// stiffness (all items), whose compression w_deck - w_node is the saddle's deflection.
+    pub support: Option<(usize, f64)>,
 }
 
 impl Contact {
@@ -256,6 +259,7 @@ fn contacts(
             element: None,
             count: cnt,
             saddle: true,
+            support: None,
         };
         // The closed spring k (g - gap): its clearance term k gap along W is a static load.
         static_load[c.hull_w] += k * sd.gap;
@@ -285,6 +289,7 @@ fn contacts(
             element: None,
             count: cnt,
             saddle: false,
+            support: None,
         };
         // Pretension pulls the cargo down and the deck up.
         static_load[c.cargo_w] -= t0;
@@ -416,11 +421,13 @@ impl CoupledModel {
                 );
                 model.add_mesh_point(c.clone());
                 model.add_mesh_point(h.clone());
+                // The saddle's own node (thesis fig. 5.6) between the deck and the cargo, if it has mass.
+                let (s_w, s_th) = add_saddle_node(model, sd, &h, n);
                 // The contact spring closed (module documentation) with the parallel k_z; k_theta; dashpot.
                 let k = n * (sd.stiffness + sd.linear_stiffness.unwrap_or(0.0));
                 model.add_link_spring(
                     format!("{} contact", sd.name),
-                    h.clone(),
+                    s_w.clone(),
                     c.clone(),
                     Dof::W,
                     k,
@@ -428,7 +435,7 @@ impl CoupledModel {
                 if let Some(kt) = sd.rotational_stiffness.filter(|&v| v > 0.0) {
                     model.add_link_spring(
                         format!("{} rotation", sd.name),
-                        h.clone(),
+                        s_th.clone(),
                         c.clone(),
                         Dof::Theta,
                         n * kt,
@@ -437,7 +444,7 @@ impl CoupledModel {
                 if let Some(d) = sd.damping.filter(|&v| v > 0.0) {
                     model.add_damper(
                         format!("{} damper", sd.name),
-                        h.clone(),
+                        s_w.clone(),
                         Some(c.clone()),
                         Dof::W,
                         n * d,
@@ -474,15 +481,28 @@ impl CoupledModel {
         let w_at = |beam: &str, x: f64| dofs.dof_at(beam, x, Dof::W).expect("mesh point");
         let mut static_load = vessel.assembly.load.clone();
         let mut elements = Vec::new();
+        let deck_w = |sd: &SaddleFile| w_at(&vessel.hull_name, position_of(&sd.cargo) + sd.at);
         let base = |i: usize, saddle: bool| {
             if saddle {
                 let sd = &t.saddle[i];
-                w_at(&vessel.hull_name, position_of(&sd.cargo) + sd.at)
+                if sd.has_node() {
+                    w_at(&sd.node_name(), 0.0)
+                } else {
+                    deck_w(sd)
+                }
             } else {
                 w_at(&vessel.hull_name, t.lashing[i].hull_at)
             }
         };
-        let (saddles, lashings) = contacts(t, w_at, base, &mut static_load, &mut elements);
+        let (mut saddles, lashings) = contacts(t, w_at, base, &mut static_load, &mut elements);
+        for (c, sd) in saddles.iter_mut().zip(&t.saddle) {
+            if sd.has_node() {
+                c.support = Some((
+                    deck_w(sd),
+                    c.count as f64 * sd.support_stiffness.expect("checked"),
+                ));
+            }
+        }
         Ok(CoupledModel {
             cargo: tables.cargo.clone(),
             system: ModelSystem::TwoWay(Arc::new(vessel)),
@@ -521,6 +541,22 @@ impl CoupledModel {
         check_tables(&model, t, None)?;
         let mut cm = crate::oneway::cargo_model(&model, t, hull_name.as_deref());
         scale_counts(&mut cm, t);
+        // saddles with mass: their nodes belong to the cargo system (free), between the imposed base and
+        // the cargo (thesis fig. 5.6: the forced displacement at the bottom of the saddle)
+        for sd in t.saddle.iter().filter(|sd| sd.has_node()) {
+            let at = At::new(sd.node_name(), 0.0);
+            let n = t.count_of(&sd.cargo) as f64;
+            cm.add_node(sd.node_name());
+            cm.add_mass(
+                at.clone(),
+                n * sd.mass.unwrap_or(0.0),
+                n * sd.rotary_inertia.unwrap_or(0.0),
+            );
+            cm.add_prescribed(at.clone(), Dof::U, 0.0);
+            if sd.rotary_inertia.is_none() {
+                cm.add_prescribed(at, Dof::Theta, 0.0);
+            }
+        }
         let cargo_asm = cm.assemble().map_err(|e| input("model", e.message))?;
         let nc = cargo_asm.dofs.len();
         let cdofs = cargo_asm.dofs.clone();
@@ -535,7 +571,9 @@ impl CoupledModel {
         for sd in &t.saddle {
             let w = next;
             next += 1;
-            let theta = sd.rotational_stiffness.filter(|&v| v > 0.0).map(|_| {
+            let rotates =
+                sd.rotational_stiffness.is_some_and(|v| v > 0.0) || sd.rotary_inertia.is_some();
+            let theta = rotates.then(|| {
                 next += 1;
                 next - 1
             });
@@ -546,14 +584,28 @@ impl CoupledModel {
                 theta,
             };
             let n = count_of(&sd.cargo);
+            // the deck side of the contact: the base, or the saddle's node on its support springs
+            let (side_w, side_th) = if sd.has_node() {
+                let (nw, nth) = (w_at(&sd.node_name(), 0.0), th_at(&sd.node_name(), 0.0));
+                springs.push((nw, b.w, n * sd.support_stiffness.expect("checked"), 0.0));
+                match (sd.support_rotational_stiffness, b.theta) {
+                    (Some(kr), Some(bt)) if sd.rotary_inertia.is_some() => {
+                        springs.push((nth, bt, n * kr, 0.0));
+                        (nw, Some(nth))
+                    }
+                    _ => (nw, b.theta),
+                }
+            } else {
+                (b.w, b.theta)
+            };
             springs.push((
                 w_at(&sd.cargo, sd.at),
-                b.w,
+                side_w,
                 n * (sd.stiffness + sd.linear_stiffness.unwrap_or(0.0)),
                 n * sd.damping.unwrap_or(0.0),
             ));
-            if let (Some(kt), Some(bt)) = (sd.rotational_stiffness, b.theta) {
-                springs.push((th_at(&sd.cargo, sd.at), bt, n * kt, 0.0));
+            if let (Some(kt), Some(st)) = (sd.rotational_stiffness.filter(|&v| v > 0.0), side_th) {
+                springs.push((th_at(&sd.cargo, sd.at), st, n * kt, 0.0));
             }
             bases.push(b);
         }
@@ -578,8 +630,26 @@ impl CoupledModel {
         static_load.resize(n, 0.0);
         let mut elements = Vec::new();
         let ns = t.saddle.len();
-        let base_of = |i: usize, saddle: bool| if saddle { bases[i].w } else { bases[ns + i].w };
-        let (saddles, lashings) = contacts(t, w_at, base_of, &mut static_load, &mut elements);
+        let base_of = |i: usize, saddle: bool| {
+            if saddle {
+                if t.saddle[i].has_node() {
+                    w_at(&t.saddle[i].node_name(), 0.0)
+                } else {
+                    bases[i].w
+                }
+            } else {
+                bases[ns + i].w
+            }
+        };
+        let (mut saddles, lashings) = contacts(t, w_at, base_of, &mut static_load, &mut elements);
+        for (i, (c, sd)) in saddles.iter_mut().zip(&t.saddle).enumerate() {
+            if sd.has_node() {
+                c.support = Some((
+                    bases[i].w,
+                    c.count as f64 * sd.support_stiffness.expect("checked"),
+                ));
+            }
+        }
         let vessel = match vf {
             None => None,
             Some(vf) => {
@@ -630,6 +700,49 @@ impl CoupledModel {
     }
 }
 
+/// The points a saddle's springs attach to on the deck side, (w, theta): the deck point `deck` itself, or,
+/// for a saddle with mass (thesis fig. 5.6), its own node, which this adds with its mass and rotary inertia
+/// (times `items`), on the support stiffness to the deck. The node's u is held (the 2-D model carries no
+/// axial load through the saddles), and so is its rotation when it has no rotary inertia (the rotational
+/// spring k_theta then acts between deck and cargo directly).
+fn add_saddle_node(model: &mut Model, sd: &SaddleFile, deck: &At, items: f64) -> (At, At) {
+    if !sd.has_node() {
+        return (deck.clone(), deck.clone());
+    }
+    let name = sd.node_name();
+    let node = At::new(&name, 0.0);
+    model.add_node(name.clone());
+    model.add_mass(
+        node.clone(),
+        items * sd.mass.unwrap_or(0.0),
+        items * sd.rotary_inertia.unwrap_or(0.0),
+    );
+    model.add_prescribed(node.clone(), Dof::U, 0.0);
+    model.add_link_spring(
+        format!("{} support", sd.name),
+        deck.clone(),
+        node.clone(),
+        Dof::W,
+        items * sd.support_stiffness.expect("checked"),
+    );
+    match (sd.rotary_inertia, sd.support_rotational_stiffness) {
+        (Some(_), Some(kr)) => {
+            model.add_link_spring(
+                format!("{} support rotation", sd.name),
+                deck.clone(),
+                node.clone(),
+                Dof::Theta,
+                items * kr,
+            );
+            (node.clone(), node)
+        }
+        _ => {
+            model.add_prescribed(node.clone(), Dof::Theta, 0.0);
+            (node, deck.clone())
+        }
+    }
+}
+
 fn first_saddle_of(saddles: &[SaddleFile], cargo: &str) -> usize {
     saddles
         .iter()
@@ -666,12 +779,41 @@ fn check_saddle(sd: &SaddleFile, f: &str) -> Result<()> {
         }
     }
     for (k, v) in [("mass", sd.mass), ("rotary_inertia", sd.rotary_inertia)] {
-        if v.is_some() {
-            return Err(input(
-                format!("{f}.{k}"),
-                "saddle DOFs of their own are not available in this version",
-            ));
+        if let Some(v) = v {
+            non_negative(&format!("{f}.{k}"), v)?;
         }
+    }
+    match (sd.has_node(), sd.support_stiffness) {
+        (true, None) => {
+            return Err(input(
+                format!("{f}.support_stiffness"),
+                "a saddle with mass or rotary_inertia needs support_stiffness (N/m, the saddle structure between deck and saddle)",
+            ))
+        }
+        (true, Some(k)) => positive(&format!("{f}.support_stiffness"), k)?,
+        (false, Some(_)) => {
+            return Err(input(
+                format!("{f}.support_stiffness"),
+                "belongs to a saddle with its own mass (give mass)",
+            ))
+        }
+        (false, None) => {}
+    }
+    match (sd.rotary_inertia.is_some(), sd.support_rotational_stiffness) {
+        (true, None) => {
+            return Err(input(
+                format!("{f}.support_rotational_stiffness"),
+                "a saddle with rotary_inertia needs support_rotational_stiffness (N m/rad)",
+            ))
+        }
+        (true, Some(k)) => positive(&format!("{f}.support_rotational_stiffness"), k)?,
+        (false, Some(_)) => {
+            return Err(input(
+                format!("{f}.support_rotational_stiffness"),
+                "belongs to a saddle with rotary_inertia",
+            ))
+        }
+        (false, None) => {}
     }
     Ok(())
 }

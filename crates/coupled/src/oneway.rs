@@ -226,6 +226,7 @@ pub(crate) fn retain_beams(m: &mut Model, keep: impl Fn(&str) -> bool) {
     m.supports.retain(|x| keep(&x.at.beam));
     m.prescribed.retain(|x| keep(&x.at.beam));
     m.mesh_points.retain(|x| keep(&x.beam));
+    m.nodes.retain(|n| keep(n));
 }
 
 /// Total vertical force of each contact on a rigid, fixed deck under the cargo's weight (contacts closed):
@@ -240,7 +241,17 @@ pub(crate) fn rigid_deck_reactions(
     let mut trip = Vec::new();
     matrix_triplets(&asm.stiffness, &mut trip);
     for c in contacts {
-        trip.push((c.cargo_w, c.cargo_w, c.stiffness + c.parallel));
+        let k = c.stiffness + c.parallel;
+        match c.support {
+            // a saddle with its own node: contact spring to the node, the node on its support (the deck
+            // rigid), its rotation held (it carries no load here)
+            Some((_, ks)) => {
+                let (a, b) = (c.cargo_w, c.hull_w);
+                trip.extend([(a, a, k), (b, b, k + ks), (a, b, -k), (b, a, -k)]);
+                trip.push((b + 1, b + 1, ks));
+            }
+            None => trip.push((c.cargo_w, c.cargo_w, k)),
+        }
     }
     let t: Vec<faer::sparse::Triplet<usize, usize, f64>> = trip
         .iter()
@@ -253,6 +264,9 @@ pub(crate) fn rigid_deck_reactions(
         .map_err(|e| VesselError::solve("one-way: cargo on a rigid deck", e))?;
     Ok(contacts
         .iter()
-        .map(|c| -(c.stiffness + c.parallel) * sol.displacement[c.cargo_w])
+        .map(|c| match c.support {
+            Some((_, ks)) => -ks * sol.displacement[c.hull_w],
+            None => -(c.stiffness + c.parallel) * sol.displacement[c.cargo_w],
+        })
         .collect())
 }

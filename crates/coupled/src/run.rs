@@ -36,6 +36,12 @@ pub struct ContactResult {
     pub gap_sin: Vec<f64>,
     /// Share of the period with zero contact force (tension in the linear variant).
     pub open_fraction: f64,
+    /// Deflection of a saddle with its own node (m, compression of its support positive: deck minus
+    /// saddle node): largest, smallest and harmonics; None / empty for saddles without a node and lashings.
+    pub deflection_max: Option<f64>,
+    pub deflection_min: Option<f64>,
+    pub deflection_cos: Vec<f64>,
+    pub deflection_sin: Vec<f64>,
 }
 
 /// Bending of one beam over a period (per item of a `count` for cargo).
@@ -177,6 +183,15 @@ fn contact_result(
     let (gap_cos, gap_sin) = analyze(&opening, table, h);
     let max = |v: &[f64]| v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
     let min = |v: &[f64]| v.iter().cloned().fold(f64::INFINITY, f64::min);
+    let deflection = ct.support.map(|(deck_w, _)| {
+        let deck = dof_row(coef, n, nb, deck_w);
+        let d: Vec<f64> = table
+            .chunks_exact(nb)
+            .map(|row| dot(&deck, row) - dot(&hull, row))
+            .collect();
+        let (c, s) = analyze(&d, table, h);
+        (max(&d), min(&d), c, s)
+    });
     ContactResult {
         name: ct.name.clone(),
         force_max: max(&force),
@@ -189,6 +204,10 @@ fn contact_result(
         gap_cos,
         gap_sin,
         open_fraction: open as f64 / ns as f64,
+        deflection_max: deflection.as_ref().map(|d| d.0),
+        deflection_min: deflection.as_ref().map(|d| d.1),
+        deflection_cos: deflection.as_ref().map_or(Vec::new(), |d| d.2.clone()),
+        deflection_sin: deflection.map_or(Vec::new(), |d| d.3),
     }
 }
 

@@ -14,7 +14,8 @@ const RHO: f64 = 1025.0;
 const G: f64 = 9.81;
 const OMEGA: f64 = 0.8;
 
-fn box_scenario(dir: &Path, amplitude: f64) -> CoupledModel {
+/// `s2_extra`: further keys of the middle saddle's table.
+fn box_scenario(dir: &Path, amplitude: f64, s2_extra: &str) -> CoupledModel {
     let (b, d) = (20.0f64, 5.0f64);
     let m = RHO * b * d;
     let mut st = String::from("x_m,breadth_m,draught_m,lightship_kg_per_m,ei_n_m2,ga_n\n");
@@ -76,6 +77,7 @@ name = "S2"
 cargo = "pile"
 at = 20.0
 stiffness = 5e8
+{s2_extra}
 
 [[saddle]]
 name = "S3"
@@ -91,7 +93,7 @@ amplitude = {amplitude}
 [analysis]
 harmonics = 40
 "#,
-        db = db.display().to_string()
+        db = db.display().to_string(),
     );
     std::fs::write(dir.join("s.toml"), body).unwrap();
     CoupledModel::from_path(&dir.join("s.toml")).unwrap()
@@ -99,9 +101,31 @@ harmonics = 40
 
 #[test]
 fn harmonic_balance_orbit_is_kept_by_newmark() {
+    let (f, o) = against_newmark("");
+    println!(
+        "VALIDATION|coupled|box hull with a pile on three saddles, frozen hydro, 2.5 m waves, the saddles lifting off, H = 40|Newmark (T/2048) on the same equations, started on the HBM orbit|low-pass force extremes {f:.1e} of the range; open fractions {o:.3} apart|5e-3; 0.02|coupled/tests/newmark.rs::harmonic_balance_orbit_is_kept_by_newmark"
+    );
+}
+
+/// The middle saddle with a node of its own (mass, rotary inertia, support springs; thesis fig. 5.6):
+/// Newmark keeps the HBM orbit, the saddle's deflection agrees, and its mean satisfies the node's static
+/// balance k_support d0 = F0 + m g (to the AFT's aliasing).
+#[test]
+fn saddle_with_its_own_mass_by_harmonic_balance_and_newmark() {
+    let (f, o) = against_newmark(
+        "mass = 2e4\nrotary_inertia = 1e4\nsupport_stiffness = 2e9\nsupport_rotational_stiffness = 1e9",
+    );
+    println!(
+        "VALIDATION|coupled|the box case with the middle saddle on a node of its own (20 t, support 2 GN/m), lifting off|Newmark on the same equations; the node's static balance|low-pass force and deflection extremes {f:.1e} of the range; open fractions {o:.3} apart|5e-3; 0.02; 1e-5|coupled/tests/newmark.rs::saddle_with_its_own_mass_by_harmonic_balance_and_newmark"
+    );
+}
+
+/// Runs the box case by HBM and Newmark; returns the worst low-pass extreme difference (of the range)
+/// and the worst open-fraction difference.
+fn against_newmark(s2_extra: &str) -> (f64, f64) {
     let dir = tempfile::tempdir().unwrap();
     let amplitude = 2.5;
-    let model = box_scenario(dir.path(), amplitude);
+    let model = box_scenario(dir.path(), amplitude, s2_extra);
     let r = model.run(OMEGA, amplitude).unwrap();
     for s in &r.saddles {
         println!(
@@ -261,7 +285,55 @@ fn harmonic_balance_orbit_is_kept_by_newmark() {
         worst_force = worst_force.max(emax.abs()).max(emin.abs());
         worst_open = worst_open.max((open - hbm.open_fraction).abs());
     }
-    println!(
-        "VALIDATION|coupled|box hull with a pile on three saddles, frozen hydro, 2.5 m waves, the saddles lifting off, H = 40|Newmark (T/2048) on the same equations, started on the HBM orbit|low-pass force extremes {worst_force:.1e} of the range; open fractions {worst_open:.3} apart|5e-3; 0.02|coupled/tests/newmark.rs::harmonic_balance_orbit_is_kept_by_newmark"
-    );
+    // a saddle with its own node: its deflection (deck minus node) over the period, and the node's balance
+    for (s, hbm) in model.saddles.iter().zip(&r.saddles) {
+        let Some((deck, ks)) = s.support else {
+            assert!(hbm.deflection_max.is_none());
+            continue;
+        };
+        let (id, inode) = (local[deck].unwrap(), local[s.hull_w].unwrap());
+        let d: Vec<f64> = hist[..steps].iter().map(|q| q[id] - q[inode]).collect();
+        let (mut c, mut sn) = (vec![d.iter().sum::<f64>() / steps as f64], vec![0.0]);
+        for k in 1..=low {
+            let (mut a, mut b) = (0.0, 0.0);
+            for (j, v) in d.iter().enumerate() {
+                let t = k as f64 * std::f64::consts::TAU * j as f64 / steps as f64;
+                a += v * t.cos();
+                b += v * t.sin();
+            }
+            c.push(2.0 * a / steps as f64);
+            sn.push(2.0 * b / steps as f64);
+        }
+        let (nmax, nmin) = lowpass(&c, &sn);
+        let (hmax, hmin) = lowpass(&hbm.deflection_cos, &hbm.deflection_sin);
+        let range = hmax - hmin;
+        let e = ((nmax - hmax) / range)
+            .abs()
+            .max(((nmin - hmin) / range).abs());
+        println!(
+            "{} deflection: low-pass Newmark {:.4} .. {:.4} mm, HBM {:.4} .. {:.4} mm ({e:.1e} of the range)",
+            s.name,
+            1e3 * nmin,
+            1e3 * nmax,
+            1e3 * hmin,
+            1e3 * hmax
+        );
+        assert!(e < 5e-3, "deflection {e}");
+        worst_force = worst_force.max(e);
+        // mean balance of the node: support force = mean contact force + the saddle's weight (to the
+        // aliasing of the AFT: the reported mean force is the fine-sampled law on the gap series, the
+        // balance holds for the AFT's N samples)
+        let weight = 2e4 * G;
+        let lhs = ks * hbm.deflection_cos[0];
+        let rhs = hbm.force_mean * s.count as f64 + weight;
+        assert!(
+            (lhs - rhs).abs() < 1e-5 * rhs,
+            "node balance {lhs} vs {rhs}"
+        );
+        println!(
+            "{} node balance: k d0 = {lhs:.6e} N, F0 + m g = {rhs:.6e} N",
+            s.name
+        );
+    }
+    (worst_force, worst_open)
 }

@@ -163,3 +163,69 @@ fn one_way_and_two_way_converge_as_the_hull_stiffens() {
         100.0 * diffs[2]
     );
 }
+
+/// The base case with `extra` keys in the middle saddle's table, data paths made absolute.
+fn base_with_s2(dir: &Path, extra: &str) -> std::path::PathBuf {
+    let text = std::fs::read_to_string(root().join("data/scenarios/base-case.toml"))
+        .unwrap()
+        .replace(
+            "\"../reference-vessel/",
+            &format!("\"{}/", root().join("data/reference-vessel").display()),
+        )
+        .replacen(
+            "at = 37.0\nstiffness = 1.1e9",
+            &format!("at = 37.0\nstiffness = 1.1e9\n{extra}"),
+            1,
+        );
+    let p = dir.join(format!("s2-{}.toml", extra.len()));
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// A saddle node of its own, one-way and two-way: a massless node on a nearly rigid support gives the
+/// saddle forces of the model without it; with 20 t per saddle the node's mean balance holds
+/// (k_support d0 = items (F0 + m g)) and the deck reactions grow by the saddles' weight.
+#[test]
+fn saddle_node_limits_and_balance_in_both_modes() {
+    use shipcargo_coupled::config::Mode;
+    let dir = tempfile::tempdir().unwrap();
+    let plain = base_with_s2(dir.path(), "");
+    let rigid = base_with_s2(dir.path(), "mass = 0.0\nsupport_stiffness = 1e15");
+    let heavy = base_with_s2(dir.path(), "mass = 2e4\nsupport_stiffness = 2e9");
+    for mode in [Mode::OneWay, Mode::TwoWay] {
+        let run = |p: &Path| {
+            CoupledModel::from_path_with(p, Some(mode), None)
+                .unwrap()
+                .run(0.6, 3.0)
+                .unwrap()
+        };
+        let (a, b, c) = (run(&plain), run(&rigid), run(&heavy));
+        let mut worst = 0.0f64;
+        for (x, y) in a.saddles.iter().zip(&b.saddles) {
+            worst = worst.max((x.force_max - y.force_max).abs() / x.force_max);
+            worst = worst.max((x.force_min - y.force_min).abs() / x.force_max);
+        }
+        assert!(
+            worst < 1e-5,
+            "{mode:?}: rigid massless node vs none: {worst:.2e}"
+        );
+        assert!(a.saddles[1].deflection_max.is_none());
+        let s2 = &c.saddles[1];
+        let items = 4.0;
+        let lhs = items * 2e9 * s2.deflection_cos[0];
+        let rhs = items * (s2.force_mean + 2e4 * 9.81);
+        assert!(
+            (lhs - rhs).abs() < 1e-5 * rhs,
+            "{mode:?}: node balance {lhs} vs {rhs}"
+        );
+        println!(
+            "{mode:?}: rigid massless node vs none {worst:.1e}; 20 t saddle: deflection {:.3} .. {:.3} mm, \
+             F_max {:.3} MN (without the node {:.3} MN), balance {:.1e}",
+            1e3 * s2.deflection_min.unwrap(),
+            1e3 * s2.deflection_max.unwrap(),
+            s2.force_max / 1e6,
+            a.saddles[1].force_max / 1e6,
+            (lhs - rhs).abs() / rhs
+        );
+    }
+}
