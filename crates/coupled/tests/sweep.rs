@@ -402,8 +402,10 @@ fn reduced_hill_matches_dense_hill_on_the_one_way_model() {
     let path = dir.path().join("pile.toml");
     std::fs::write(&path, PILE).unwrap();
     let m = CoupledModel::from_path(&path).unwrap();
-    // all saddles closed (stable), and an orbit with the outer saddles lifting off (unstable)
-    for (omega, expect_stable) in [(38.0, true), (40.834, false)] {
+    // all saddles closed (stable), an orbit with the outer saddles lifting off (unstable), and a quasi-static
+    // one far below the pile's modes (no copy of an exponent in the strip |Im| <= w/2: the reduced method
+    // falls back to all eigenvalues of its small pencil)
+    for (omega, expect_stable) in [(38.0, true), (40.834, false), (1.5, true)] {
         let r = m.run(omega, 1.0).unwrap();
         let p = m.problem(omega, 1.0).unwrap();
         let x = p.unknowns_from_coefficients(&r.coefficients);
@@ -425,8 +427,16 @@ fn reduced_hill_matches_dense_hill_on_the_one_way_model() {
         );
         assert_eq!(dense.stable, expect_stable);
         assert_eq!(fast.stable, dense.stable);
+        assert!(!fast.exponents.is_empty());
         assert_eq!(r.stable, None);
         let (a, b) = (dense.critical.0, fast.critical.0);
-        assert!((a - b).abs() < 1e-3 * a.abs(), "{a} vs {b}");
+        if omega > 10.0 {
+            assert!((a - b).abs() < 1e-3 * a.abs(), "{a} vs {b}");
+        } else {
+            // quasi-static: both select the 2n exponents of smallest |Im| (n the DOFs, resp. the basis
+            // size), which are copies of different families for the two sizes; the verdict agrees and every
+            // selected exponent is damped
+            assert!(fast.exponents.iter().all(|e| e.0 < 0.0) && a < 0.0);
+        }
     }
 }

@@ -721,6 +721,13 @@ impl ReducedModel {
             let done = in_strip >= wanted || radius >= target || arnoldi.len() >= dim;
             if done || arnoldi.exhausted() {
                 let mut sel = sel;
+                if sel.len() < wanted && dim <= DENSE_FALLBACK {
+                    // Every exponent lies beyond the converged radius: the basis' modes are far above the
+                    // highest harmonic (a quasi-statically driven structure, e.g. a one-way cargo on its
+                    // saddles), so no copy of an exponent falls into the strip. The reduced pencil is small
+                    // then: all its eigenvalues densely, selected by the dense method's rule.
+                    sel = dense_exponents(&mblk, &cblk, &zblk, &afts, &velocity, &self.w_r, h, r)?;
+                }
                 sel.truncate(wanted);
                 let critical = sel
                     .iter()
@@ -738,6 +745,91 @@ impl ReducedModel {
             m = dim.min(m + m / 2);
         }
     }
+}
+
+/// Largest first-order size 2 r (2H+1) of the reduced Hill pencil solved densely when Arnoldi finds no
+/// exponent within its radius.
+const DENSE_FALLBACK: usize = 2000;
+
+/// All eigenvalues of the reduced Hill pencil lambda^2 Mt + lambda Ct + J (J = blockdiag Z_k + W~ G W~^T,
+/// Ct with the contact velocity terms), linearised as [[0, I], [-Mt^-1 J, -Mt^-1 Ct]], sorted as the dense
+/// method sorts them (smallest |Im| first, then largest Re).
+#[allow(clippy::too_many_arguments)]
+fn dense_exponents(
+    mblk: &[Mat<f64>],
+    cblk: &[Mat<f64>],
+    zblk: &[Mat<f64>],
+    afts: &[crate::problem::ElementAft],
+    velocity: &[bool],
+    w_r: &Mat<f64>,
+    h: usize,
+    r: usize,
+) -> Result<Vec<(f64, f64)>, HbmError> {
+    let nco = 2 * h + 1;
+    let nr = r * nco;
+    let off = |k: usize| if k == 0 { 0 } else { (2 * k - 1) * r };
+    let (mut j, mut ct) = (Mat::<f64>::zeros(nr, nr), Mat::<f64>::zeros(nr, nr));
+    for k in 0..=h {
+        let o = off(k);
+        let sk = zblk[k].nrows();
+        for a in 0..sk {
+            for c in 0..sk {
+                j[(o + a, o + c)] = zblk[k][(a, c)];
+                ct[(o + a, o + c)] = cblk[k][(a, c)];
+            }
+        }
+    }
+    // contact terms: rows of harmonic block b are b r .. b r + r
+    for (e, a) in afts.iter().enumerate() {
+        for rb in 0..nco {
+            for cb in 0..nco {
+                let g = a.jac[rb * nco + cb];
+                let gv = if velocity[e] {
+                    a.jac_velocity[rb * nco + cb]
+                } else {
+                    0.0
+                };
+                if g == 0.0 && gv == 0.0 {
+                    continue;
+                }
+                for i in 0..r {
+                    for i2 in 0..r {
+                        let w = w_r[(i, e)] * w_r[(i2, e)];
+                        j[(rb * r + i, cb * r + i2)] += w * g;
+                        ct[(rb * r + i, cb * r + i2)] += w * gv;
+                    }
+                }
+            }
+        }
+    }
+    let mut a = Mat::<f64>::zeros(2 * nr, 2 * nr);
+    for k in 0..=h {
+        let (o, sk) = (off(k), mblk[k].nrows());
+        let lu = mblk[k].partial_piv_lu();
+        let mut rhs_j = j.subrows(o, sk).to_owned();
+        let mut rhs_c = ct.subrows(o, sk).to_owned();
+        lu.solve_in_place(rhs_j.as_mut());
+        lu.solve_in_place(rhs_c.as_mut());
+        for x in 0..sk {
+            for c in 0..nr {
+                a[(nr + o + x, c)] = -rhs_j[(x, c)];
+                a[(nr + o + x, nr + c)] = -rhs_c[(x, c)];
+            }
+        }
+    }
+    for i in 0..nr {
+        a[(i, nr + i)] = 1.0;
+    }
+    let eig: Vec<C64> = a
+        .eigenvalues()
+        .map_err(|e| HbmError::Linear(format!("reduced Hill eigenvalues: {e:?}")))?;
+    let mut sel: Vec<(f64, f64)> = eig
+        .iter()
+        .filter(|z| z.re.is_finite() && z.im.is_finite())
+        .map(|z| (z.re, z.im))
+        .collect();
+    sel.sort_by(|x, y| x.1.abs().total_cmp(&y.1.abs()).then(y.0.total_cmp(&x.0)));
+    Ok(sel)
 }
 
 /// Selected exponents (Re, Im), the converged radius, and how many lie in the strip.
