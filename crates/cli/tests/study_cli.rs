@@ -84,15 +84,11 @@ values = [0.0, 0.001, 0.002]
 linear = [false, true]
 "#;
 
-/// (name, parameters, status, saddle_force_max) of every case, sorted by name.
-fn cases(h5: &Path) -> Vec<(String, String, String, Vec<f64>)> {
-    let py = format!(
-        "import h5py, json\nf = h5py.File({:?})\nfor k in sorted(f['cases']):\n    g = f['cases'][k]\n    v = list(g['saddle_force_max'][()]) if 'saddle_force_max' in g else []\n    print(k, '|', g.attrs['parameters'], '|', g.attrs['status'], '|', json.dumps(v))\n",
-        h5.display().to_string()
-    );
+/// Runs a Python snippet (h5py, xarray) and returns its standard output.
+fn python(code: &str) -> String {
     let out = std::process::Command::new("python3")
         .arg("-c")
-        .arg(py)
+        .arg(code)
         .output()
         .unwrap();
     assert!(
@@ -100,7 +96,16 @@ fn cases(h5: &Path) -> Vec<(String, String, String, Vec<f64>)> {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    String::from_utf8_lossy(&out.stdout)
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// (name, parameters, status, saddle_force_max) of every case, sorted by name.
+fn cases(h5: &Path) -> Vec<(String, String, String, Vec<f64>)> {
+    let py = format!(
+        "import h5py, json\nf = h5py.File({:?})\nfor k in sorted(f['cases']):\n    g = f['cases'][k]\n    v = list(g['saddle_force_max'][()]) if 'saddle_force_max' in g else []\n    print(k, '|', g.attrs['parameters'], '|', g.attrs['status'], '|', json.dumps(v))\n",
+        h5.display().to_string()
+    );
+    python(&py)
         .lines()
         .map(|l| {
             let p: Vec<&str> = l.split(" | ").collect();
@@ -397,16 +402,7 @@ print(int(ds["case_index"].sel({{"saddles.count": 4, "saddle.*.stiffness": 1.1e9
 "#,
         out.display().to_string()
     );
-    let o = std::process::Command::new("python3")
-        .arg("-c")
-        .arg(py)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let lines: Vec<String> = String::from_utf8_lossy(&o.stdout)
-        .lines()
-        .map(String::from)
-        .collect();
+    let lines: Vec<String> = python(&py).lines().map(String::from).collect();
     let four: Vec<Vec<Option<f64>>> = serde_json::from_str(&lines[0]).unwrap();
     let two: Vec<Option<f64>> = serde_json::from_str(&lines[1]).unwrap();
     let four: Vec<Vec<f64>> = four
@@ -589,13 +585,7 @@ print(int(ok.isel({{"saddles.count": 0}}).sum()), float(f.isel({{"saddles.count"
 "#,
         h5.display().to_string()
     );
-    let o = std::process::Command::new("python3")
-        .arg("-c")
-        .arg(py)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let line = String::from_utf8_lossy(&o.stdout).trim().to_string();
+    let line = python(&py).trim().to_string();
     let mut it = line.split_whitespace();
     let fewer: usize = it.next().unwrap().parse().unwrap();
     let best: f64 = it.next().unwrap().parse().unwrap();
@@ -631,13 +621,7 @@ print(json.dumps([g["saddle_force_cos"][()].tolist(), g["saddle_force_sin"][()].
 "#,
         out.display().to_string()
     );
-    let o = std::process::Command::new("python3")
-        .arg("-c")
-        .arg(py)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: Vec<Vec<Vec<f64>>> = serde_json::from_slice(&o.stdout).unwrap();
+    let v: Vec<Vec<Vec<f64>>> = serde_json::from_str(&python(&py)).unwrap();
     std::fs::write(
         dir.path().join("direct.toml"),
         PILE.replacen(

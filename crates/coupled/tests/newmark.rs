@@ -236,13 +236,8 @@ fn against_newmark(s2_extra: &str) -> (f64, f64) {
         }
         (hi, lo)
     };
-    let (mut worst_force, mut worst_open) = (0.0f64, 0.0f64);
-    for (s, hbm) in model.saddles.iter().zip(&r.saddles) {
-        let (ic, ih) = (local[s.cargo_w].unwrap(), local[s.hull_w].unwrap());
-        let f: Vec<f64> = hist[..steps]
-            .iter()
-            .map(|q| s.force(s.coordinate(q[ic], q[ih]), false) / s.count as f64)
-            .collect();
+    // the same low-pass extremes of a series sampled over one period (its harmonics 0..=low first)
+    let lowpass_of_samples = |f: &[f64]| -> (f64, f64) {
         let (mut c, mut sn) = (vec![f.iter().sum::<f64>() / steps as f64], vec![0.0]);
         for k in 1..=low {
             let (mut a, mut b) = (0.0, 0.0);
@@ -254,7 +249,16 @@ fn against_newmark(s2_extra: &str) -> (f64, f64) {
             c.push(2.0 * a / steps as f64);
             sn.push(2.0 * b / steps as f64);
         }
-        let (nmax, nmin) = lowpass(&c, &sn);
+        lowpass(&c, &sn)
+    };
+    let (mut worst_force, mut worst_open) = (0.0f64, 0.0f64);
+    for (s, hbm) in model.saddles.iter().zip(&r.saddles) {
+        let (ic, ih) = (local[s.cargo_w].unwrap(), local[s.hull_w].unwrap());
+        let f: Vec<f64> = hist[..steps]
+            .iter()
+            .map(|q| s.force(s.coordinate(q[ic], q[ih]), false) / s.count as f64)
+            .collect();
+        let (nmax, nmin) = lowpass_of_samples(&f);
         let (hmax, hmin) = lowpass(&hbm.force_cos, &hbm.force_sin);
         let range = hmax - hmin;
         let (emax, emin) = ((nmax - hmax) / range, (nmin - hmin) / range);
@@ -293,18 +297,7 @@ fn against_newmark(s2_extra: &str) -> (f64, f64) {
         };
         let (id, inode) = (local[deck].unwrap(), local[s.hull_w].unwrap());
         let d: Vec<f64> = hist[..steps].iter().map(|q| q[id] - q[inode]).collect();
-        let (mut c, mut sn) = (vec![d.iter().sum::<f64>() / steps as f64], vec![0.0]);
-        for k in 1..=low {
-            let (mut a, mut b) = (0.0, 0.0);
-            for (j, v) in d.iter().enumerate() {
-                let t = k as f64 * std::f64::consts::TAU * j as f64 / steps as f64;
-                a += v * t.cos();
-                b += v * t.sin();
-            }
-            c.push(2.0 * a / steps as f64);
-            sn.push(2.0 * b / steps as f64);
-        }
-        let (nmax, nmin) = lowpass(&c, &sn);
+        let (nmax, nmin) = lowpass_of_samples(&d);
         let (hmax, hmin) = lowpass(&hbm.deflection_cos, &hbm.deflection_sin);
         let range = hmax - hmin;
         let e = ((nmax - hmax) / range)

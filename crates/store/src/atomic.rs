@@ -88,15 +88,7 @@ pub fn write_atomic<F>(path: impl AsRef<Path>, fill: F) -> Result<()>
 where
     F: FnOnce(&hdf5::File) -> Result<()>,
 {
-    let path = path.as_ref();
-    let tmp = temp_path(path)?;
-    let mut guard = TempGuard(Some(tmp.clone()));
-    let file = hdf5::File::create(&tmp).ctx(|| format!("creating {}", tmp.display()))?;
-    fill(&file)?;
-    file.close().ctx(|| format!("closing {}", tmp.display()))?;
-    finish(&tmp, path)?;
-    guard.0 = None;
-    Ok(())
+    write_through_temp(path.as_ref(), fill, true)
 }
 
 /// As [`write_atomic`] without the fsync: the rename still makes the file appear whole or not at all to
@@ -107,13 +99,23 @@ pub fn write_atomic_unsynced<F>(path: impl AsRef<Path>, fill: F) -> Result<()>
 where
     F: FnOnce(&hdf5::File) -> Result<()>,
 {
-    let path = path.as_ref();
+    write_through_temp(path.as_ref(), fill, false)
+}
+
+fn write_through_temp<F>(path: &Path, fill: F, sync: bool) -> Result<()>
+where
+    F: FnOnce(&hdf5::File) -> Result<()>,
+{
     let tmp = temp_path(path)?;
     let mut guard = TempGuard(Some(tmp.clone()));
     let file = hdf5::File::create(&tmp).ctx(|| format!("creating {}", tmp.display()))?;
     fill(&file)?;
     file.close().ctx(|| format!("closing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).map_err(|e| io_err(path, e))?;
+    if sync {
+        finish(&tmp, path)?;
+    } else {
+        std::fs::rename(&tmp, path).map_err(|e| io_err(path, e))?;
+    }
     guard.0 = None;
     Ok(())
 }
