@@ -326,6 +326,11 @@ fn main() {
         max_points: 200,
         stability: false,
         max_corrector_iterations: mc,
+        corrector: if std::env::var("HBM_PLANE").is_ok() {
+            Corrector::Plane
+        } else {
+            Corrector::Auto
+        },
         tolerance: std::env::var("HBM_TOL")
             .ok()
             .and_then(|v| v.parse().ok())

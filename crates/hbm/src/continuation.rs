@@ -1,5 +1,6 @@
 //! Pseudo-arclength continuation in frequency or excitation amplitude (Krack & Gross ch. 4.2;
-//! hbm-notes "Continuation"): tangent predictor, corrector orthogonal to the tangent, step adapted to the
+//! hbm-notes "Continuation"): tangent predictor, corrector at fixed parameter where the branch is smooth
+//! and far from a fold (local parametrisation) or else orthogonal to the tangent, step adapted to the
 //! corrector's iteration count within bounds, folds from sign changes of the tangent's parameter component,
 //! Hill stability per point with markers where it changes.
 
@@ -22,6 +23,20 @@ pub enum Parameter {
     Frequency,
     /// Amplitude scale lambda of the harmonics k >= 1 of the excitation at fixed `omega`.
     Amplitude,
+}
+
+/// Corrector of the continuation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Corrector {
+    /// Local parametrisation by the parameter where the tangent is steep in it (Rheinboldt 1986;
+    /// Allgower & Georg 1990, ch. 10.2): Newton on the unknowns at the predictor's parameter, which reuses
+    /// one set of frequency data per point; the plane corrector near folds and wherever the fixed-parameter
+    /// point is not consistent with the step.
+    #[default]
+    Auto,
+    /// Always the hyperplane orthogonal to the tangent (pseudo-arclength), then the sphere.
+    Plane,
 }
 
 /// Continuation settings (the `[continuation]` table).
@@ -64,6 +79,9 @@ pub struct ContinuationSettings {
     /// far below any physical hysteresis (about 1e-4 of the sweep for the 2-DOF contact example at
     /// N = 1024). Those reversals are counted in [`Branch::minor_reversals`], not listed as folds.
     pub fold_resolution: Option<f64>,
+    /// `auto` (default: fixed parameter where the tangent's parameter component is at least
+    /// [`LOCAL_PARAMETER_MIN`], else the plane) or `plane` (always the pseudo-arclength plane).
+    pub corrector: Corrector,
 }
 
 impl Default for ContinuationSettings {
@@ -84,6 +102,7 @@ impl Default for ContinuationSettings {
             max_corrector_iterations: 15,
             tolerance: 1e-8,
             fold_resolution: None,
+            corrector: Corrector::Auto,
         }
     }
 }
@@ -257,6 +276,10 @@ pub struct Branch {
     /// Tangent reversals narrower than `continuation.fold_resolution`, left out of `folds`.
     #[serde(default)]
     pub minor_reversals: usize,
+    /// Points reached by the fixed-parameter corrector of [`Corrector::Auto`] (the others by the plane or
+    /// the sphere).
+    #[serde(default)]
+    pub fixed_parameter_steps: usize,
 }
 
 impl Branch {
@@ -375,6 +398,36 @@ impl<'a> Continuer<'a> {
             a[(i, n)] = dp[i] * ps / rs;
         }
         Ok((r, Some(a)))
+    }
+}
+
+impl Continuer<'_> {
+    /// True if the residual is smooth around scaled y: no exact-penalty element with time samples on both
+    /// sides of its kink.
+    fn smooth_at(&mut self, y: &[f64]) -> Result<bool, HbmError> {
+        let n = y.len() - 1;
+        let x: Vec<f64> = y[..n].iter().map(|v| v * self.xs).collect();
+        let (omega, lambda) = self.omega_lambda(y[n] * self.ps);
+        let problem = self.problem;
+        let fd = self.fd_with(omega, false)?;
+        Ok(!problem.samples_straddle_kink(fd, &x, lambda))
+    }
+
+    /// Scaled residual and Jacobian J_u (n x n) at scaled y with the parameter held fixed: the frequency
+    /// data of y's parameter without their omega derivatives (a fixed-parameter corrector never needs them).
+    fn eval_x(&mut self, y: &[f64]) -> Result<(Vec<f64>, Mat<f64>), HbmError> {
+        let n = y.len() - 1;
+        let p = y[n] * self.ps;
+        let x: Vec<f64> = y[..n].iter().map(|v| v * self.xs).collect();
+        let (omega, lambda) = self.omega_lambda(p);
+        let (xs, rs) = (self.xs, self.rs);
+        let problem = self.problem;
+        let fd = self.fd_with(omega, false)?;
+        let ev = problem.eval(fd, &x, lambda, true);
+        let r: Vec<f64> = ev.residual.iter().map(|v| v / rs).collect();
+        let j = ev.jacobian.expect("requested");
+        let a = Mat::<f64>::from_fn(n, n, |i, k| j[(i, k)] * xs / rs);
+        Ok((r, a))
     }
 }
 
@@ -511,6 +564,7 @@ pub fn continue_branch_from(
         wall_time_s: 0.0,
         total_newton_iterations: 0,
         minor_reversals: 0,
+        fixed_parameter_steps: 0,
     };
 
     // Records a converged point; returns false if the callback cancels.
@@ -649,11 +703,37 @@ pub fn continue_branch_from(
     }
 
     let mut ds = ds0;
+    // curvature of the branch from the last step (none yet: the first step uses the plane corrector)
+    let mut kappa = f64::INFINITY;
     let tol = settings.tolerance;
     'outer: while branch.points.len() < settings.max_points {
         // predictor + corrector, halving the step on failure
-        let (y_new, iters, res) = loop {
+        // The fixed-parameter corrector is for smooth branches: Rheinboldt's local parametrisation assumes
+        // a smooth solution manifold, and where exact-penalty samples straddle the contact kink the
+        // discretised branch has a kink per sample crossing; there the plane corrector's sampling (and its
+        // step control through the kinks) is kept.
+        let smooth_here = settings.corrector == Corrector::Auto && c.smooth_at(&y)?;
+        let (y_new, iters, res, t_new) = loop {
             let yp: Vec<f64> = y.iter().zip(t.iter()).map(|(a, b)| a + ds * b).collect();
+            if settings.corrector == Corrector::Auto && fold_far_ahead(&t, kappa, ds) && smooth_here
+            {
+                let out = corrector_with(
+                    &mut c,
+                    &yp,
+                    Constraint::Parameter,
+                    tol,
+                    settings.max_corrector_iterations.min(LOCAL_MAX_ITERATIONS),
+                );
+                if let Ok(Ok((yc, it, rn))) = out {
+                    if consistent_with_step(&y, &yc, &t, ds) && c.smooth_at(&yc)? {
+                        let tc = new_tangent(&mut c, &y, &yc, &t)?;
+                        if same_piece(&t, &tc) {
+                            branch.fixed_parameter_steps += 1;
+                            break (yc, it, rn, tc);
+                        }
+                    }
+                }
+            }
             let mut out = corrector(&mut c, &yp, &t, tol, settings.max_corrector_iterations);
             if !matches!(out, Ok(Ok(_))) {
                 out = corrector_with(
@@ -665,7 +745,10 @@ pub fn continue_branch_from(
                 );
             }
             match out {
-                Ok(Ok(v)) => break v,
+                Ok(Ok((yc, it, rn))) => {
+                    let tc = new_tangent(&mut c, &y, &yc, &t)?;
+                    break (yc, it, rn, tc);
+                }
                 Ok(Err(failure)) => {
                     if ds <= ds_min * (1.0 + 1e-12) {
                         branch.termination = Termination::StepTooSmall {
@@ -689,17 +772,6 @@ pub fn continue_branch_from(
                 }
             }
         };
-        let (_, a) = c.eval(&y_new, true)?;
-        // Orient the new tangent by the secant from the last point: unlike the old tangent, the secant
-        // still points forward after a sharp turn of the branch.
-        let sec: Vec<f64> = y_new.iter().zip(y.iter()).map(|(a, b)| a - b).collect();
-        let sn = sec.iter().map(|v| v * v).sum::<f64>().sqrt();
-        let orient: Vec<f64> = if sn > 0.0 {
-            sec.iter().map(|v| v / sn).collect()
-        } else {
-            t.clone()
-        };
-        let t_new = tangent(&a.expect("requested"), &orient).unwrap_or(orient.clone());
         let p_new = y_new[n] * c.ps;
         let passed_end = (p_new - settings.to) * dir >= 0.0;
         if passed_end {
@@ -777,6 +849,7 @@ pub fn continue_branch_from(
         } else if iters >= 8 || cosang < 0.9 {
             ds = (ds * 0.5).max(ds_min);
         }
+        kappa = curvature(&y, &y_new, &t, &t_new);
         y = y_new;
         t = t_new;
     }
@@ -863,6 +936,90 @@ enum Constraint<'a> {
     /// (|y - center|^2 - r^2) / (2 r) = 0: the sphere around the last point (NLvib's parametrisation). It
     /// still cuts the branch where the branch turns by more than 90 degrees within one step (grazing).
     Sphere(&'a [f64], f64),
+    /// y_n = yp_n: the parameter of the predictor (local parametrisation by the parameter). Newton on the
+    /// unknowns alone, so every iterate and line-search trial shares one set of frequency data.
+    Parameter,
+}
+
+/// Where the fixed-parameter corrector of [`Corrector::Auto`] is used. Rheinboldt's local parametrisation
+/// (Rheinboldt 1986, *Numerical Analysis of Parametrized Nonlinear Equations*; Allgower & Georg 1990,
+/// ch. 10.2) fixes the unknown with the largest tangent component; here only the parameter is a candidate,
+/// because only fixing it saves frequency data. Its component is scale dependent (the unknowns are scaled by
+/// the first point, and a resonance can be orders of magnitude larger), so the test is not a threshold on
+/// |t_n| but the distance to the next fold: t_n changes along the arc at most at the curvature's rate, so a
+/// fold is at least |t_n| / kappa ahead. The parameter is fixed if that is more than [`LOCAL_FOLD_STEPS`]
+/// steps away (and |t_n| is above round-off). Close to a fold the line y_n = const meets the branch at a
+/// growing angle, J_u becomes singular and a coexisting branch can be nearer than this one: the plane is
+/// used there.
+fn fold_far_ahead(t: &[f64], kappa: f64, ds: f64) -> bool {
+    let tn = t[t.len() - 1].abs();
+    tn >= LOCAL_PARAMETER_MIN && tn >= LOCAL_FOLD_STEPS * kappa * ds
+}
+
+/// Smallest |t_n| of the unit (scaled) tangent for a fixed-parameter step.
+pub const LOCAL_PARAMETER_MIN: f64 = 1e-6;
+/// A fold must be at least this many steps ahead (estimated from the curvature) for a fixed-parameter step.
+const LOCAL_FOLD_STEPS: f64 = 2.0;
+/// Iterations of a fixed-parameter corrector before it gives way to the plane.
+const LOCAL_MAX_ITERATIONS: usize = 8;
+
+/// A fixed-parameter point is accepted only if its secant from the last point is at most this many steps
+/// long ...
+const LOCAL_STEP_FACTOR: f64 = 1.5;
+/// ... and within arccos(0.9) ~ 26 degrees of the tangent (a point of the same branch piece, not a
+/// coexisting one at the same parameter); the new tangent must also be within that angle of the old one.
+const LOCAL_COS_MIN: f64 = 0.9;
+
+/// True if the converged fixed-parameter point `y_new` continues the branch from `y` along the tangent `t`
+/// with step `ds` (otherwise the plane corrector is run from the same predictor).
+fn consistent_with_step(y: &[f64], y_new: &[f64], t: &[f64], ds: f64) -> bool {
+    let (mut sn, mut along) = (0.0, 0.0);
+    for ((a, b), ti) in y_new.iter().zip(y).zip(t) {
+        let d = a - b;
+        sn += d * d;
+        along += d * ti;
+    }
+    let sn = sn.sqrt();
+    sn <= LOCAL_STEP_FACTOR * ds && along >= LOCAL_COS_MIN * sn
+}
+
+/// True if the tangent `t_new` at a fixed-parameter point continues `t` without a fold in between (a step at
+/// fixed parameter cannot cross one: the parameter component keeps its sign) or a sharp turn (a kink of a
+/// piecewise-smooth branch, which the plane and sphere correctors pass with the step control).
+fn same_piece(t: &[f64], t_new: &[f64]) -> bool {
+    let n = t.len() - 1;
+    let cos: f64 = t.iter().zip(t_new).map(|(a, b)| a * b).sum();
+    t[n] * t_new[n] > 0.0 && cos >= LOCAL_COS_MIN
+}
+
+/// Curvature estimate of the branch between two points: |t_new - t| / |y_new - y|.
+fn curvature(y: &[f64], y_new: &[f64], t: &[f64], t_new: &[f64]) -> f64 {
+    let d2 = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(u, v)| (u - v) * (u - v)).sum::<f64>();
+    let s = d2(y, y_new).sqrt();
+    if s > 0.0 {
+        d2(t, t_new).sqrt() / s
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// Unit tangent at the converged point `y_new` reached from `y` (previous tangent `t`), oriented by the
+/// secant: unlike the old tangent, the secant still points forward after a sharp turn of the branch.
+fn new_tangent(
+    c: &mut Continuer,
+    y: &[f64],
+    y_new: &[f64],
+    t: &[f64],
+) -> Result<Vec<f64>, HbmError> {
+    let (_, a) = c.eval(y_new, true)?;
+    let sec: Vec<f64> = y_new.iter().zip(y.iter()).map(|(a, b)| a - b).collect();
+    let sn = sec.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let orient: Vec<f64> = if sn > 0.0 {
+        sec.iter().map(|v| v / sn).collect()
+    } else {
+        t.to_vec()
+    };
+    Ok(tangent(&a.expect("requested"), &orient).unwrap_or(orient))
 }
 
 fn corrector(
@@ -900,6 +1057,7 @@ fn corrector_with(
                     - r * r)
                     / (2.0 * r)
             }
+            Constraint::Parameter => y[n] - yp[n],
         });
         v
     };
@@ -909,6 +1067,7 @@ fn corrector_with(
             Constraint::Sphere(ctr, r) => {
                 y.iter().zip(ctr.iter()).map(|(a, b)| (a - b) / r).collect()
             }
+            Constraint::Parameter => (0..=n).map(|k| if k == n { 1.0 } else { 0.0 }).collect(),
         }
     };
     let (r, _) = c.eval(&y, false)?;
@@ -924,20 +1083,31 @@ fn corrector_with(
         if it == max_it {
             break;
         }
-        let (_, a) = c.eval(&y, true)?;
-        let a = a.expect("requested");
-        let mut b = Mat::<f64>::zeros(n + 1, n + 1);
-        for i in 0..n {
-            for k in 0..=n {
-                b[(i, k)] = a[(i, k)];
+        let step = if matches!(con, Constraint::Parameter) {
+            // the constraint row is e_n with a zero residual: dy_n = 0 and J_u dx = -R
+            let (_, a) = c.eval_x(&y)?;
+            let neg: Vec<f64> = ra[..n].iter().map(|v| -v).collect();
+            dense_solve(&a, &neg).map(|mut dx| {
+                dx.push(0.0);
+                dx
+            })
+        } else {
+            let (_, a) = c.eval(&y, true)?;
+            let a = a.expect("requested");
+            let mut b = Mat::<f64>::zeros(n + 1, n + 1);
+            for i in 0..n {
+                for k in 0..=n {
+                    b[(i, k)] = a[(i, k)];
+                }
             }
-        }
-        let gr = grad(&y);
-        for k in 0..=n {
-            b[(n, k)] = gr[k];
-        }
-        let neg: Vec<f64> = ra.iter().map(|v| -v).collect();
-        let Some(dy) = dense_solve(&b, &neg) else {
+            let gr = grad(&y);
+            for k in 0..=n {
+                b[(n, k)] = gr[k];
+            }
+            let neg: Vec<f64> = ra.iter().map(|v| -v).collect();
+            dense_solve(&b, &neg)
+        };
+        let Some(dy) = step else {
             return Ok(Err(NewtonFailure {
                 iterations: it,
                 residual_norm: rn,

@@ -27,7 +27,8 @@ pub mod time;
 
 pub use continuation::{
     continue_branch, continue_branch_from, refine_maximum, Branch, BranchPoint,
-    ContinuationSettings, Fold, Parameter, Progress, RefinedPeak, StabilityChange, Termination,
+    ContinuationSettings, Corrector, Fold, Parameter, Progress, RefinedPeak, StabilityChange,
+    Termination,
 };
 pub use elements::{Law, NonlinearElement, Regularization};
 pub use error::{HbmError, NewtonFailure};

@@ -1163,6 +1163,29 @@ impl HbmProblem {
             .collect()
     }
 
+    /// True if an element with a piecewise-linear law (the exact unilateral penalty) has time samples on
+    /// both sides of its kink at unknowns `x`: the AFT residual is then only piecewise smooth, with a kink
+    /// wherever a sample enters or leaves contact (docs/hbm.md, "Folds on contact branches").
+    pub(crate) fn samples_straddle_kink(&self, fd: &FrequencyData, x: &[f64], lambda: f64) -> bool {
+        if !self
+            .elements
+            .iter()
+            .any(|e| matches!(e.law, crate::elements::Law::Unilateral { .. }))
+        {
+            return false;
+        }
+        let coords = self.coordinates_with(&fd.ex, x, lambda);
+        let mut s = vec![0.0; self.basis.samples()];
+        self.elements.iter().zip(&coords).any(|(e, g)| {
+            if !matches!(e.law, crate::elements::Law::Unilateral { .. }) {
+                return false;
+            }
+            self.basis.synthesize(g, &mut s);
+            let closed = s.iter().filter(|&&v| v > e.gap).count();
+            closed > 0 && closed < s.len()
+        })
+    }
+
     /// Element coordinate coefficients g_e (with base motion) at unknowns `x` of a solution at `omega`.
     pub fn element_coordinates(
         &self,

@@ -207,7 +207,12 @@ pub fn state0(n: usize, h: usize, omega: f64, coef: &[f64]) -> Vec<f64> {
 /// the frequencies of the disagreements.
 fn compare_with_shooting(name: &str) -> (usize, usize, usize, Vec<f64>) {
     let path = format!("{}/../../data/examples/{name}", env!("CARGO_MANIFEST_DIR"));
-    let spec = SystemSpec::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let mut spec = SystemSpec::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    // The compared points (every 8th) are those of the plane corrector's branch. On these exact-penalty
+    // branches the sampling of the bent peak depends on the step history that leads into it, which the
+    // fixed-parameter steps of `auto` in the contact-free part change; the verdicts of the `auto` branch
+    // are checked against a fine branch in tests/corrector.rs.
+    spec.continuation.as_mut().unwrap().corrector = Corrector::Plane;
     let b = spec.run(&mut |_| true).unwrap();
     assert_eq!(
         b.continuation.stability_method,
