@@ -271,7 +271,8 @@ fn main() {
                 }
             }
             println!(
-                "chain {n:>5} DOFs, 12 contacts ({contact} closing), H 15: solve {:.1} ms ({} Newton it.), basis {:.1} ms ({:?}), stability {:.1} ms (stable {}, critical {:.3e}, radius {:.2?})",
+                "chain {n:>5} DOFs, 12 contacts ({contact} closing), H 15, Z^cc {}: solve {:.1} ms ({} Newton it.), basis {:.1} ms ({:?}), stability {:.1} ms (stable {}, critical {:.3e}, radius {:.2?})",
+                p.linear_solver().factorisation(),
                 1e3 * t_solve,
                 sol.newton.iterations,
                 1e3 * t_basis,

@@ -11,6 +11,7 @@
 // would hide the equations.
 #![allow(clippy::needless_range_loop)]
 
+mod band;
 pub mod continuation;
 pub mod elements;
 pub mod error;

@@ -5,6 +5,7 @@
 //! imposed (o) ones (thesis eq. 5.4), computes the symbolic LU of Z^cc once and a numeric LU per (k, omega).
 //! Frequency-dependent terms (added mass A(k w), damping B(k w)) are evaluated by the implementor at k*omega.
 
+use crate::band::{bandwidths, fill_band, reverse_cuthill_mckee, BandLu};
 use crate::error::HbmError;
 use crate::newton::is_well_conditioned;
 use faer::linalg::solvers::Solve;
@@ -197,10 +198,39 @@ pub struct LinearSolver {
     oc: Vec<BlockEntry>,
     oo: Vec<BlockEntry>,
     symbolic: Option<SymbolicLu<usize>>,
+    band: Option<BandPlan>,
 }
+
+/// Ordering and bandwidths of the banded LU of Z^cc.
+struct BandPlan {
+    /// perm[new] = old, iperm[old] = new
+    perm: Vec<usize>,
+    iperm: Vec<usize>,
+    kl: usize,
+    ku: usize,
+}
+
+/// How Z^cc is factorised (chosen once per problem in [`LinearSolver::new`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Strategy {
+    /// Dense below [`DENSE_LIMIT`], else banded if the band is cheap, else sparse.
+    Auto,
+    /// Force the general sparse LU (above [`DENSE_LIMIT`]); for cross-checks.
+    #[cfg_attr(not(test), allow(dead_code))]
+    Sparse,
+}
+
+/// The banded LU is chosen when its factor work n kl (kl + ku + 1) is at most this many times the
+/// number of entries of Z^cc (a chain: 1, the benchmark beam with two DOFs per node: 3.5). A general sparse
+/// LU costs a few times the entries of its factors plus its symbolic bookkeeping per factorisation; a band
+/// that is much wider than the pattern is dense is left to it. Measured: the beam's Z^cc (band 3, 3)
+/// 15 % less frequency-data time banded; the coupled ship-cargo model (599 free DOFs, band 13, 13 after
+/// reverse Cuthill-McKee, work 47 per entry) 45 % more, so it stays sparse.
+const BAND_WORK_PER_ENTRY: usize = 16;
 
 enum Factor {
     Dense(SmallLu<C64>),
+    Band(BandLu<C64>),
     Sparse(Box<SparseLu<usize, C64>>),
 }
 
@@ -223,15 +253,30 @@ pub(crate) trait Scalar:
     + std::ops::SubAssign
 {
     fn modulus(self) -> f64;
+    /// |Re| + |Im|: the pivot measure of LAPACK's izamax (dcabs1), without the hypot of the modulus.
+    fn abs1(self) -> f64;
+    fn one() -> Self;
 }
 impl Scalar for f64 {
     fn modulus(self) -> f64 {
         self.abs()
     }
+    fn abs1(self) -> f64 {
+        self.abs()
+    }
+    fn one() -> Self {
+        1.0
+    }
 }
 impl Scalar for C64 {
     fn modulus(self) -> f64 {
         self.norm()
+    }
+    fn abs1(self) -> f64 {
+        self.re.abs() + self.im.abs()
+    }
+    fn one() -> Self {
+        C64::new(1.0, 0.0)
     }
 }
 
@@ -317,6 +362,14 @@ pub struct HarmonicFactor {
 impl LinearSolver {
     /// `imposed`: DOF indices with prescribed motion (sorted, unique, < n).
     pub fn new(linear: &dyn LinearPart, imposed: &[usize]) -> Result<Self, HbmError> {
+        Self::with_strategy(linear, imposed, Strategy::Auto)
+    }
+
+    pub(crate) fn with_strategy(
+        linear: &dyn LinearPart,
+        imposed: &[usize],
+        strategy: Strategy,
+    ) -> Result<Self, HbmError> {
         let n = linear.n_dof();
         let pattern = linear.pattern();
         if pattern.nrows() != n || pattern.ncols() != n {
@@ -372,7 +425,12 @@ impl LinearSolver {
         }
         // Rows within each column are sorted because the free DOFs keep their order.
         let cc_pattern = SymbolicSparseColMat::new_checked(nc, nc, col_ptr, None, row_idx);
-        let symbolic = if nc > DENSE_LIMIT {
+        let band = if nc > DENSE_LIMIT && strategy == Strategy::Auto {
+            band_plan(&cc_pattern)
+        } else {
+            None
+        };
+        let symbolic = if nc > DENSE_LIMIT && band.is_none() {
             Some(
                 SymbolicLu::try_new(cc_pattern.as_ref())
                     .map_err(|e| HbmError::Linear(format!("symbolic LU: {e:?}")))?,
@@ -390,7 +448,17 @@ impl LinearSolver {
             oc,
             oo,
             symbolic,
+            band,
         })
+    }
+
+    /// "dense", "band (kl, ku)" or "sparse": how Z^cc is factorised.
+    pub fn factorisation(&self) -> String {
+        match (&self.band, &self.symbolic) {
+            (Some(b), _) => format!("band ({}, {})", b.kl, b.ku),
+            (None, Some(_)) => "sparse".into(),
+            (None, None) => "dense".into(),
+        }
     }
 
     pub fn n_dof(&self) -> usize {
@@ -436,8 +504,25 @@ impl LinearSolver {
         {
             return Err(singular("non-finite entries".into()));
         }
-        let factor = match &self.symbolic {
-            None => {
+        let factor = match (&self.band, &self.symbolic) {
+            (Some(plan), _) => {
+                let mut ab = Vec::new();
+                fill_band(
+                    &self.cc_pattern,
+                    &plan.iperm,
+                    plan.kl,
+                    plan.ku,
+                    |p| cc_vals[p],
+                    &mut ab,
+                );
+                let lu = BandLu::new(nc, plan.kl, plan.ku, ab);
+                let (mind, maxd) = lu.pivot_range();
+                if !is_well_conditioned(mind, 1e-14 * maxd) {
+                    return Err(singular(format!("pivot ratio {:.2e}", mind / maxd)));
+                }
+                Factor::Band(lu)
+            }
+            (None, None) => {
                 let mut a = vec![C64::new(0.0, 0.0); nc * nc];
                 let (cp, ri) = (self.cc_pattern.col_ptr(), self.cc_pattern.row_idx());
                 for j in 0..nc {
@@ -453,7 +538,7 @@ impl LinearSolver {
                 }
                 Factor::Dense(lu)
             }
-            Some(sym) => {
+            (None, Some(sym)) => {
                 let mat = SparseColMatRef::new(self.cc_pattern.as_ref(), &cc_vals);
                 let lu = SparseLu::try_new_with_symbolic(sym.clone(), mat)
                     .map_err(|e| singular(format!("{e:?}")))?;
@@ -511,6 +596,20 @@ impl LinearSolver {
                     lu.solve_column(&mut col, &mut work);
                     for i in 0..n {
                         rhs[(i, j)] = col[i];
+                    }
+                }
+            }
+            Factor::Band(lu) => {
+                let plan = self.band.as_ref().expect("band factor has a plan");
+                let n = rhs.nrows();
+                let mut col = vec![C64::new(0.0, 0.0); n];
+                for j in 0..rhs.ncols() {
+                    for (new, &old) in plan.perm.iter().enumerate() {
+                        col[new] = rhs[(old, j)];
+                    }
+                    lu.solve_column(&mut col);
+                    for (new, &old) in plan.perm.iter().enumerate() {
+                        rhs[(old, j)] = col[new];
                     }
                 }
             }
@@ -593,6 +692,33 @@ impl LinearSolver {
     }
 }
 
+/// The banded plan of Z^cc if the band is cheap: the natural ordering or reverse Cuthill-McKee,
+/// whichever has the smaller factor work n kl (kl + ku + 1), if that is at most
+/// [`BAND_WORK_PER_ENTRY`] times the entries of the pattern.
+fn band_plan(pattern: &SymbolicSparseColMat<usize>) -> Option<BandPlan> {
+    let n = pattern.ncols();
+    let work = |(kl, ku): (usize, usize)| n * kl * (kl + ku + 1);
+    let natural: Vec<usize> = (0..n).collect();
+    let bw_natural = bandwidths(pattern, &natural);
+    let rcm = reverse_cuthill_mckee(pattern);
+    let mut irc = vec![0; n];
+    for (new, &old) in rcm.iter().enumerate() {
+        irc[old] = new;
+    }
+    let bw_rcm = bandwidths(pattern, &irc);
+    let (perm, iperm, (kl, ku)) = if work(bw_rcm) < work(bw_natural) {
+        (rcm, irc, bw_rcm)
+    } else {
+        (natural.clone(), natural, bw_natural)
+    };
+    (work((kl, ku)) <= BAND_WORK_PER_ENTRY * pattern.row_idx().len()).then_some(BandPlan {
+        perm,
+        iperm,
+        kl,
+        ku,
+    })
+}
+
 /// Build a real sparse matrix from triplets (convenience for users of [`ConstantMdk::from_sparse`]).
 pub fn sparse_from_triplets(
     n: usize,
@@ -603,4 +729,96 @@ pub fn sparse_from_triplets(
         .map(|&(i, j, v)| Triplet::new(i, j, v))
         .collect();
     SparseColMat::try_new_from_triplets(n, n, &t).map_err(|e| HbmError::Linear(format!("{e:?}")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lcg(state: &mut u64) -> f64 {
+        *state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((*state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+
+    /// A beam-like model (two DOFs per node, 4x4 element blocks) of `nodes` nodes, numbered in a
+    /// scrambled order so that the band comes from the reordering.
+    fn beam_like(nodes: usize, seed: u64) -> ConstantMdk {
+        let n = 2 * nodes;
+        let label: Vec<usize> = (0..n).map(|i| (i * 37 + 11) % n).collect();
+        let mut st = seed;
+        let (mut tm, mut td, mut tk) = (Vec::new(), Vec::new(), Vec::new());
+        for e in 0..nodes - 1 {
+            let dofs = [2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3];
+            for a in 0..4 {
+                for b in a..4 {
+                    let (k, m, d) = (lcg(&mut st), lcg(&mut st), lcg(&mut st));
+                    let diag = if a == b { 4.0 } else { 0.0 };
+                    for (i, j) in [(dofs[a], dofs[b]), (dofs[b], dofs[a])] {
+                        if a == b && i != dofs[a] {
+                            continue;
+                        }
+                        tk.push((label[i], label[j], k + diag));
+                        tm.push((label[i], label[j], 0.1 * m + 0.5 * diag));
+                        td.push((label[i], label[j], 0.01 * d));
+                        if a == b {
+                            break;
+                        }
+                    }
+                }
+            }
+        }
+        ConstantMdk::from_sparse(
+            &sparse_from_triplets(n, &tm).unwrap(),
+            &sparse_from_triplets(n, &td).unwrap(),
+            &sparse_from_triplets(n, &tk).unwrap(),
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn band_lu_after_rcm_matches_the_sparse_lu() {
+        for (nodes, imposed) in [(60usize, vec![]), (101, vec![0usize, 57])] {
+            let lin = beam_like(nodes, 3 + nodes as u64);
+            let band = LinearSolver::new(&lin, &imposed).unwrap();
+            let sparse = LinearSolver::with_strategy(&lin, &imposed, Strategy::Sparse).unwrap();
+            assert!(
+                band.factorisation().starts_with("band"),
+                "{}",
+                band.factorisation()
+            );
+            assert_eq!(sparse.factorisation(), "sparse");
+            let nc = band.free().len();
+            let mut st = 99u64;
+            for (k, omega) in [(0usize, 0.7), (1, 0.7), (3, 1.9), (20, 0.35)] {
+                let fb = band.factor(&lin, k, omega).unwrap();
+                let fs = sparse.factor(&lin, k, omega).unwrap();
+                let rhs = Mat::<C64>::from_fn(nc, 4, |_, _| C64::new(lcg(&mut st), lcg(&mut st)));
+                let (mut xb, mut xs) = (rhs.clone(), rhs.clone());
+                band.solve(&fb, &mut xb).unwrap();
+                sparse.solve(&fs, &mut xs).unwrap();
+                // residual Z x - b of the band solution, and agreement with the sparse one
+                let mut worst = 0.0f64;
+                let mut scale = 0.0f64;
+                for j in 0..4 {
+                    let x: Vec<C64> = (0..nc).map(|i| xb[(i, j)]).collect();
+                    let mut zx = vec![C64::new(0.0, 0.0); nc];
+                    band.apply_cc(&fb, false, &x, &mut zx);
+                    for i in 0..nc {
+                        worst = worst.max((zx[i] - rhs[(i, j)]).norm());
+                        scale = scale.max(xs[(i, j)].norm());
+                    }
+                }
+                let diff = (0..4)
+                    .flat_map(|j| (0..nc).map(move |i| (i, j)))
+                    .fold(0.0f64, |m, (i, j)| m.max((xb[(i, j)] - xs[(i, j)]).norm()));
+                assert!(worst < 1e-11, "k {k}: residual {worst:.2e}");
+                assert!(
+                    diff < 1e-10 * scale,
+                    "k {k}: band vs sparse {diff:.2e} (|x| {scale:.2e})"
+                );
+            }
+        }
+    }
 }
