@@ -199,6 +199,8 @@ pub struct LinearSolver {
     oo: Vec<BlockEntry>,
     symbolic: Option<SymbolicLu<usize>>,
     band: Option<BandPlan>,
+    /// For every entry (i, j) of the cc pattern the index of (j, i); None if the pattern is not symmetric.
+    cc_transpose: Option<Vec<usize>>,
 }
 
 /// Ordering and bandwidths of the banded LU of Z^cc.
@@ -357,6 +359,15 @@ pub struct HarmonicFactor {
     values: Vec<C64>,
     dvalues: Vec<C64>,
     factor: Factor,
+    /// Z^cc and dZ^cc/domega equal their transposes (complex symmetric, not Hermitian).
+    symmetric: bool,
+}
+
+impl HarmonicFactor {
+    /// True if Z^cc = (Z^cc)^T and dZ^cc/domega = (dZ^cc/domega)^T exactly (symmetric M, D, K).
+    pub fn symmetric(&self) -> bool {
+        self.symmetric
+    }
 }
 
 impl LinearSolver {
@@ -425,6 +436,24 @@ impl LinearSolver {
         }
         // Rows within each column are sorted because the free DOFs keep their order.
         let cc_pattern = SymbolicSparseColMat::new_checked(nc, nc, col_ptr, None, row_idx);
+        let cc_transpose = {
+            let (cp, ri) = (cc_pattern.col_ptr(), cc_pattern.row_idx());
+            let mut tr = Vec::with_capacity(ri.len());
+            let mut ok = true;
+            'cols: for j in 0..nc {
+                for &i in &ri[cp[j]..cp[j + 1]] {
+                    // rows are sorted within each column
+                    match ri[cp[i]..cp[i + 1]].binary_search(&j) {
+                        Ok(q) => tr.push(cp[i] + q),
+                        Err(_) => {
+                            ok = false;
+                            break 'cols;
+                        }
+                    }
+                }
+            }
+            ok.then_some(tr)
+        };
         let band = if nc > DENSE_LIMIT && strategy == Strategy::Auto {
             band_plan(&cc_pattern)
         } else {
@@ -449,6 +478,7 @@ impl LinearSolver {
             oo,
             symbolic,
             band,
+            cc_transpose,
         })
     }
 
@@ -545,12 +575,19 @@ impl LinearSolver {
                 Factor::Sparse(Box::new(lu))
             }
         };
+        let symmetric = self.cc_transpose.as_ref().is_some_and(|tr| {
+            tr.iter().enumerate().all(|(p, &q)| {
+                let (a, b) = (self.cc_map[p], self.cc_map[q]);
+                values[a] == values[b] && dvalues[a] == dvalues[b]
+            })
+        });
         Ok(HarmonicFactor {
             harmonic: k,
             omega,
             values,
             dvalues,
             factor,
+            symmetric,
         })
     }
 

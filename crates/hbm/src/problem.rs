@@ -626,7 +626,12 @@ impl HbmProblem {
         let mut dh = Vec::with_capacity(fd.factors.len());
         let mut dgex = Vec::with_capacity(fd.factors.len());
         for (k, f) in fd.factors.iter().enumerate() {
-            let mut drhs = Mat::<C64>::zeros(nc, ne + 1);
+            // With a complex-symmetric Z (symmetric M, D, K), dH = -W^T Z^-1 Z' Z^-1 W = -Y^T (Z' Y) needs
+            // no solve; only the excitation column does. Otherwise every column is solved.
+            let symmetric = f.symmetric();
+            let first = if symmetric { ne } else { 0 };
+            let mut drhs = Mat::<C64>::zeros(nc, ne + 1 - first);
+            let mut dhk = Mat::<C64>::zeros(ne, ne);
             for col in 0..=ne {
                 for i in 0..nc {
                     xbuf[i] = if col < ne {
@@ -646,19 +651,31 @@ impl HbmProblem {
                         self.solver.apply_co(f, false, &dex.qo[k], &mut ybuf);
                     }
                 }
+                if col < first {
+                    // dH[r, col] = -Y[:, r]^T (Z' Y[:, col])
+                    for r in 0..ne {
+                        let mut acc = czero();
+                        for i in 0..nc {
+                            acc += fd.y[k][(i, r)] * ybuf[i];
+                        }
+                        dhk[(r, col)] = -acc;
+                    }
+                    continue;
+                }
                 for i in 0..nc {
-                    drhs[(i, col)] = -ybuf[i];
+                    drhs[(i, col - first)] = -ybuf[i];
                 }
             }
             self.solver.solve(f, &mut drhs)?;
-            let mut dhk = Mat::<C64>::zeros(ne, ne);
             let mut dg = vec![czero(); ne];
             for (r, w) in self.wc.iter().enumerate() {
                 for &(i, v) in w {
-                    for c in 0..ne {
-                        dhk[(r, c)] += drhs[(i, c)] * v;
+                    if !symmetric {
+                        for c in 0..ne {
+                            dhk[(r, c)] += drhs[(i, c)] * v;
+                        }
                     }
-                    dg[r] += drhs[(i, ne)] * v;
+                    dg[r] += drhs[(i, ne - first)] * v;
                 }
                 if let Some(dex) = &fd.dex {
                     for &(i, v) in &self.wo[r] {
@@ -1483,5 +1500,78 @@ impl HbmProblem {
 
     pub(crate) fn wc(&self) -> &[Vec<(usize, f64)>] {
         &self.wc
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::elements::Law;
+    use crate::linear::ConstantMdk;
+
+    /// dH/domega and dg_ex/domega of frequency data against central differences, for a complex-symmetric
+    /// Z (where dH = -Y^T Z' Y replaces the solves) and for a non-symmetric one (solves), with an imposed
+    /// DOF moving.
+    #[test]
+    fn omega_derivatives_match_central_differences() {
+        for skew in [0.0, 0.3] {
+            let m = vec![
+                vec![1.0, 0.0, 0.0],
+                vec![0.0, 2.0, 0.0],
+                vec![0.0, 0.0, 1.0],
+            ];
+            let d = vec![
+                vec![0.1, -0.05, 0.0],
+                vec![-0.05, 0.1 + skew, -0.05],
+                vec![0.0, -0.05, 0.1],
+            ];
+            // skew > 0: a non-symmetric stiffness (follower-force-like term)
+            let k = vec![
+                vec![2.0, -1.0 + skew, 0.0],
+                vec![-1.0, 2.0, -1.0],
+                vec![0.0, -1.0 - skew, 2.0],
+            ];
+            let lin = ConstantMdk::from_dense(&m, &d, &k).unwrap();
+            let el = |dir: Vec<f64>| NonlinearElement {
+                law: Law::Unilateral { stiffness: 10.0 },
+                direction: dir,
+                gap: 0.1,
+            };
+            let c = |re: f64| C64::new(re, 0.0);
+            let p = HbmProblem::new(
+                Arc::new(lin),
+                vec![el(vec![1.0, 0.0, 0.0]), el(vec![0.0, 1.0, -1.0])],
+                &Excitation {
+                    force: vec![
+                        (1, vec![c(0.0), c(0.1), c(0.0)]),
+                        (2, vec![c(0.05), c(0.0), c(0.0)]),
+                    ],
+                    imposed_dofs: vec![2],
+                    imposed: vec![(1, vec![c(0.02)])],
+                },
+                HbmSettings::new(3),
+            )
+            .unwrap();
+            let w = 0.9;
+            let fd = p.frequency_data(w).unwrap();
+            assert_eq!(fd.factors[1].symmetric(), skew == 0.0);
+            let dw = 1e-6;
+            let (up, down) = (
+                p.frequency_data(w + dw).unwrap(),
+                p.frequency_data(w - dw).unwrap(),
+            );
+            let mut worst = 0.0f64;
+            for kk in 0..=3 {
+                for r in 0..2 {
+                    for col in 0..2 {
+                        let cd = (up.h[kk][(r, col)] - down.h[kk][(r, col)]) / (2.0 * dw);
+                        worst = worst.max((fd.dh[kk][(r, col)] - cd).norm() / (1.0 + cd.norm()));
+                    }
+                    let cd = (up.gex[kk][r] - down.gex[kk][r]) / (2.0 * dw);
+                    worst = worst.max((fd.dgex[kk][r] - cd).norm() / (1.0 + cd.norm()));
+                }
+            }
+            assert!(worst < 1e-7, "skew {skew}: {worst:.2e}");
+        }
     }
 }
