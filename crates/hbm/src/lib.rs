@@ -11,6 +11,7 @@
 // would hide the equations.
 #![allow(clippy::needless_range_loop)]
 
+mod band;
 pub mod continuation;
 pub mod elements;
 pub mod error;
@@ -27,7 +28,8 @@ pub mod time;
 
 pub use continuation::{
     continue_branch, continue_branch_from, refine_maximum, Branch, BranchPoint,
-    ContinuationSettings, Fold, Parameter, Progress, RefinedPeak, StabilityChange, Termination,
+    ContinuationSettings, Corrector, Fold, Parameter, Progress, RefinedPeak, StabilityChange,
+    Termination,
 };
 pub use elements::{Law, NonlinearElement, Regularization};
 pub use error::{HbmError, NewtonFailure};
