@@ -721,7 +721,7 @@ impl ReducedModel {
             let done = in_strip >= wanted || radius >= target || arnoldi.len() >= dim;
             if done || arnoldi.exhausted() {
                 let mut sel = sel;
-                if sel.len() < wanted && dim <= DENSE_FALLBACK {
+                if sel.is_empty() && dim <= DENSE_FALLBACK {
                     // Every exponent lies beyond the converged radius: the basis' modes are far above the
                     // highest harmonic (a quasi-statically driven structure, e.g. a one-way cargo on its
                     // saddles), so no copy of an exponent falls into the strip. The reduced pencil is small
