@@ -257,11 +257,11 @@ pub(crate) fn fill_band(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    /// Deterministic pseudo-random numbers in (-1, 1).
-    fn lcg(state: &mut u64) -> f64 {
+    /// Deterministic pseudo-random numbers in (-1, 1) (the crate's unit tests share it).
+    pub(crate) fn lcg(state: &mut u64) -> f64 {
         *state = state
             .wrapping_mul(6364136223846793005)
             .wrapping_add(1442695040888963407);

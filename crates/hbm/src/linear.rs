@@ -771,13 +771,7 @@ pub fn sparse_from_triplets(
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    fn lcg(state: &mut u64) -> f64 {
-        *state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((*state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
+    use crate::band::tests::lcg;
 
     /// A beam-like model (two DOFs per node, 4x4 element blocks) of `nodes` nodes, numbered in a
     /// scrambled order so that the band comes from the reordering.
