@@ -350,6 +350,22 @@ fn base_case_with(layout: &[(f64, f64, bool)]) -> String {
     s + tail
 }
 
+/// `shipcargo run --json` of the base case with the saddle `layout` written by hand, in `mode`.
+fn run_layout(dir: &Path, layout: &[(f64, f64, bool)], mode: &str) -> serde_json::Value {
+    let p = dir.join("layout.toml");
+    std::fs::write(&p, base_case_with(layout)).unwrap();
+    let (code, json, err) = run(&[
+        "run",
+        p.to_str().unwrap(),
+        "--mode",
+        mode,
+        "--json",
+        "--no-stability",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    serde_json::from_str(&json).unwrap()
+}
+
 #[test]
 fn generated_saddle_layouts_equal_hand_written_ones_and_xarray_labels_the_axes() {
     let dir = tempfile::tempdir().unwrap();
@@ -414,19 +430,7 @@ print(int(ds["case_index"].sel({{"saddles.count": 4, "saddle.*.stiffness": 1.1e9
     // the same layouts written by hand: four saddles from 14.8 m to 59.2 m, the ends with the outer
     // saddles' k_z and k_theta, the interior ones the middle saddle's properties
     let direct = |layout: &[(f64, f64, bool)], mode: &str| -> Vec<f64> {
-        let p = dir.path().join("direct.toml");
-        std::fs::write(&p, base_case_with(layout)).unwrap();
-        let (code, json, err) = run(&[
-            "run",
-            p.to_str().unwrap(),
-            "--mode",
-            mode,
-            "--json",
-            "--no-stability",
-        ]);
-        assert_eq!(code, 0, "{err}");
-        let j: serde_json::Value = serde_json::from_str(&json).unwrap();
-        j["saddles"]
+        run_layout(dir.path(), layout, mode)["saddles"]
             .as_array()
             .unwrap()
             .iter()
@@ -523,11 +527,7 @@ iterations = 12
         .enumerate()
         .map(|(i, &x)| (x, k, i == 0 || i as u64 == n - 1))
         .collect();
-    let p = dir.path().join("chosen.toml");
-    std::fs::write(&p, base_case_with(&layout)).unwrap();
-    let (code, out, err) = run(&["run", p.to_str().unwrap(), "--json", "--no-stability"]);
-    assert_eq!(code, 0, "{err}");
-    let r: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let r = run_layout(dir.path(), &layout, "two-way");
     let f_run = r["saddles"]
         .as_array()
         .unwrap()

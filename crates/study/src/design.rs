@@ -11,7 +11,7 @@
 //! scaled to [0, 1]. The search stops at the first n with a feasible design after refining it, unless
 //! `all_counts` asks for every n (for the Pareto front over n).
 
-use crate::edit::{place_saddles, set_path};
+use crate::edit::{cargo_saddles, place_saddles, saddle_at, set_path};
 use crate::{Result, StudyError};
 use argmin::core::{CostFunction, Executor};
 use argmin::solver::neldermead::NelderMead;
@@ -217,28 +217,8 @@ impl DesignSearch {
                 ));
             }
         }
-        // the cargo and its saddles
-        let saddles: Vec<&toml::Table> = base
-            .get("saddle")
-            .and_then(|v| v.as_array())
-            .map(|a| a.iter().filter_map(|x| x.as_table()).collect())
-            .unwrap_or_default();
-        let mut cargos: Vec<String> = saddles
-            .iter()
-            .filter_map(|t| t.get("cargo").and_then(|v| v.as_str()).map(String::from))
-            .collect();
-        cargos.sort();
-        cargos.dedup();
-        let cargo = match &file.cargo {
-            Some(c) => c.clone(),
-            None if cargos.len() == 1 => cargos[0].clone(),
-            None => {
-                return Err(bad(
-                    "cargo",
-                    format!("give the cargo to design for (saddles hold {cargos:?})"),
-                ))
-            }
-        };
+        // the cargo and its saddles (sorted by position)
+        let (cargo, saddles, _) = cargo_saddles(&base, file.cargo.as_deref(), "cargo")?;
         let cargo_length = base
             .get("beam")
             .and_then(|v| v.as_array())
@@ -254,22 +234,10 @@ impl DesignSearch {
                     format!("no [[beam]] '{cargo}' with a length in the base scenario"),
                 )
             })?;
-        let at: Vec<f64> = saddles
-            .iter()
-            .filter(|t| t.get("cargo").and_then(|v| v.as_str()) == Some(cargo.as_str()))
-            .filter_map(|t| {
-                t.get("at")
-                    .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
-            })
-            .collect();
-        if at.is_empty() {
-            return Err(bad(
-                "cargo",
-                format!("the base scenario has no [[saddle]] on '{cargo}'"),
-            ));
-        }
-        let lo = at.iter().cloned().fold(f64::INFINITY, f64::min);
-        let hi = at.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        let (lo, hi) = (
+            saddle_at(&saddles[0]).expect("checked"),
+            saddle_at(&saddles[saddles.len() - 1]).expect("checked"),
+        );
         let sea_states = if file.sea_state.is_empty() {
             let w = base
                 .get("waves")
@@ -382,10 +350,7 @@ impl DesignSearch {
             if let Some(m) = &self.file.mode {
                 t.insert("mode".into(), toml::Value::String(m.clone()));
             }
-            let text = toml::to_string(&t).map_err(|e| e.to_string())?;
-            let dir = self.base_path.parent().unwrap_or(Path::new("."));
-            let s = shipcargo_vessel::ScenarioText::parse(&text, "design", dir)
-                .map_err(|e| e.to_string())?;
+            let s = crate::runner::parse_scenario(&t, "design", &self.base_path)?;
             let m = CoupledModel::from_scenario(&s).map_err(|e| e.to_string())?;
             let ci = m
                 .cargo

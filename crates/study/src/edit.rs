@@ -168,31 +168,28 @@ fn set_leaf(
     Ok(())
 }
 
-/// Replaces the saddles of one cargo by `n` saddles placed evenly from `first` to `last` (m on the cargo;
-/// default: the base's outermost saddles of that cargo), the equidistant layouts of a number-of-saddles
-/// study (thesis section 6.2). The two end saddles copy the base's first and last saddle of that cargo
-/// (with their lashing-related k_z and k_theta, thesis fig. 5.5); the interior ones copy the base's
-/// interior saddle nearest the middle, or, without one, the first saddle without `linear_stiffness` and
-/// `rotational_stiffness` (an interior saddle is the unilateral spring alone). The new saddles are named
-/// S1..Sn (`CARGO S1`.. when other cargo has saddles too) and take the place of the old ones.
-pub fn place_saddles(
-    table: &mut toml::Table,
+/// The cargo a saddle (or lashing) entry sits on.
+fn cargo_of(x: &toml::Value) -> Option<String> {
+    x.get("cargo").and_then(|v| v.as_str()).map(String::from)
+}
+
+/// A saddle table's position `at` on its cargo, m.
+pub(crate) fn saddle_at(t: &toml::Table) -> Option<f64> {
+    t.get("at")
+        .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+}
+
+/// The saddles of one cargo in a scenario table, sorted by `at`: (the cargo, its saddle tables, every
+/// cargo that has saddles). `cargo` may be omitted when the saddles hold one cargo. Errors name `field`.
+pub(crate) fn cargo_saddles(
+    table: &toml::Table,
     cargo: Option<&str>,
-    n: usize,
-    first: Option<f64>,
-    last: Option<f64>,
     field: &str,
-) -> Result<()> {
+) -> Result<(String, Vec<toml::Table>, Vec<String>)> {
     let bad = |m: String| Err(StudyError::input(field, m));
-    if n < 2 {
-        return bad(format!("{n} saddles: at least 2 are needed"));
-    }
     let Some(toml::Value::Array(items)) = table.get("saddle") else {
-        return bad(
-            "the base scenario has no [[saddle]] to take the saddles' properties from".into(),
-        );
+        return bad("the base scenario has no [[saddle]]".into());
     };
-    let cargo_of = |x: &toml::Value| x.get("cargo").and_then(|v| v.as_str()).map(String::from);
     let mut cargos: Vec<String> = items.iter().filter_map(cargo_of).collect();
     cargos.sort();
     cargos.dedup();
@@ -212,19 +209,42 @@ pub fn place_saddles(
         .collect();
     if mine.is_empty() {
         return bad(format!(
-            "no [[saddle]] on cargo '{cargo}' to take the properties from (saddles hold {cargos:?})"
+            "no [[saddle]] on cargo '{cargo}' (saddles hold {cargos:?})"
         ));
     }
-    let at = |t: &toml::Table| -> Option<f64> {
-        t.get("at")
-            .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
-    };
-    if mine.iter().any(|t| at(t).is_none()) {
+    if mine.iter().any(|t| saddle_at(t).is_none()) {
         return bad(format!(
             "a [[saddle]] on cargo '{cargo}' has no numeric 'at'"
         ));
     }
-    mine.sort_by(|a, b| at(a).unwrap_or(0.0).total_cmp(&at(b).unwrap_or(0.0)));
+    mine.sort_by(|a, b| {
+        saddle_at(a)
+            .unwrap_or(0.0)
+            .total_cmp(&saddle_at(b).unwrap_or(0.0))
+    });
+    Ok((cargo, mine, cargos))
+}
+
+/// Replaces the saddles of one cargo by `n` saddles placed evenly from `first` to `last` (m on the cargo;
+/// default: the base's outermost saddles of that cargo), the equidistant layouts of a number-of-saddles
+/// study (thesis section 6.2). The two end saddles copy the base's first and last saddle of that cargo
+/// (with their lashing-related k_z and k_theta, thesis fig. 5.5); the interior ones copy the base's
+/// interior saddle nearest the middle, or, without one, the first saddle without `linear_stiffness` and
+/// `rotational_stiffness` (an interior saddle is the unilateral spring alone). The new saddles are named
+/// S1..Sn (`CARGO S1`.. when other cargo has saddles too) and take the place of the old ones.
+pub fn place_saddles(
+    table: &mut toml::Table,
+    cargo: Option<&str>,
+    n: usize,
+    first: Option<f64>,
+    last: Option<f64>,
+    field: &str,
+) -> Result<()> {
+    let bad = |m: String| Err(StudyError::input(field, m));
+    if n < 2 {
+        return bad(format!("{n} saddles: at least 2 are needed"));
+    }
+    let (cargo, mine, cargos) = cargo_saddles(table, cargo, field)?;
     let old_names: Vec<String> = mine
         .iter()
         .filter_map(|t| t.get("name").and_then(|v| v.as_str()).map(String::from))
@@ -241,8 +261,8 @@ pub fn place_saddles(
         }
     }
     let (x0, x1) = (
-        at(&mine[0]).expect("checked"),
-        at(&mine[mine.len() - 1]).expect("checked"),
+        saddle_at(&mine[0]).expect("checked"),
+        saddle_at(&mine[mine.len() - 1]).expect("checked"),
     );
     let (a, b) = (first.unwrap_or(x0), last.unwrap_or(x1));
     if !(b > a) {
@@ -255,9 +275,9 @@ pub fn place_saddles(
         mine[1..mine.len() - 1]
             .iter()
             .min_by(|p, q| {
-                (at(p).unwrap_or(0.0) - mid)
+                (saddle_at(p).unwrap_or(0.0) - mid)
                     .abs()
-                    .total_cmp(&(at(q).unwrap_or(0.0) - mid).abs())
+                    .total_cmp(&(saddle_at(q).unwrap_or(0.0) - mid).abs())
             })
             .cloned()
             .expect("non-empty")

@@ -245,21 +245,26 @@ fn maxima(points: &[RunResult]) -> BTreeMap<String, CaseResult> {
     r
 }
 
+/// An edited scenario table as a parsed scenario named `name`, its relative paths resolved against the
+/// directory of the base scenario `base_path`.
+pub(crate) fn parse_scenario(
+    table: &toml::Table,
+    name: &str,
+    base_path: &Path,
+) -> std::result::Result<shipcargo_vessel::ScenarioText, String> {
+    let text = toml::to_string(table).map_err(|e| e.to_string())?;
+    let dir = base_path.parent().unwrap_or(Path::new("."));
+    shipcargo_vessel::ScenarioText::parse(&text, name, dir).map_err(|e| e.to_string())
+}
+
 /// Runs one case; a failure is a failed case with its message, not an error of the study.
 pub fn run_case(study: &Study, case: &Case) -> CaseRecord {
     let t0 = Instant::now();
-    let base_dir = study
-        .base_path
-        .parent()
-        .unwrap_or(Path::new("."))
-        .to_path_buf();
     let mut input = serde_json::Value::Null;
     let outcome = (|| -> std::result::Result<BTreeMap<String, CaseResult>, String> {
         let table = case_scenario(study, case).map_err(|e| e.to_string())?;
         input = toml_to_json(&toml::Value::Table(table.clone()));
-        let text = toml::to_string(&table).map_err(|e| e.to_string())?;
-        let s = shipcargo_vessel::ScenarioText::parse(&text, &case.name, &base_dir)
-            .map_err(|e| e.to_string())?;
+        let s = parse_scenario(&table, &case.name, &study.base_path)?;
         let m = CoupledModel::from_scenario(&s).map_err(|e| e.to_string())?;
         let run = &study.file.run;
         match run.analysis {
@@ -503,10 +508,8 @@ impl StudyRun {
         }
         for c in [&cases[0], &cases[cases.len() - 1]] {
             let t = case_scenario(study, c)?;
-            let text = toml::to_string(&t).map_err(|e| StudyError::input("base", e.to_string()))?;
-            let dir = study.base_path.parent().unwrap_or(Path::new("."));
-            let s = shipcargo_vessel::ScenarioText::parse(&text, "study", dir)
-                .map_err(|e| StudyError::input("base", e.to_string()))?;
+            let s = parse_scenario(&t, "study", &study.base_path)
+                .map_err(|e| StudyError::input("base", e))?;
             shipcargo_coupled::ScenarioTables::from_scenario(&s)
                 .map_err(|e| StudyError::input("grid", format!("{}: {e}", c.name)))?;
         }
