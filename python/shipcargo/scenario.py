@@ -31,8 +31,9 @@ ProgressCallback = Callable[[Dict[str, Any]], Optional[bool]]
 
 
 class Run(AttrDict):
-    """One sea state: the keys of ``shipcargo run --json`` (``static``, ``saddles``, ``cargo``, ``hull``,
-    ``newton``, ...) plus ``saddle_force(t)``, ``saddle_gap(t)``, ``coefficients``, ``to_hdf5(path)``."""
+    """One sea state: the keys of ``shipcargo run --json`` (``static``, ``saddles``, ``stoppers``, ``cargo``,
+    ``hull``, ``newton``, ...) plus ``saddle_force(t)``, ``saddle_gap(t)``, ``stopper_force(t)``,
+    ``stopper_gap(t)``, ``coefficients``, ``to_hdf5(path)``."""
 
     def __init__(self, core: Any):
         super().__init__(json.loads(core.summary_json()))
@@ -55,6 +56,14 @@ class Run(AttrDict):
         """Saddle openings at times ``t``, (n_saddles, n_t), m, positive open."""
         return self._core.saddle_gap(np.atleast_1d(np.asarray(t, dtype=float)).tolist())
 
+    def stopper_force(self, t: "Sequence[float] | float") -> np.ndarray:
+        """Stopper forces per item at times ``t`` (s), (n_stoppers, n_t), N, compression positive."""
+        return self._core.stopper_force(np.atleast_1d(np.asarray(t, dtype=float)).tolist())
+
+    def stopper_gap(self, t: "Sequence[float] | float") -> np.ndarray:
+        """Stopper openings at times ``t``, (n_stoppers, n_t), m, positive open."""
+        return self._core.stopper_gap(np.atleast_1d(np.asarray(t, dtype=float)).tolist())
+
     @property
     def coefficients(self) -> np.ndarray:
         """Harmonics of all DOFs, (n_dof, 2H+1), [Q0, Qc1, Qs1, ...]."""
@@ -73,7 +82,7 @@ class Run(AttrDict):
 class Branch:
     """A swept scenario (``shipcargo sweep``): per point ``omega``, ``amplitude``, ``stable`` (True, False or
     None where not computed), the run summaries in ``points``, ``folds`` and ``stability_changes`` as dicts,
-    per-point tables ``saddles``, ``lashings``, ``cargo``, ``hull``, ``reference_point`` (dicts of
+    per-point tables ``saddles``, ``lashings``, ``stoppers``, ``cargo``, ``hull``, ``reference_point`` (dicts of
     (n_points, n_objects) arrays with ``names``), ``coefficients`` (n_points, n_dof, 2H+1), and
     ``to_hdf5(path)`` / ``to_csv(path)``."""
 
@@ -92,6 +101,7 @@ class Branch:
         empty = {"names": []}
         self.saddles = AttrDict(tables.get("saddles", empty))
         self.lashings = AttrDict(tables.get("lashings", empty))
+        self.stoppers = AttrDict(tables.get("stoppers", empty))
         self.cargo = AttrDict(tables.get("cargo", empty))
         self.hull = AttrDict(tables.get("hull", empty))
         self.reference_point = AttrDict(tables.get("reference_point", empty))

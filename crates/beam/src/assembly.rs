@@ -115,6 +115,9 @@ pub struct SpringElement {
     pub dof_a: usize,
     pub dof_b: Option<usize>,
     pub stiffness: f64,
+    /// The spring's compression as a combination of DOFs, sum c_i q_i: q_b - q_a, or for an axial
+    /// spring with ends off the axes (u_b - z_b theta_b) - (u_a - z_a theta_a).
+    pub terms: Vec<(usize, f64)>,
 }
 
 /// The assembled model. All matrices are over all DOFs of [`DofMap`] with no boundary conditions applied;
@@ -185,6 +188,15 @@ impl Triplets {
     }
 
     /// Two-node link of coefficient c on DOFs a, b (b = None: ground).
+    /// k c c^T for a spring whose compression is sum c_i q_i.
+    fn add_terms(&mut self, terms: &[(usize, f64)], k: f64) {
+        for &(i, ci) in terms {
+            for &(j, cj) in terms {
+                self.add(i, j, k * ci * cj);
+            }
+        }
+    }
+
     fn add_link(&mut self, a: usize, b: Option<usize>, c: f64) {
         self.add(a, a, c);
         if let Some(b) = b {
@@ -315,13 +327,24 @@ impl Model {
                     s.name
                 )));
             }
-            kt.add_link(a, b, s.stiffness);
-            rt.add_link(a, b, s.stiffness);
+            let mut terms = vec![(a, -1.0)];
+            terms.extend(b.map(|b| (b, 1.0)));
+            if s.dof == Dof::U && s.heights != [0.0; 2] {
+                // u - z theta at each end; theta is two DOFs after u in a node
+                terms.push((a + 2, s.heights[0]));
+                terms.extend(b.map(|b| (b + 2, -s.heights[1])));
+                kt.add_terms(&terms, s.stiffness);
+                rt.add_terms(&terms, s.stiffness);
+            } else {
+                kt.add_link(a, b, s.stiffness);
+                rt.add_link(a, b, s.stiffness);
+            }
             springs.push(SpringElement {
                 name: s.name.clone(),
                 dof_a: a,
                 dof_b: b,
                 stiffness: s.stiffness,
+                terms,
             });
         }
         for d in &self.dampers {

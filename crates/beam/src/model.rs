@@ -128,6 +128,10 @@ pub struct Spring {
     pub b: Option<At>,
     pub dof: Dof,
     pub stiffness: f64,
+    /// Heights of the ends above the axes of `a` and `b`, m; axial (`Dof::U`) springs only. A point at
+    /// height z on a beam moves axially by u - z theta (plane sections, theta ~ dw/dx), so an end off the
+    /// axis couples the spring to the rotation: a stopper against a pile's end face above the deck.
+    pub heights: [f64; 2],
 }
 
 /// Linear viscous damper, same topology and sign as [`Spring`].
@@ -307,6 +311,7 @@ impl Model {
             b: None,
             dof,
             stiffness,
+            heights: [0.0; 2],
         });
         self
     }
@@ -326,6 +331,29 @@ impl Model {
             b: Some(b),
             dof,
             stiffness,
+            heights: [0.0; 2],
+        });
+        self
+    }
+
+    /// Axial spring between a point at height `z_a` above the axis at `a` and one at height `z_b` above
+    /// the axis at `b` (force positive in compression: k (u_b - z_b theta_b - u_a + z_a theta_a)).
+    pub fn add_offset_axial_link(
+        &mut self,
+        name: impl Into<String>,
+        a: At,
+        z_a: f64,
+        b: At,
+        z_b: f64,
+        stiffness: f64,
+    ) -> &mut Self {
+        self.springs.push(Spring {
+            name: name.into(),
+            a,
+            b: Some(b),
+            dof: Dof::U,
+            stiffness,
+            heights: [z_a, z_b],
         });
         self
     }
@@ -502,6 +530,17 @@ impl Model {
                 self.check_at(&ctx, b)?;
             }
             positive(&ctx, "stiffness", s.stiffness)?;
+            if s.heights.iter().any(|z| !z.is_finite()) {
+                return Err(ModelError::new(format!(
+                    "{ctx}: heights must be finite, got {:?}",
+                    s.heights
+                )));
+            }
+            if s.dof != Dof::U && s.heights != [0.0; 2] {
+                return Err(ModelError::new(format!(
+                    "{ctx}: heights apply to axial (u) springs only"
+                )));
+            }
         }
         for d in &self.dampers {
             let ctx = format!("damper '{}'", d.name);

@@ -380,6 +380,7 @@ impl ModelFile {
                 b: other,
                 dof: s.dof.into(),
                 stiffness: s.stiffness,
+                heights: [0.0; 2],
             });
         }
         for (i, d) in self.damper.iter().enumerate() {

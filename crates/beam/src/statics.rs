@@ -304,7 +304,7 @@ impl Assembly {
     pub fn spring_forces(&self, u: &[f64]) -> Vec<f64> {
         self.springs
             .iter()
-            .map(|s| s.stiffness * (s.dof_b.map_or(0.0, |b| u[b]) - u[s.dof_a]))
+            .map(|s| s.stiffness * s.terms.iter().map(|&(i, c)| c * u[i]).sum::<f64>())
             .collect()
     }
 

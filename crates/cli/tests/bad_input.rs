@@ -243,10 +243,32 @@ fn cases() -> Vec<Case> {
             .into_bytes()
         }),
         run(
-            "stopper (not available)",
+            "stopper against aft motion only",
             scenario(
                 "[waves]",
                 "[[stopper]]\nname = \"X\"\ncargo = \"pile\"\nat = 0.0\nstiffness = 1e9\n\n[waves]",
+            ),
+        ),
+        run(
+            "stoppers with free travel between them",
+            scenario(
+                "[waves]",
+                "[[stopper]]\nname = \"A\"\ncargo = \"pile\"\nat = 0.0\nstiffness = 1e9\ngap = 0.01\n\n\
+                 [[stopper]]\nname = \"F\"\ncargo = \"pile\"\nat = 74.0\nstiffness = 1e9\n\n[waves]",
+            ),
+        ),
+        run(
+            "stopper with a negative stiffness",
+            scenario(
+                "[waves]",
+                "[[stopper]]\nname = \"X\"\ncargo = \"pile\"\nat = 0.0\nstiffness = -1e9\nlaw = \"linear\"\n\n[waves]",
+            ),
+        ),
+        run(
+            "stopper on a beam that is no cargo",
+            scenario(
+                "[waves]",
+                "[[stopper]]\nname = \"X\"\ncargo = \"deck\"\nat = 0.0\nstiffness = 1e9\nlaw = \"linear\"\n\n[waves]",
             ),
         ),
         run(

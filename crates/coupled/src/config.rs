@@ -1,5 +1,6 @@
 //! The scenario tables of the coupled model (docs/scenario-schema.md, "Cargo and sea-fastening"):
-//! `mode`, `linear`, `[[cargo]]`, `[[saddle]]`, `[[lashing]]`, `[waves]`, `[analysis]`.
+//! `mode`, `linear`, `[[cargo]]`, `[[saddle]]`, `[[lashing]]`, `[[stopper]]`, `[[deck_motion]]`,
+//! `[waves]`, `[analysis]`, `[sweep]`.
 
 use serde::Deserialize;
 use shipcargo_vessel::{ScenarioText, VesselError};
@@ -117,13 +118,80 @@ pub struct LashingFile {
     pub law: LashingLaw,
 }
 
-/// Imposed vertical motion of one saddle's (or lashing's) base in one-way mode without a vessel:
-/// w(t) = cos cos(k w t) + sin sin(k w t), t = 0 where cos(w t) = 1. Harmonic 0 is a static offset
+/// Which way a stopper stops the cargo.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum StopperDirection {
+    /// Against the cargo moving aft (-x) relative to the deck: a stopper behind the cargo's aft end.
+    Aft,
+    /// Against the cargo moving forward (+x).
+    Forward,
+}
+
+/// An axial stopper between the cargo and the deck (docs/coupled.md, "Stoppers").
+#[derive(Debug, Clone, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct StopperFile {
+    pub name: String,
+    /// The cargo's beam name.
+    pub cargo: String,
+    /// Position on the cargo, m (the hull point is the cargo's position plus `at`).
+    pub at: f64,
+    /// Axial contact stiffness, N/m (per item of a `count`).
+    pub stiffness: f64,
+    #[serde(default)]
+    pub law: SaddleLaw,
+    pub regularization: Option<f64>,
+    /// Clearance that must close before contact, m; negative: the stopper is wedged against the cargo
+    /// with that interference (a preload).
+    #[serde(default)]
+    pub gap: f64,
+    /// The cargo motion it stops (default: aft for a stopper on the cargo's aft half, forward otherwise).
+    pub direction: Option<StopperDirection>,
+    /// Height of the contact point above the hull beam's axis, m.
+    #[serde(default)]
+    pub hull_z: f64,
+    /// Height of the contact point relative to the cargo beam's axis, m (negative below it).
+    #[serde(default)]
+    pub cargo_z: f64,
+}
+
+impl StopperFile {
+    /// The direction it stops, given the cargo's length.
+    pub fn direction_on(&self, cargo_length: f64) -> StopperDirection {
+        self.direction.unwrap_or(if self.at <= 0.5 * cargo_length {
+            StopperDirection::Aft
+        } else {
+            StopperDirection::Forward
+        })
+    }
+}
+
+/// Which deck motion a `[[deck_motion]]` entry imposes at a saddle or lashing base.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum DeckDof {
+    /// Vertical motion, m.
+    #[default]
+    W,
+    /// Deck rotation, rad (theta ~ dw/dx): drives k_theta and tilts the saddle reactions.
+    Theta,
+}
+
+/// Imposed motion of one saddle's (or lashing's, or stopper's) base in one-way mode without a vessel:
+/// q(t) = cos cos(k w t) + sin sin(k w t), t = 0 where cos(w t) = 1. Harmonic 0 is a static offset
 /// (`cos`); harmonic 1 scales with the wave amplitude (the given values are per metre of amplitude).
+/// A saddle or lashing entry moves the base vertically (or rotates it, `dof = "theta"`); a stopper entry
+/// moves the stopper's deck point axially (m, +x forward).
 #[derive(Debug, Clone, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct DeckMotionFile {
-    pub saddle: String,
+    #[serde(default)]
+    pub saddle: Option<String>,
+    #[serde(default)]
+    pub stopper: Option<String>,
+    #[serde(default)]
+    pub dof: Option<DeckDof>,
     #[serde(default = "one_usize")]
     pub harmonic: usize,
     #[serde(default)]
@@ -219,7 +287,7 @@ pub struct ScenarioTables {
     #[serde(default)]
     pub lashing: Vec<LashingFile>,
     #[serde(default)]
-    pub stopper: Vec<toml::Value>,
+    pub stopper: Vec<StopperFile>,
     #[serde(default)]
     pub deck_motion: Vec<DeckMotionFile>,
     pub waves: Option<WavesFile>,
@@ -237,6 +305,11 @@ impl ScenarioTables {
     /// Position on the hull of a cargo beam's x = 0 (0 for a beam that is no cargo).
     pub fn position_of(&self, beam: &str) -> f64 {
         self.cargo_of(beam).map_or(0.0, |c| c.position)
+    }
+
+    /// Whether a cargo beam has stoppers (its axial motion is then theirs, not held at its first saddle).
+    pub fn has_stoppers(&self, beam: &str) -> bool {
+        self.stopper.iter().any(|s| s.cargo == beam)
     }
 
     /// Items carried by a cargo beam (1 for a beam that is no cargo).

@@ -1,5 +1,5 @@
 //! `shipcargo-coupled`: ship-cargo scenarios. Hull (shipcargo-vessel) and cargo beams in one linear part,
-//! saddles and lashings as linear springs with nonlinear contact corrections, solved at a sea state by
+//! saddles, lashings and stoppers as linear springs with nonlinear contact corrections, solved at a sea state by
 //! harmonic balance (two-way), and the linear variant (every contact a linear spring, tension allowed).
 //!
 //! Two-way, one-way (oneway.rs) and their linear variants at one sea state with the static contact state

@@ -10,8 +10,10 @@
 //! u = W^T q - gap and f(u) = k max(u, 0): f(u) - k u = k max(-u, 0), i.e. an element with direction -W,
 //! gap -gap and stiffness -k (the regularised law is odd in the same way: f_r(u) - k u = f_r(-u)).
 
-use crate::config::{CargoFile, LashingLaw, Mode, SaddleFile, SaddleLaw, ScenarioTables};
-use crate::oneway::{Base, OneWaySystem};
+use crate::config::{
+    CargoFile, LashingLaw, Mode, SaddleFile, SaddleLaw, ScenarioTables, StopperDirection,
+};
+use crate::oneway::{Base, OneWaySystem, StopperBase};
 use shipcargo_beam::{At, Dof, Model};
 use shipcargo_hbm::{Law, NonlinearElement, Regularization};
 use shipcargo_vessel::{ScenarioText, Vessel, VesselError};
@@ -23,18 +25,23 @@ fn input(field: impl Into<String>, m: impl Into<String>) -> VesselError {
     VesselError::input(field, m)
 }
 
-/// A contact pair between a cargo node and a hull node, as assembled.
+/// A contact between the cargo and the deck, as assembled: a saddle (vertical, compression positive), a
+/// lashing (vertical, tension positive) or a stopper (axial, compression positive).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Contact {
     pub name: String,
-    /// Global w DOFs of the cargo point and of the hull point.
+    /// Global DOFs of the cargo point and of the deck point: w for saddles and lashings, u for stoppers.
     pub cargo_w: usize,
     pub hull_w: usize,
+    /// The contact coordinate g = sum c_i q_i: the approach of a saddle (w_hull - w_cargo) or a stopper (the
+    /// relative axial motion of its contact points towards it), the stretch of a lashing (w_cargo - w_hull).
+    pub terms: Vec<(usize, f64)>,
     /// Stiffness of the contact (all items of a `count` together), N/m.
     pub stiffness: f64,
     /// Linear spring in parallel (saddles' k_z), N/m, all items.
     pub parallel: f64,
-    /// Offset of the contact coordinate: saddles: the clearance; lashings: minus the pretension stretch.
+    /// Offset of the contact coordinate: saddles and stoppers: the clearance; lashings: minus the
+    /// pretension stretch.
     pub gap: f64,
     /// The law of the contact part (None: linear).
     pub law: Option<Law>,
@@ -42,24 +49,20 @@ pub struct Contact {
     pub element: Option<usize>,
     /// Identical items carried together.
     pub count: u32,
-    /// Saddle (compression positive, g = w_hull - w_cargo) or lashing (tension positive, g = w_cargo - w_hull).
-    pub saddle: bool,
     /// A saddle with a node of its own: `hull_w` is the node's w; this is the deck's w and the support
     /// stiffness (all items), whose compression w_deck - w_node is the saddle's deflection.
     pub support: Option<(usize, f64)>,
 }
 
 impl Contact {
-    /// Contact coordinate g at a displacement sample (positive = approach for saddles, stretch for lashings).
-    pub fn coordinate(&self, w_cargo: f64, w_hull: f64) -> f64 {
-        if self.saddle {
-            w_hull - w_cargo
-        } else {
-            w_cargo - w_hull
-        }
+    /// Contact coordinate g for DOF values `q(dof)` (positive = approach for saddles and stoppers, stretch
+    /// for lashings).
+    pub fn coordinate(&self, q: impl Fn(usize) -> f64) -> f64 {
+        self.terms.iter().map(|&(i, c)| c * q(i)).sum()
     }
 
-    /// Total force of all items (saddles compression positive, lashings tension positive) at coordinate g.
+    /// Total force of all items (saddles and stoppers compression positive, lashings tension positive) at
+    /// coordinate g.
     pub fn force(&self, g: f64, linear: bool) -> f64 {
         let u = g - self.gap;
         let contact = match (&self.law, linear) {
@@ -67,6 +70,22 @@ impl Contact {
             _ => self.stiffness * u,
         };
         contact + self.parallel * g
+    }
+
+    /// Adds the closed spring's clearance term k gap along the coordinate to a static load (module
+    /// documentation), and, unless `linear`, the nonlinear correction to `elements`.
+    fn enter(
+        &mut self,
+        static_load: &mut [f64],
+        elements: &mut Vec<NonlinearElement>,
+        linear: bool,
+    ) {
+        for &(i, c) in &self.terms {
+            static_load[i] += self.stiffness * self.gap * c;
+        }
+        if !linear {
+            self.element = push_complement(elements, self, static_load.len());
+        }
     }
 }
 
@@ -84,6 +103,9 @@ pub struct CoupledModel {
     pub system: ModelSystem,
     pub saddles: Vec<Contact>,
     pub lashings: Vec<Contact>,
+    pub stoppers: Vec<Contact>,
+    /// The tilt of the static reactions that the linear part carries (cargo with stoppers only).
+    pub tilt: Option<ReactionTilt>,
     pub elements: Vec<NonlinearElement>,
     /// Static load (all DOFs of the system): gravity, buoyancy, pretension and the clearance terms of the
     /// closed springs.
@@ -204,6 +226,93 @@ fn check_tables(model: &Model, t: &ScenarioTables, hull: Option<(&str, f64)>) ->
             }
         }
     }
+    for (i, st) in t.stopper.iter().enumerate() {
+        let f = format!("stopper '{}'", st.name);
+        if t.stopper[..i].iter().any(|o| o.name == st.name)
+            || t.saddle.iter().any(|o| o.name == st.name)
+            || t.lashing.iter().any(|o| o.name == st.name)
+        {
+            return Err(input(
+                format!("stopper[{i}].name"),
+                format!("'{}' is used twice", st.name),
+            ));
+        }
+        positive(&format!("{f}.stiffness"), st.stiffness)?;
+        for (k, v) in [
+            ("gap", st.gap),
+            ("hull_z", st.hull_z),
+            ("cargo_z", st.cargo_z),
+        ] {
+            if !v.is_finite() {
+                return Err(input(format!("{f}.{k}"), format!("{v} is not finite")));
+            }
+        }
+        check_regularization(st.law, st.regularization, &f)?;
+        on_cargo(&f, &st.cargo, st.at)?;
+    }
+    check_stopper_restraint(t, |b| cargo_len(b).unwrap_or(0.0))
+}
+
+/// A cargo with stoppers is held axially by them alone (the saddles' friction is not modelled): it needs a
+/// stopper each way (a linear one holds both ways), and no free travel between them, or its axial position
+/// inside the clearance is undetermined (any position is an equilibrium while neither stopper touches).
+fn check_stopper_restraint(t: &ScenarioTables, cargo_len: impl Fn(&str) -> f64) -> Result<()> {
+    for c in t.cargo.iter().filter(|c| t.has_stoppers(&c.beam)) {
+        let len = cargo_len(&c.beam);
+        // the smallest clearance of the stoppers that hold each way
+        let mut clearance = [f64::INFINITY; 2];
+        for st in t.stopper.iter().filter(|s| s.cargo == c.beam) {
+            let ways: &[usize] = match (st.law, st.direction_on(len)) {
+                (SaddleLaw::Linear, _) => &[0, 1],
+                (_, StopperDirection::Aft) => &[0],
+                (_, StopperDirection::Forward) => &[1],
+            };
+            for &w in ways {
+                let g = if st.law == SaddleLaw::Linear {
+                    f64::NEG_INFINITY
+                } else {
+                    st.gap
+                };
+                clearance[w] = clearance[w].min(g);
+            }
+        }
+        for (w, name) in [(0, "aft"), (1, "forward")] {
+            if clearance[w] == f64::INFINITY {
+                return Err(input(
+                    "stopper",
+                    format!(
+                        "cargo '{}' has no stopper against {name} motion: the stoppers alone hold it axially (add one with direction = \"{name}\", or law = \"linear\")",
+                        c.beam
+                    ),
+                ));
+            }
+        }
+        let travel = clearance[0] + clearance[1];
+        if travel > 0.0 {
+            return Err(input(
+                "stopper",
+                format!(
+                    "cargo '{}' would move freely over {travel} m between its stoppers (the saddles' friction is not modelled): give clearances whose sum over an aft and a forward stopper is <= 0 (a negative gap is a preload)",
+                    c.beam
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn check_regularization(law: SaddleLaw, regularization: Option<f64>, f: &str) -> Result<()> {
+    if law == SaddleLaw::Regularized {
+        match regularization {
+            Some(p) => positive(&format!("{f}.regularization"), p)?,
+            None => {
+                return Err(input(
+                    format!("{f}.regularization"),
+                    "law = \"regularized\" needs regularization (1/m, e.g. 1000)",
+                ))
+            }
+        }
+    }
     Ok(())
 }
 
@@ -223,6 +332,18 @@ pub(crate) fn scale_counts(model: &mut Model, t: &ScenarioTables) {
     }
 }
 
+fn saddle_law(law: SaddleLaw, k: f64, regularization: Option<f64>) -> Option<Law> {
+    match law {
+        SaddleLaw::Linear => None,
+        SaddleLaw::Unilateral => Some(Law::Unilateral { stiffness: k }),
+        SaddleLaw::Regularized => Some(Law::RegularizedUnilateral {
+            stiffness: k,
+            form: Regularization::Tanh,
+            parameter: regularization.expect("checked"),
+        }),
+    }
+}
+
 /// The contacts of the tables; `base(i, saddle)` gives the deck-side DOF of saddle/lashing i,
 /// `cargo_w(beam, x)` the cargo's w DOF. Adds the clearance and pretension terms to `static_load` and, unless
 /// linear, the nonlinear corrections to `elements`.
@@ -233,40 +354,26 @@ fn contacts(
     static_load: &mut [f64],
     elements: &mut Vec<NonlinearElement>,
 ) -> (Vec<Contact>, Vec<Contact>) {
-    let n = static_load.len();
     let count = |beam: &str| t.count_of(beam);
     let mut saddles = Vec::new();
     for (i, sd) in t.saddle.iter().enumerate() {
         let cnt = count(&sd.cargo);
         let k = cnt as f64 * sd.stiffness;
-        let law = match sd.law {
-            SaddleLaw::Linear => None,
-            SaddleLaw::Unilateral => Some(Law::Unilateral { stiffness: k }),
-            SaddleLaw::Regularized => Some(Law::RegularizedUnilateral {
-                stiffness: k,
-                form: Regularization::Tanh,
-                parameter: sd.regularization.expect("checked"),
-            }),
-        };
+        let (cw, hw) = (cargo_w(&sd.cargo, sd.at), base(i, true));
         let mut c = Contact {
             name: sd.name.clone(),
-            cargo_w: cargo_w(&sd.cargo, sd.at),
-            hull_w: base(i, true),
+            cargo_w: cw,
+            hull_w: hw,
+            terms: vec![(hw, 1.0), (cw, -1.0)],
             stiffness: k,
             parallel: cnt as f64 * sd.linear_stiffness.unwrap_or(0.0),
             gap: sd.gap,
-            law,
+            law: saddle_law(sd.law, k, sd.regularization),
             element: None,
             count: cnt,
-            saddle: true,
             support: None,
         };
-        // The closed spring k (g - gap): its clearance term k gap along W is a static load.
-        static_load[c.hull_w] += k * sd.gap;
-        static_load[c.cargo_w] -= k * sd.gap;
-        if !t.linear {
-            c.element = push_complement(elements, &c, n);
-        }
+        c.enter(static_load, elements, t.linear);
         saddles.push(c);
     }
     let mut lashings = Vec::new();
@@ -274,13 +381,16 @@ fn contacts(
         let cnt = count(&l.cargo);
         let k = cnt as f64 * l.stiffness;
         let t0 = cnt as f64 * l.pretension;
+        let (cw, hw) = (cargo_w(&l.cargo, l.at), base(i, false));
+        // tension k (g + t0 / k): the pretension stretch is a negative gap, and its clearance term pulls
+        // the cargo down and the deck up
         let mut c = Contact {
             name: l.name.clone(),
-            cargo_w: cargo_w(&l.cargo, l.at),
-            hull_w: base(i, false),
+            cargo_w: cw,
+            hull_w: hw,
+            terms: vec![(cw, 1.0), (hw, -1.0)],
             stiffness: k,
             parallel: 0.0,
-            // tension k (g + t0 / k): the pretension stretch is a negative gap
             gap: -t0 / k,
             law: match l.law {
                 LashingLaw::Linear => None,
@@ -288,18 +398,88 @@ fn contacts(
             },
             element: None,
             count: cnt,
-            saddle: false,
             support: None,
         };
-        // Pretension pulls the cargo down and the deck up.
-        static_load[c.cargo_w] -= t0;
-        static_load[c.hull_w] += t0;
-        if !t.linear {
-            c.element = push_complement(elements, &c, n);
-        }
+        c.enter(static_load, elements, t.linear);
         lashings.push(c);
     }
     (saddles, lashings)
+}
+
+/// The stoppers' contacts. `axial(i)` gives stopper i's cargo and deck u DOFs and the terms of its relative
+/// axial motion delta = (cargo contact point) - (deck contact point), +x forward; an aft stopper closes as
+/// delta falls, a forward one as it grows.
+fn stopper_contacts(
+    t: &ScenarioTables,
+    cargo_length: impl Fn(&str) -> f64,
+    axial: impl Fn(usize) -> (usize, usize, Vec<(usize, f64)>),
+    static_load: &mut [f64],
+    elements: &mut Vec<NonlinearElement>,
+) -> Vec<Contact> {
+    t.stopper
+        .iter()
+        .enumerate()
+        .map(|(i, st)| {
+            let cnt = t.count_of(&st.cargo);
+            let k = cnt as f64 * st.stiffness;
+            let (cu, du, delta) = axial(i);
+            let sign = match st.direction_on(cargo_length(&st.cargo)) {
+                StopperDirection::Aft => -1.0,
+                StopperDirection::Forward => 1.0,
+            };
+            let mut c = Contact {
+                name: st.name.clone(),
+                cargo_w: cu,
+                hull_w: du,
+                terms: delta.iter().map(|&(j, v)| (j, sign * v)).collect(),
+                stiffness: k,
+                parallel: 0.0,
+                gap: st.gap,
+                law: saddle_law(st.law, k, st.regularization),
+                element: None,
+                count: cnt,
+                support: None,
+            };
+            c.enter(static_load, elements, t.linear);
+            c
+        })
+        .collect()
+}
+
+/// The tilt of the cargo's normal reactions on a rotating deck (docs/coupled.md, "Stoppers"): a saddle
+/// pressing with N0 on a deck rotated by theta_d pushes the cargo by -N0 theta_d along x and the deck by
+/// +N0 theta_d (a lashing pulling with T0 the reverse), the inertial-frame form of the g sin(theta) a cargo
+/// feels in the ship's frame. Linear about the static forces: stiffness entries K[u, theta_d].
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ReactionTilt {
+    /// Static force of each saddle (all items, compression positive); 0 for cargo without stoppers.
+    pub saddles: Vec<f64>,
+    /// Static tension of each lashing (all items); 0 for cargo without stoppers.
+    pub lashings: Vec<f64>,
+}
+
+impl ReactionTilt {
+    /// Stiffness entries (row, col, value): `cargo_u(i, saddle)` / `deck_u(i, saddle)` the u DOFs where
+    /// saddle or lashing i acts on the cargo and on the deck (None: not a DOF of the system),
+    /// `deck_theta(i, saddle)` the deck rotation there.
+    fn entries(
+        &self,
+        cargo_u: impl Fn(usize, bool) -> usize,
+        deck_u: impl Fn(usize, bool) -> Option<usize>,
+        deck_theta: impl Fn(usize, bool) -> usize,
+    ) -> Vec<(usize, usize, f64)> {
+        let mut out = Vec::new();
+        for (saddle, forces, sign) in [(true, &self.saddles, 1.0), (false, &self.lashings, -1.0)] {
+            for (i, &f) in forces.iter().enumerate().filter(|(_, f)| **f != 0.0) {
+                let th = deck_theta(i, saddle);
+                out.push((cargo_u(i, saddle), th, sign * f));
+                if let Some(du) = deck_u(i, saddle) {
+                    out.push((du, th, -sign * f));
+                }
+            }
+        }
+        out
+    }
 }
 
 impl CoupledModel {
@@ -332,12 +512,35 @@ impl CoupledModel {
 
     pub fn from_scenario(s: &ScenarioText) -> Result<Self> {
         let tables = ScenarioTables::from_scenario(s)?;
-        if !tables.stopper.is_empty() {
-            return Err(input(
-                "stopper",
-                "[[stopper]] is not available in this version",
-            ));
+        let model = Self::build(s, tables.clone(), None)?;
+        if tables.stopper.is_empty() {
+            return Ok(model);
         }
+        // The stoppers carry the axial load of the tilted saddle reactions, linear about the static
+        // forces: a static solve of the model without the tilt gives them. The tilt acts on the axial
+        // DOFs alone, so the vertical static state it is taken from does not change with it.
+        let stat = model.static_coefficients(model.reference_omega())?;
+        let linear = model.elements.is_empty();
+        let total = |c: &Contact, of_stopper_cargo: bool| {
+            if of_stopper_cargo {
+                c.force(c.coordinate(|i| stat[i]), linear)
+            } else {
+                0.0
+            }
+        };
+        let tilt = ReactionTilt {
+            saddles: (model.saddles.iter().zip(&tables.saddle))
+                .map(|(c, sd)| total(c, tables.has_stoppers(&sd.cargo)))
+                .collect(),
+            lashings: (model.lashings.iter().zip(&tables.lashing))
+                .map(|(c, l)| total(c, tables.has_stoppers(&l.cargo)))
+                .collect(),
+        };
+        Self::build(s, tables, Some(tilt))
+    }
+
+    /// The model of the tables, with the reaction tilt's stiffness when given.
+    fn build(s: &ScenarioText, tables: ScenarioTables, tilt: Option<ReactionTilt>) -> Result<Self> {
         let vf = s.vessel()?;
         match tables.mode {
             Mode::TwoWay => {
@@ -349,9 +552,9 @@ impl CoupledModel {
                         "[[deck_motion]] drives the one-way mode only",
                     ));
                 }
-                Self::two_way(s, tables, vf)
+                Self::two_way(s, tables, vf, tilt)
             }
-            Mode::OneWay => Self::one_way(s, tables, vf),
+            Mode::OneWay => Self::one_way(s, tables, vf, tilt),
         }
     }
 
@@ -404,6 +607,7 @@ impl CoupledModel {
         s: &ScenarioText,
         tables: ScenarioTables,
         vf: shipcargo_vessel::VesselFile,
+        tilt: Option<ReactionTilt>,
     ) -> Result<Self> {
         let hull_name = vf.hull_name();
         let t = &tables;
@@ -450,9 +654,10 @@ impl CoupledModel {
                         n * d,
                     );
                 }
-                if i == first_saddle_of(&t.saddle, &sd.cargo) {
-                    // The cargo's surge: held to the deck at its first saddle (friction and stoppers are not
-                    // modelled; the axial DOFs carry no load in head seas on a straight beam).
+                if i == first_saddle_of(&t.saddle, &sd.cargo) && !t.has_stoppers(&sd.cargo) {
+                    // The cargo's surge without stoppers: held to the deck at its first saddle (friction is
+                    // not modelled; without the tilt of the reactions, which only cargo with stoppers
+                    // carries, the axial DOFs carry no load in head seas on a straight beam).
                     model.add_link_spring(
                         format!("{} surge", sd.name),
                         h,
@@ -474,9 +679,53 @@ impl CoupledModel {
                     count_of(&l.cargo) * l.stiffness,
                 );
             }
+            for st in &t.stopper {
+                let (c, h) = (
+                    At::new(&st.cargo, st.at),
+                    At::new(&hull_name, position_of(&st.cargo) + st.at),
+                );
+                model.add_mesh_point(c.clone());
+                model.add_mesh_point(h.clone());
+                // closed: k delta^2 / 2 whichever way it stops (module documentation)
+                model.add_offset_axial_link(
+                    format!("{} stopper", st.name),
+                    h,
+                    st.hull_z,
+                    c,
+                    st.cargo_z,
+                    count_of(&st.cargo) * st.stiffness,
+                );
+            }
             Ok(())
         };
-        let vessel = Vessel::build(s, vf, extend)?;
+        let hull_x = |i: usize, saddle: bool| {
+            if saddle {
+                position_of(&t.saddle[i].cargo) + t.saddle[i].at
+            } else {
+                t.lashing[i].hull_at
+            }
+        };
+        let cargo_x = |i: usize, saddle: bool| {
+            if saddle {
+                (t.saddle[i].cargo.as_str(), t.saddle[i].at)
+            } else {
+                (t.lashing[i].cargo.as_str(), t.lashing[i].at)
+            }
+        };
+        let tilt_terms = |asm: &shipcargo_beam::Assembly| {
+            let at = |beam: &str, x: f64, d: Dof| asm.dofs.dof_at(beam, x, d).expect("mesh point");
+            Ok(tilt.as_ref().map_or(Vec::new(), |tl| {
+                tl.entries(
+                    |i, sd| {
+                        let (b, x) = cargo_x(i, sd);
+                        at(b, x, Dof::U)
+                    },
+                    |i, sd| Some(at(&hull_name, hull_x(i, sd), Dof::U)),
+                    |i, sd| at(&hull_name, hull_x(i, sd), Dof::Theta),
+                )
+            }))
+        };
+        let vessel = Vessel::build_with(s, vf, extend, tilt_terms)?;
         let dofs = &vessel.assembly.dofs;
         let w_at = |beam: &str, x: f64| dofs.dof_at(beam, x, Dof::W).expect("mesh point");
         let mut static_load = vessel.assembly.load.clone();
@@ -503,12 +752,36 @@ impl CoupledModel {
                 ));
             }
         }
+        let at = |beam: &str, x: f64, d: Dof| dofs.dof_at(beam, x, d).expect("mesh point");
+        let stoppers = stopper_contacts(
+            t,
+            |b| vessel.model.beam(b).map_or(0.0, |b| b.length),
+            |i| {
+                let st = &t.stopper[i];
+                let hx = position_of(&st.cargo) + st.at;
+                let (cu, hu) = (
+                    at(&st.cargo, st.at, Dof::U),
+                    at(&vessel.hull_name, hx, Dof::U),
+                );
+                let delta = vec![
+                    (cu, 1.0),
+                    (at(&st.cargo, st.at, Dof::Theta), -st.cargo_z),
+                    (hu, -1.0),
+                    (at(&vessel.hull_name, hx, Dof::Theta), st.hull_z),
+                ];
+                (cu, hu, delta)
+            },
+            &mut static_load,
+            &mut elements,
+        );
         Ok(CoupledModel {
             cargo: tables.cargo.clone(),
             system: ModelSystem::TwoWay(Arc::new(vessel)),
             tables,
             saddles,
             lashings,
+            stoppers,
+            tilt,
             elements,
             static_load,
         })
@@ -518,6 +791,7 @@ impl CoupledModel {
         s: &ScenarioText,
         tables: ScenarioTables,
         vf: Option<shipcargo_vessel::VesselFile>,
+        tilt: Option<ReactionTilt>,
     ) -> Result<Self> {
         let t = &tables;
         if vf.is_none() && t.deck_motion.is_empty() {
@@ -562,6 +836,7 @@ impl CoupledModel {
         let cdofs = cargo_asm.dofs.clone();
         let w_at = |beam: &str, x: f64| cdofs.dof_at(beam, x, Dof::W).expect("mesh point");
         let th_at = |beam: &str, x: f64| cdofs.dof_at(beam, x, Dof::Theta).expect("mesh point");
+        let u_at = |beam: &str, x: f64| cdofs.dof_at(beam, x, Dof::U).expect("mesh point");
         let position_of = |beam: &str| t.position_of(beam);
         let count_of = |beam: &str| t.count_of(beam) as f64;
         // Bases: a deck w DOF per saddle and lashing (and theta for k_theta), numbered after the cargo's.
@@ -571,8 +846,11 @@ impl CoupledModel {
         for sd in &t.saddle {
             let w = next;
             next += 1;
-            let rotates =
-                sd.rotational_stiffness.is_some_and(|v| v > 0.0) || sd.rotary_inertia.is_some();
+            // the deck rotation is a base DOF where k_theta, a rotating saddle node or the tilt of the
+            // reaction (cargo with stoppers) needs it
+            let rotates = sd.rotational_stiffness.is_some_and(|v| v > 0.0)
+                || sd.rotary_inertia.is_some()
+                || t.has_stoppers(&sd.cargo);
             let theta = rotates.then(|| {
                 next += 1;
                 next - 1
@@ -610,13 +888,14 @@ impl CoupledModel {
             bases.push(b);
         }
         for l in &t.lashing {
+            let rotates = t.has_stoppers(&l.cargo);
             let b = Base {
                 name: l.name.clone(),
                 hull_x: l.hull_at,
                 w: next,
-                theta: None,
+                theta: rotates.then_some(next + 1),
             };
-            next += 1;
+            next += 1 + rotates as usize;
             springs.push((
                 w_at(&l.cargo, l.at),
                 b.w,
@@ -624,6 +903,25 @@ impl CoupledModel {
                 0.0,
             ));
             bases.push(b);
+        }
+        // A stopper's base: the axial motion of its deck contact point (u - z theta of the hull there);
+        // its link to the cargo's contact point (u - z theta of the cargo) is the closed spring k delta^2/2.
+        let mut stopper_bases = Vec::new();
+        let mut stopper_links = Vec::new();
+        for st in &t.stopper {
+            let delta = vec![
+                (u_at(&st.cargo, st.at), 1.0),
+                (th_at(&st.cargo, st.at), -st.cargo_z),
+                (next, -1.0),
+            ];
+            stopper_links.push((delta, count_of(&st.cargo) * st.stiffness));
+            stopper_bases.push(StopperBase {
+                name: st.name.clone(),
+                hull_x: position_of(&st.cargo) + st.at,
+                hull_z: st.hull_z,
+                u: next,
+            });
+            next += 1;
         }
         let n = next;
         let mut static_load = cargo_asm.load.clone();
@@ -655,7 +953,12 @@ impl CoupledModel {
             Some(vf) => {
                 // The cargo's mass on the hull: at each saddle's deck point, the share its static reaction
                 // on a rigid deck carries (contacts closed).
-                let r = crate::oneway::rigid_deck_reactions(&cargo_asm, &saddles, &cargo_asm.load)?;
+                let r = crate::oneway::rigid_deck_reactions(
+                    &cargo_asm,
+                    &saddles,
+                    &stopper_links,
+                    &cargo_asm.load,
+                )?;
                 let g = if model.gravity > 0.0 {
                     model.gravity
                 } else {
@@ -668,7 +971,10 @@ impl CoupledModel {
                     .zip(&r)
                     .map(|(sd, f)| (position_of(&sd.cargo) + sd.at, f / g))
                     .collect();
-                let lash: Vec<f64> = t.lashing.iter().map(|l| l.hull_at).collect();
+                // deck points the hull must have a node at: lashing ends and stoppers
+                let lash: Vec<f64> = (t.lashing.iter().map(|l| l.hull_at))
+                    .chain(t.stopper.iter().map(|st| position_of(&st.cargo) + st.at))
+                    .collect();
                 let cargo_beams: Vec<String> = t.cargo.iter().map(|c| c.beam.clone()).collect();
                 let v = Vessel::build(s, vf, |m: &mut Model| {
                     // The hull alone: the cargo beams are the one-way cargo model's.
@@ -686,14 +992,61 @@ impl CoupledModel {
                 Some(v)
             }
         };
+        let cargo_len = |b: &str| model.beam(b).map_or(0.0, |b| b.length);
+        let stoppers = stopper_contacts(
+            t,
+            cargo_len,
+            |i| {
+                let delta = stopper_links[i].0.clone();
+                (delta[0].0, stopper_bases[i].u, delta)
+            },
+            &mut static_load,
+            &mut elements,
+        );
+        let mut extra = Vec::new();
+        for (delta, k) in &stopper_links {
+            for &(i, ci) in delta {
+                for &(j, cj) in delta {
+                    extra.push((i, j, k * ci * cj));
+                }
+            }
+        }
+        if let Some(tl) = &tilt {
+            let base = |i: usize, saddle: bool| &bases[if saddle { i } else { ns + i }];
+            extra.extend(tl.entries(
+                |i, sd| {
+                    if sd {
+                        u_at(&t.saddle[i].cargo, t.saddle[i].at)
+                    } else {
+                        u_at(&t.lashing[i].cargo, t.lashing[i].at)
+                    }
+                },
+                |_, _| None,
+                |i, sd| {
+                    base(i, sd)
+                        .theta
+                        .expect("a rotating base for cargo with stoppers")
+                },
+            ));
+        }
         let deck_motion = t.deck_motion.clone();
-        let sys = OneWaySystem::new(cargo_asm, bases, &springs, vessel, deck_motion)?;
+        let sys = OneWaySystem::new(
+            cargo_asm,
+            bases,
+            stopper_bases,
+            &springs,
+            &extra,
+            vessel,
+            deck_motion,
+        )?;
         Ok(CoupledModel {
             cargo: tables.cargo.clone(),
             system: ModelSystem::OneWay(Arc::new(sys)),
             tables,
             saddles,
             lashings,
+            stoppers,
+            tilt,
             elements,
             static_load,
         })
@@ -767,17 +1120,7 @@ fn check_saddle(sd: &SaddleFile, f: &str) -> Result<()> {
             non_negative(&format!("{f}.{k}"), v)?;
         }
     }
-    if sd.law == SaddleLaw::Regularized {
-        match sd.regularization {
-            Some(p) => positive(&format!("{f}.regularization"), p)?,
-            None => {
-                return Err(input(
-                    format!("{f}.regularization"),
-                    "law = \"regularized\" needs regularization (1/m, e.g. 1000)",
-                ))
-            }
-        }
-    }
+    check_regularization(sd.law, sd.regularization, f)?;
     for (k, v) in [("mass", sd.mass), ("rotary_inertia", sd.rotary_inertia)] {
         if let Some(v) = v {
             non_negative(&format!("{f}.{k}"), v)?;
@@ -835,11 +1178,11 @@ fn push_complement(elements: &mut Vec<NonlinearElement>, c: &Contact, n: usize) 
         },
         _ => return None,
     };
-    // -W: for a saddle W^T q = w_hull - w_cargo, so -W is +1 on the cargo; for a lashing the reverse.
+    // The correction acts along -W with W^T q = g (a saddle: +1 on the cargo's w).
     let mut direction = vec![0.0; n];
-    let s = if c.saddle { 1.0 } else { -1.0 };
-    direction[c.cargo_w] = s;
-    direction[c.hull_w] = -s;
+    for &(i, c) in &c.terms {
+        direction[i] -= c;
+    }
     elements.push(NonlinearElement {
         law,
         direction,

@@ -9,7 +9,7 @@
 //! harmonic 0 is its still-water deflection, harmonic 1 its response to the wave per metre of amplitude.
 //! Without a vessel, `[[deck_motion]]` gives the motion of each base.
 
-use crate::config::{DeckMotionFile, ScenarioTables};
+use crate::config::{DeckDof, DeckMotionFile, ScenarioTables};
 use crate::model::Contact;
 use faer::sparse::SparseColMat;
 use num_complex::Complex64 as C64;
@@ -30,12 +30,24 @@ pub struct Base {
     pub theta: Option<usize>,
 }
 
+/// A stopper's base in the one-way cargo model: the axial motion of its deck contact point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StopperBase {
+    pub name: String,
+    /// Position on the hull beam, m, and height of the contact above its axis, m.
+    pub hull_x: f64,
+    pub hull_z: f64,
+    /// The imposed DOF.
+    pub u: usize,
+}
+
 /// The cargo model of one-way mode.
 pub struct OneWaySystem {
     pub linear: ConstantMdk,
     /// The cargo beams alone (for bending results), DOFs 0..n_cargo of the system.
     pub cargo_assembly: Assembly,
     pub bases: Vec<Base>,
+    pub stopper_bases: Vec<StopperBase>,
     /// Imposed DOFs (deck DOFs and the cargo's fixed DOFs), sorted.
     pub imposed: Vec<usize>,
     /// The hull that moves the bases (None: `[[deck_motion]]`).
@@ -60,11 +72,15 @@ impl OneWaySystem {
     }
 
     /// Builds the cargo system from the cargo-only beam model (already scaled by `count`, with mesh points),
-    /// the contacts' springs and the bases. `springs`: (cargo DOF, base DOF, stiffness, damping).
+    /// the contacts' springs and the bases. `springs`: (cargo DOF, base DOF, stiffness, damping);
+    /// `stiffness`: further entries (row, col, value), the stoppers' links and the reaction tilt.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn new(
         cargo_assembly: Assembly,
         bases: Vec<Base>,
+        stopper_bases: Vec<StopperBase>,
         springs: &[(usize, usize, f64, f64)],
+        stiffness: &[(usize, usize, f64)],
         vessel: Option<Vessel>,
         deck_motion: Vec<DeckMotionFile>,
     ) -> Result<Self, VesselError> {
@@ -73,9 +89,11 @@ impl OneWaySystem {
             + bases
                 .iter()
                 .map(|b| 1 + b.theta.is_some() as usize)
-                .sum::<usize>();
+                .sum::<usize>()
+            + stopper_bases.len();
         let (mut k, mut m, mut d) = (Vec::new(), Vec::new(), Vec::new());
         matrix_triplets(&cargo_assembly.stiffness, &mut k);
+        k.extend_from_slice(stiffness);
         matrix_triplets(&cargo_assembly.mass, &mut m);
         matrix_triplets(&cargo_assembly.damping, &mut d);
         for &(a, b, ks, ds) in springs {
@@ -95,11 +113,13 @@ impl OneWaySystem {
             imposed.push(b.w);
             imposed.extend(b.theta);
         }
+        imposed.extend(stopper_bases.iter().map(|b| b.u));
         imposed.sort_unstable();
         Ok(OneWaySystem {
             linear,
             cargo_assembly,
             bases,
+            stopper_bases,
             imposed,
             vessel,
             deck_motion,
@@ -155,23 +175,23 @@ impl OneWaySystem {
                         q[1][pos(t)] = q1[dt];
                     }
                 }
+                for b in &self.stopper_bases {
+                    let at = |d: Dof| {
+                        v.assembly
+                            .dofs
+                            .dof_at(&v.hull_name, b.hull_x, d)
+                            .expect("deck node")
+                    };
+                    // the deck contact point at height z above the hull's axis moves by u - z theta
+                    let (du, dt) = (at(Dof::U), at(Dof::Theta));
+                    q[0][pos(b.u)] = C64::new(sw[du] - b.hull_z * sw[dt], 0.0);
+                    q[1][pos(b.u)] = q1[du] - b.hull_z * q1[dt];
+                }
                 Ok((q, Some((sw, q1))))
             }
             None => {
                 for (i, dm) in self.deck_motion.iter().enumerate() {
-                    let b = self
-                        .bases
-                        .iter()
-                        .find(|b| b.name == dm.saddle)
-                        .ok_or_else(|| {
-                            input(
-                                format!("deck_motion[{i}].saddle"),
-                                format!(
-                                    "'{}' is not a saddle or lashing of the scenario",
-                                    dm.saddle
-                                ),
-                            )
-                        })?;
+                    let dof = self.deck_motion_dof(i, dm)?;
                     if dm.harmonic > harmonics {
                         return Err(input(
                             format!("deck_motion[{i}].harmonic"),
@@ -179,7 +199,7 @@ impl OneWaySystem {
                         ));
                     }
                     // Q_k = Qc_k - i Qs_k; the static part has no sine
-                    q[dm.harmonic][pos(b.w)] += if dm.harmonic == 0 {
+                    q[dm.harmonic][pos(dof)] += if dm.harmonic == 0 {
                         C64::new(dm.cos, 0.0)
                     } else {
                         C64::new(dm.cos, -dm.sin)
@@ -191,8 +211,62 @@ impl OneWaySystem {
     }
 }
 
-/// The cargo-only beam model: the file's beams without the hull, with mesh points at
-/// the saddle and lashing points and the cargo's surge held at its first saddle.
+impl OneWaySystem {
+    /// The imposed DOF that `[[deck_motion]]` entry `i` moves.
+    fn deck_motion_dof(&self, i: usize, dm: &DeckMotionFile) -> Result<usize, VesselError> {
+        let f = |k: &str| format!("deck_motion[{i}].{k}");
+        match (&dm.saddle, &dm.stopper) {
+            (Some(name), None) => {
+                let b = self.bases.iter().find(|b| &b.name == name).ok_or_else(|| {
+                    input(
+                        f("saddle"),
+                        format!("'{name}' is not a saddle or lashing of the scenario"),
+                    )
+                })?;
+                match dm.dof.unwrap_or_default() {
+                    DeckDof::W => Ok(b.w),
+                    DeckDof::Theta => b.theta.ok_or_else(|| {
+                        input(
+                            f("dof"),
+                            format!(
+                                "the base of '{name}' does not rotate: it has no rotational_stiffness, no rotary_inertia and its cargo no stoppers"
+                            ),
+                        )
+                    }),
+                }
+            }
+            (None, Some(name)) => {
+                if dm.dof.is_some() {
+                    return Err(input(
+                        f("dof"),
+                        "a stopper's deck motion is axial (m, +x forward): leave dof out",
+                    ));
+                }
+                self.stopper_bases
+                    .iter()
+                    .find(|b| &b.name == name)
+                    .map(|b| b.u)
+                    .ok_or_else(|| {
+                        input(
+                            f("stopper"),
+                            format!("'{name}' is not a stopper of the scenario"),
+                        )
+                    })
+            }
+            (Some(_), Some(_)) => Err(input(
+                f("stopper"),
+                "give either saddle (a saddle or lashing) or stopper, not both",
+            )),
+            (None, None) => Err(input(
+                f("saddle"),
+                "missing: the saddle, lashing (saddle = NAME) or stopper (stopper = NAME) it moves",
+            )),
+        }
+    }
+}
+
+/// The cargo-only beam model: the file's beams without the hull, with mesh points at the saddle, lashing
+/// and stopper points and the surge of a cargo without stoppers held at its first saddle.
 pub(crate) fn cargo_model(model: &Model, tables: &ScenarioTables, hull: Option<&str>) -> Model {
     let mut m = model.clone();
     if let Some(h) = hull {
@@ -204,7 +278,14 @@ pub(crate) fn cargo_model(model: &Model, tables: &ScenarioTables, hull: Option<&
     for l in &tables.lashing {
         m.add_mesh_point(At::new(&l.cargo, l.at));
     }
-    for c in &tables.cargo {
+    for s in &tables.stopper {
+        m.add_mesh_point(At::new(&s.cargo, s.at));
+    }
+    for c in tables
+        .cargo
+        .iter()
+        .filter(|c| !tables.has_stoppers(&c.beam))
+    {
         if let Some(s) = tables.saddle.iter().find(|s| s.cargo == c.beam) {
             m.add_prescribed(At::new(&c.beam, s.at), Dof::U, 0.0);
         }
@@ -231,15 +312,24 @@ pub(crate) fn retain_beams(m: &mut Model, keep: impl Fn(&str) -> bool) {
 
 /// Total vertical force of each contact on a rigid, fixed deck under the cargo's weight (contacts closed):
 /// the shares in which the cargo's mass is put on the hull.
+/// `stoppers`: each stopper's link (terms of its relative motion, stiffness), whose deck end is held.
 pub(crate) fn rigid_deck_reactions(
     cargo: &Assembly,
     contacts: &[Contact],
+    stoppers: &[(Vec<(usize, f64)>, f64)],
     load: &[f64],
 ) -> Result<Vec<f64>, VesselError> {
     let mut asm = cargo.clone();
     let n = asm.dofs.len();
     let mut trip = Vec::new();
     matrix_triplets(&asm.stiffness, &mut trip);
+    for (delta, k) in stoppers {
+        for &(i, ci) in delta.iter().filter(|t| t.0 < n) {
+            for &(j, cj) in delta.iter().filter(|t| t.0 < n) {
+                trip.push((i, j, k * ci * cj));
+            }
+        }
+    }
     for c in contacts {
         let k = c.stiffness + c.parallel;
         match c.support {

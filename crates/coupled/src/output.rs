@@ -40,9 +40,13 @@ pub fn summary_json(r: &RunResult) -> Value {
         "harmonics": r.harmonics,
         "stable": r.stable,
         "critical_exponent": r.critical_exponent.map(|(re, im)| vec![re, im]),
-        "static": {"saddles": r.static_saddles.iter().map(|(n, f)| json!({"name": n, "force": f})).collect::<Vec<_>>()},
+        "static": {
+            "saddles": r.static_saddles.iter().map(|(n, f)| json!({"name": n, "force": f})).collect::<Vec<_>>(),
+            "stoppers": r.static_stoppers.iter().map(|(n, f)| json!({"name": n, "force": f})).collect::<Vec<_>>(),
+        },
         "saddles": r.saddles.iter().map(contact_json).collect::<Vec<_>>(),
         "lashings": r.lashings.iter().map(contact_json).collect::<Vec<_>>(),
+        "stoppers": r.stoppers.iter().map(contact_json).collect::<Vec<_>>(),
         "cargo": r.cargo.iter().map(beam_json).collect::<Vec<_>>(),
         "hull": match &r.hull {
             Some(h) => json!({
@@ -231,7 +235,7 @@ fn table<T>(
     })
 }
 
-/// The sweep's per-point tables: saddles, lashings, cargo and hull.
+/// The sweep's per-point tables: saddles, lashings, stoppers, cargo and hull.
 pub fn sweep_tables(s: &SweepResult) -> Vec<PointTable> {
     let p = &s.points;
     let mut t: Vec<PointTable> = [
@@ -246,6 +250,13 @@ pub fn sweep_tables(s: &SweepResult) -> Vec<PointTable> {
             "lashings",
             p,
             |r| r.lashings.iter().collect(),
+            |c| c.name.clone(),
+            CONTACT_COLUMNS,
+        ),
+        table(
+            "stoppers",
+            p,
+            |r| r.stoppers.iter().collect(),
             |c| c.name.clone(),
             CONTACT_COLUMNS,
         ),

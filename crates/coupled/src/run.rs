@@ -70,10 +70,13 @@ pub struct RunResult {
     pub amplitude: f64,
     pub harmonics: usize,
     pub linear: bool,
-    /// Static saddle forces per item (N, compression positive).
+    /// Static saddle and stopper forces per item (N, compression positive).
     pub static_saddles: Vec<(String, f64)>,
+    pub static_stoppers: Vec<(String, f64)>,
     pub saddles: Vec<ContactResult>,
     pub lashings: Vec<ContactResult>,
+    /// Axial stoppers (compression positive; the gap is the opening of the clearance).
+    pub stoppers: Vec<ContactResult>,
     /// Heave (m) and pitch (rad, bow down) at the database reference point, per harmonic k = 0..H (empty
     /// without a vessel).
     pub heave_cos: Vec<f64>,
@@ -165,14 +168,19 @@ fn contact_result(
     table: &[f64],
 ) -> ContactResult {
     let nb = 2 * h + 1;
-    let cargo = dof_row(coef, n, nb, ct.cargo_w);
-    let hull = dof_row(coef, n, nb, ct.hull_w);
+    // the contact coordinate's harmonics
+    let mut coordinate = vec![0.0; nb];
+    for &(i, c) in &ct.terms {
+        for (g, q) in coordinate.iter_mut().zip(dof_row(coef, n, nb, i)) {
+            *g += c * q;
+        }
+    }
     let ns = table.len() / nb;
     let items = ct.count as f64;
     let mut force = Vec::with_capacity(ns);
     let mut opening = Vec::with_capacity(ns);
     for row in table.chunks_exact(nb) {
-        let g = ct.coordinate(dot(&cargo, row), dot(&hull, row));
+        let g = dot(&coordinate, row);
         force.push(ct.force(g, linear) / items);
         // saddles: contact once g reaches the clearance; the opening is gap - g
         opening.push(ct.gap - g);
@@ -185,6 +193,7 @@ fn contact_result(
     let min = |v: &[f64]| v.iter().cloned().fold(f64::INFINITY, f64::min);
     let deflection = ct.support.map(|(deck_w, _)| {
         let deck = dof_row(coef, n, nb, deck_w);
+        let hull = dof_row(coef, n, nb, ct.hull_w);
         let d: Vec<f64> = table
             .chunks_exact(nb)
             .map(|row| dot(&deck, row) - dot(&hull, row))
@@ -379,6 +388,33 @@ impl CoupledModel {
         .map_err(|e| VesselError::input("analysis", e.to_string()))
     }
 
+    /// A frequency to build the static problem at (the static state does not depend on it): the waves',
+    /// else the start of an omega sweep, else 1 rad/s.
+    pub(crate) fn reference_omega(&self) -> f64 {
+        let t = &self.tables;
+        t.waves.map(|w| w.omega).unwrap_or(match t.sweep {
+            Some(sw) if sw.parameter == crate::config::SweepParameter::Omega => sw.from,
+            _ => 1.0,
+        })
+    }
+
+    /// The static state with contact over all DOFs of the system (harmonic 0 at zero wave amplitude).
+    pub fn static_coefficients(&self, omega: f64) -> Result<Vec<f64>> {
+        check_sea_state(omega, 0.0)?;
+        let loads = self.loads(omega, 0.0)?;
+        let (linear, imposed) = self.linear_part();
+        let n = linear.n_dof();
+        if self.elements.is_empty() {
+            let solver = LinearSolver::new(linear.as_ref(), &imposed)
+                .map_err(|e| VesselError::solve("linear part", e))?;
+            let coef = linear_response(linear.as_ref(), &solver, &loads, omega)?;
+            return Ok(coef[..n].to_vec());
+        }
+        let p = self.problem(omega, 0.0)?;
+        let mut fd = p.frequency_data(omega).map_err(hbm_error(omega))?;
+        Ok(static_state(&p, &mut fd, omega)?.coefficients[..n].to_vec())
+    }
+
     /// The response at one sea state (`omega` rad/s, wave `amplitude` m). The static state (gravity,
     /// buoyancy, pretension, clearances, contact) is solved first and starts the periodic solve.
     pub fn run(&self, omega: f64, amplitude: f64) -> Result<RunResult> {
@@ -449,14 +485,17 @@ impl CoupledModel {
         let table = basis_table(h, fine_samples(h));
         let nb = 2 * h + 1;
         let tmat = Mat::<f64>::from_fn(table.len() / nb, nb, |j, b| table[j * nb + b]);
-        let static_saddles = self
-            .saddles
-            .iter()
-            .map(|c| {
-                let g = c.coordinate(stat[c.cargo_w], stat[c.hull_w]);
-                (c.name.clone(), c.force(g, linear) / c.count as f64)
-            })
-            .collect();
+        let static_forces = |contacts: &[Contact]| {
+            contacts
+                .iter()
+                .map(|c| {
+                    let g = c.coordinate(|i| stat[i]);
+                    (c.name.clone(), c.force(g, linear) / c.count as f64)
+                })
+                .collect()
+        };
+        let static_saddles = static_forces(&self.saddles);
+        let static_stoppers = static_forces(&self.stoppers);
         // The hull: the coupled system's own DOFs (two-way) or the hull that moved the bases (one-way).
         let hull_coef: Option<(&Vessel, Vec<f64>)> = match (&self.system, &loads.hull) {
             (ModelSystem::TwoWay(v), _) => Some((v.as_ref(), coef.to_vec())),
@@ -504,6 +543,12 @@ impl CoupledModel {
             linear,
             one_way: matches!(self.system, ModelSystem::OneWay(_)),
             static_saddles,
+            static_stoppers,
+            stoppers: self
+                .stoppers
+                .iter()
+                .map(|c| contact_result(c, coef, n, h, linear, &table))
+                .collect(),
             saddles: self
                 .saddles
                 .iter()

@@ -14,8 +14,8 @@ const RHO: f64 = 1025.0;
 const G: f64 = 9.81;
 const OMEGA: f64 = 0.8;
 
-/// `s2_extra`: further keys of the middle saddle's table.
-fn box_scenario(dir: &Path, amplitude: f64, s2_extra: &str) -> CoupledModel {
+/// `s2_extra`: further keys of the middle saddle's table; `tables`: further tables of the scenario.
+fn box_scenario(dir: &Path, amplitude: f64, s2_extra: &str, tables: &str) -> CoupledModel {
     let (b, d) = (20.0f64, 5.0f64);
     let m = RHO * b * d;
     let mut st = String::from("x_m,breadth_m,draught_m,lightship_kg_per_m,ei_n_m2,ga_n\n");
@@ -86,6 +86,8 @@ at = 32.0
 stiffness = 5e8
 linear_stiffness = 1e4
 
+{tables}
+
 [waves]
 omega = {OMEGA}
 amplitude = {amplitude}
@@ -101,7 +103,7 @@ harmonics = 40
 
 #[test]
 fn harmonic_balance_orbit_is_kept_by_newmark() {
-    let (f, o) = against_newmark("");
+    let (f, o) = against_newmark("", "");
     println!(
         "VALIDATION|coupled|box hull with a pile on three saddles, frozen hydro, 2.5 m waves, the saddles lifting off, H = 40|Newmark (T/2048) on the same equations, started on the HBM orbit|low-pass force extremes {f:.1e} of the range; open fractions {o:.3} apart|5e-3; 0.02|coupled/tests/newmark.rs::harmonic_balance_orbit_is_kept_by_newmark"
     );
@@ -114,20 +116,51 @@ fn harmonic_balance_orbit_is_kept_by_newmark() {
 fn saddle_with_its_own_mass_by_harmonic_balance_and_newmark() {
     let (f, o) = against_newmark(
         "mass = 2e4\nrotary_inertia = 1e4\nsupport_stiffness = 2e9\nsupport_rotational_stiffness = 1e9",
+        "",
     );
     println!(
         "VALIDATION|coupled|the box case with the middle saddle on a node of its own (20 t, support 2 GN/m), lifting off|Newmark on the same equations; the node's static balance|low-pass force and deflection extremes {f:.1e} of the range; open fractions {o:.3} apart|5e-3; 0.02; 1e-5|coupled/tests/newmark.rs::saddle_with_its_own_mass_by_harmonic_balance_and_newmark"
     );
 }
 
+/// Unilateral stoppers at both ends of the pile, on the deck 5 m above the hull's axis and against the
+/// pile's end faces 4 m below its axis, the aft one wedged in by 0.5 mm: the pitch and the tilt of the
+/// saddle reactions drive the pile axially, and each stopper lets go over part of the period.
+#[test]
+fn stoppers_by_harmonic_balance_and_newmark() {
+    let (f, o) = against_newmark("", STOPPERS);
+    println!(
+        "VALIDATION|coupled|the box case with unilateral stoppers fore and aft (eccentric, one preloaded), both letting go|Newmark on the same equations, started on the HBM orbit|low-pass force extremes {f:.1e} of the range; open fractions {o:.3} apart|5e-3; 0.02|coupled/tests/newmark.rs::stoppers_by_harmonic_balance_and_newmark"
+    );
+}
+
+const STOPPERS: &str = r#"
+[[stopper]]
+name = "aft"
+cargo = "pile"
+at = 0.0
+stiffness = 2e8
+gap = -5e-4
+hull_z = 5.0
+cargo_z = -4.0
+
+[[stopper]]
+name = "fore"
+cargo = "pile"
+at = 40.0
+stiffness = 2e8
+hull_z = 5.0
+cargo_z = -4.0
+"#;
+
 /// Runs the box case by HBM and Newmark; returns the worst low-pass extreme difference (of the range)
 /// and the worst open-fraction difference.
-fn against_newmark(s2_extra: &str) -> (f64, f64) {
+fn against_newmark(s2_extra: &str, tables: &str) -> (f64, f64) {
     let dir = tempfile::tempdir().unwrap();
     let amplitude = 2.5;
-    let model = box_scenario(dir.path(), amplitude, s2_extra);
+    let model = box_scenario(dir.path(), amplitude, s2_extra, tables);
     let r = model.run(OMEGA, amplitude).unwrap();
-    for s in &r.saddles {
+    for s in r.saddles.iter().chain(&r.stoppers) {
         println!(
             "HBM {}: F {:.4} .. {:.4} MN, open {:.3}",
             s.name,
@@ -252,11 +285,11 @@ fn against_newmark(s2_extra: &str) -> (f64, f64) {
         lowpass(&c, &sn)
     };
     let (mut worst_force, mut worst_open) = (0.0f64, 0.0f64);
-    for (s, hbm) in model.saddles.iter().zip(&r.saddles) {
-        let (ic, ih) = (local[s.cargo_w].unwrap(), local[s.hull_w].unwrap());
+    let contacts = model.saddles.iter().chain(&model.stoppers);
+    for (s, hbm) in contacts.zip(r.saddles.iter().chain(&r.stoppers)) {
         let f: Vec<f64> = hist[..steps]
             .iter()
-            .map(|q| s.force(s.coordinate(q[ic], q[ih]), false) / s.count as f64)
+            .map(|q| s.force(s.coordinate(|g| q[local[g].unwrap()]), false) / s.count as f64)
             .collect();
         let (nmax, nmin) = lowpass_of_samples(&f);
         let (hmax, hmin) = lowpass(&hbm.force_cos, &hbm.force_sin);

@@ -2,7 +2,7 @@
 //! two-way on a hull that is made stiffer and stiffer.
 
 use num_complex::Complex64 as C64;
-use shipcargo_coupled::CoupledModel;
+use shipcargo_coupled::{ContactResult, CoupledModel, RunResult};
 use std::path::Path;
 
 fn root() -> std::path::PathBuf {
@@ -115,14 +115,16 @@ fn stiffened(dir: &Path, factor: f64) -> std::path::PathBuf {
     p
 }
 
-#[test]
-fn one_way_and_two_way_converge_as_the_hull_stiffens() {
+/// One-way against two-way (linear variants: no contact loss to blur the comparison) on the base case
+/// plus `tables`, the hull's EI and GA x 1 / 30 / 1000: the largest difference of the first-harmonic
+/// forces of the contacts `of` picks, over the largest force.
+fn one_way_vs_two_way(tables: &str, of: fn(&RunResult) -> &[ContactResult]) -> Vec<f64> {
     let dir = tempfile::tempdir().unwrap();
     let mut diffs = vec![];
     for factor in [1.0, 30.0, 1000.0] {
         let st = stiffened(dir.path(), factor);
         let body = format!(
-            "{PILE}\n[vessel]\nstations = {:?}\nhydro = {:?}\n",
+            "{PILE}\n{tables}\n[vessel]\nstations = {:?}\nhydro = {:?}\n",
             st.display().to_string(),
             root()
                 .join("data/reference-vessel/mc_like")
@@ -140,10 +142,9 @@ fn one_way_and_two_way_converge_as_the_hull_stiffens() {
                 .unwrap()
                 .run(0.6, 1.0)
                 .unwrap();
-        // first-harmonic saddle forces (linear variants: no contact loss to blur the comparison)
         let mut d: f64 = 0.0;
         let mut scale: f64 = 0.0;
-        for (a, b) in two.saddles.iter().zip(&one.saddles) {
+        for (a, b) in of(&two).iter().zip(of(&one)) {
             let (za, zb) = (
                 C64::new(a.force_cos[1], -a.force_sin[1]),
                 C64::new(b.force_cos[1], -b.force_sin[1]),
@@ -151,13 +152,54 @@ fn one_way_and_two_way_converge_as_the_hull_stiffens() {
             d = d.max((za - zb).norm());
             scale = scale.max(za.norm());
         }
-        println!("hull EI x {factor}: one-way vs two-way dynamic saddle forces differ by {:.2e} of the largest", d / scale);
+        println!(
+            "hull EI x {factor}: one-way vs two-way dynamic forces differ by {:.2e} of the largest ({:.4e} N)",
+            d / scale,
+            scale
+        );
         diffs.push(d / scale);
     }
     assert!(diffs[1] < diffs[0] && diffs[2] < diffs[1], "{diffs:?}");
     assert!(diffs[2] < 0.02, "{diffs:?}");
+    diffs
+}
+
+#[test]
+fn one_way_and_two_way_converge_as_the_hull_stiffens() {
+    let diffs = one_way_vs_two_way("", |r| &r.saddles);
     println!(
         "VALIDATION|coupled|one-way vs two-way, linear, hull EI and GA x 1 / 30 / 1000|the two must converge as the hull stiffens|first-harmonic saddle forces {:.1} % / {:.2} % / {:.2} % apart|decreasing, < 2 %|coupled/tests/one_way.rs::one_way_and_two_way_converge_as_the_hull_stiffens",
+        100.0 * diffs[0],
+        100.0 * diffs[1],
+        100.0 * diffs[2]
+    );
+}
+
+/// Stoppers at both ends of the piles on the deck 2 m above the hull's axis, against the piles' end faces
+/// 4 m below theirs: in one-way mode the deck's axial motion at the stopper (u - z theta of the hull) and
+/// the deck rotation under the saddles (the tilt of their reactions) come from the hull alone.
+#[test]
+fn stopper_forces_of_one_way_and_two_way_converge_as_the_hull_stiffens() {
+    let stoppers = r#"
+[[stopper]]
+name = "aft"
+cargo = "pile"
+at = 0.0
+stiffness = 5e8
+hull_z = 2.0
+cargo_z = -4.0
+
+[[stopper]]
+name = "fore"
+cargo = "pile"
+at = 74.0
+stiffness = 5e8
+hull_z = 2.0
+cargo_z = -4.0
+"#;
+    let diffs = one_way_vs_two_way(stoppers, |r| &r.stoppers);
+    println!(
+        "VALIDATION|coupled|stoppers fore and aft (eccentric), one-way vs two-way, linear, hull EI and GA x 1 / 30 / 1000|the two must converge as the hull stiffens|first-harmonic stopper forces {:.1} % / {:.2} % / {:.2} % apart|decreasing, < 2 %|coupled/tests/one_way.rs::stopper_forces_of_one_way_and_two_way_converge_as_the_hull_stiffens",
         100.0 * diffs[0],
         100.0 * diffs[1],
         100.0 * diffs[2]

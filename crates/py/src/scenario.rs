@@ -200,6 +200,16 @@ impl PyRun {
         self.series(py, &t, false)
     }
 
+    /// Stopper forces per item (N, compression positive) at times `t` (s), (n_stoppers, len(t)).
+    fn stopper_force<'py>(&self, py: Python<'py>, t: Vec<f64>) -> Bound<'py, PyArray2<f64>> {
+        self.contact_series(py, &self.model.stoppers, &t, true)
+    }
+
+    /// Stopper openings (m, positive open, zero at first contact) at times `t`.
+    fn stopper_gap<'py>(&self, py: Python<'py>, t: Vec<f64>) -> Bound<'py, PyArray2<f64>> {
+        self.contact_series(py, &self.model.stoppers, &t, false)
+    }
+
     /// Harmonic coefficients of all DOFs, (n_dof, 2H+1): [Q0, Qc1, Qs1, ...].
     #[getter]
     fn coefficients<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
@@ -251,6 +261,17 @@ impl PyRun {
 
 impl PyRun {
     fn series<'py>(&self, py: Python<'py>, t: &[f64], force: bool) -> Bound<'py, PyArray2<f64>> {
+        self.contact_series(py, &self.model.saddles, t, force)
+    }
+
+    /// Forces (per item) or openings of `s` at times `t`.
+    fn contact_series<'py>(
+        &self,
+        py: Python<'py>,
+        s: &[shipcargo_coupled::Contact],
+        t: &[f64],
+        force: bool,
+    ) -> Bound<'py, PyArray2<f64>> {
         let r = &self.result;
         let n = r.coefficients.len() / (2 * r.harmonics + 1);
         let h = r.harmonics;
@@ -264,9 +285,8 @@ impl PyRun {
                     })
                     .sum::<f64>()
         };
-        let s = &self.model.saddles;
         numpy::ndarray::Array2::from_shape_fn((s.len(), t.len()), |(i, j)| {
-            let g = s[i].coordinate(at(s[i].cargo_w, t[j]), at(s[i].hull_w, t[j]));
+            let g = s[i].coordinate(|dof| at(dof, t[j]));
             if force {
                 s[i].force(g, r.linear) / s[i].count as f64
             } else {
@@ -291,7 +311,7 @@ impl PySweep {
     }
 
     /// Per-point tables: {group: {"names": [...], column: (n_points, n_objects) array, ...}} for the
-    /// groups saddles, lashings, cargo, hull, reference_point.
+    /// groups saddles, lashings, stoppers, cargo, hull, reference_point.
     fn tables<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let out = PyDict::new(py);
         for t in sweep_tables(&self.result) {

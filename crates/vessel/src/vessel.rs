@@ -153,6 +153,19 @@ impl Vessel {
         vf: VesselFile,
         extend: impl FnOnce(&mut Model) -> Result<()>,
     ) -> Result<Self> {
+        Self::build_with(scenario, vf, extend, |_| Ok(Vec::new()))
+    }
+
+    /// As [`Self::build`], with stiffness entries (row, column, value) over the assembled DOFs added to the
+    /// per-harmonic linear part only, not to `assembly`: load-dependent terms that need not be symmetric
+    /// (the tilt of the saddle reactions on a pitching deck, docs/coupled.md). Modes and the still-water
+    /// state, which come from `assembly`, do not see them.
+    pub fn build_with(
+        scenario: &ScenarioText,
+        vf: VesselFile,
+        extend: impl FnOnce(&mut Model) -> Result<()>,
+        extra_stiffness: impl FnOnce(&Assembly) -> Result<Vec<(usize, usize, f64)>>,
+    ) -> Result<Self> {
         if !vf.heading_deg.is_finite() {
             return Err(VesselError::input(
                 "vessel.heading_deg",
@@ -279,8 +292,15 @@ impl Vessel {
             origin,
             file: vf,
         };
-        let (linear, index) =
-            Self::linear_part(&assembly, &hull_elements, origin, &radiation, &settings);
+        let extra = extra_stiffness(&assembly)?;
+        let (linear, index) = Self::linear_part(
+            &assembly,
+            &hull_elements,
+            origin,
+            &radiation,
+            &settings,
+            &extra,
+        );
         Ok(Vessel {
             settings,
             hull_name,
@@ -307,11 +327,15 @@ impl Vessel {
         origin: f64,
         rad: &RadiationModel,
         settings: &VesselSettings,
+        extra: &[(usize, usize, f64)],
     ) -> (VesselLinear, PatternIndex) {
         let n = asm.dofs.len();
         let mut pb = PatternBuilder::new(n);
         for a in [&asm.stiffness, &asm.mass, &asm.damping] {
             for_each_entry(a, |i, j, _| pb.add(i, j));
+        }
+        for &(i, j, _) in extra {
+            pb.add(i, j);
         }
         for &e in hull_elements {
             let d = asm.elements[e].dofs;
@@ -351,8 +375,12 @@ impl Vessel {
             }
             v
         };
+        let mut k = scatter(&asm.stiffness);
+        for &(i, j, x) in extra {
+            k[index.get(i, j).expect("in pattern")] += x;
+        }
         let linear = VesselLinear {
-            k: scatter(&asm.stiffness),
+            k,
             m: scatter(&asm.mass),
             d: scatter(&asm.damping),
             grid: rad.omega.clone(),

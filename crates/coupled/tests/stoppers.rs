@@ -1,0 +1,149 @@
+//! Axial stoppers against closed-form references: a pile on three saddles whose deck bases are pitched and
+//! moved axially (one-way, `[[deck_motion]]`), held fore and aft by stoppers.
+//!
+//! Physics checked (docs/coupled.md, "Stoppers"): on a deck rotated by theta the saddle reactions tilt and
+//! push the cargo by -W theta along x (the g sin(theta) of the ship's frame), so a static bow-up trim
+//! loads the aft stopper by W theta; under a harmonic pitch Theta and an axial deck motion U at the stopper
+//! the pile, axially rigid, is a mass m on the stopper spring k: m u'' + k (u - z_c theta_c - U) = -W Theta.
+
+use shipcargo_coupled::{CoupledModel, RunResult};
+use std::f64::consts::PI;
+
+const G: f64 = 9.81;
+const L: f64 = 40.0;
+const SADDLES: [f64; 3] = [8.0, 20.0, 32.0];
+
+/// Pile mass, kg (steel tube D 8 m, t 0.08 m, 40 m).
+fn pile_mass() -> f64 {
+    let (d, t) = (8.0f64, 0.08f64);
+    7850.0 * PI / 4.0 * (d * d - (d - 2.0 * t).powi(2)) * L
+}
+
+/// The scenario: `stoppers` the `[[stopper]]` tables, `motion` the `[[deck_motion]]` tables.
+fn scenario(stoppers: &str, motion: &str, extra: &str) -> CoupledModel {
+    let mut saddles = String::new();
+    for (i, x) in SADDLES.iter().enumerate() {
+        saddles += &format!(
+            "[[saddle]]\nname = \"S{}\"\ncargo = \"pile\"\nat = {x}\nstiffness = 5e9\nlaw = \"linear\"\n\n",
+            i + 1
+        );
+    }
+    let text = format!(
+        r#"mode = "one-way"
+gravity = 9.81
+{extra}
+
+[[beam]]
+name = "pile"
+length = {L}
+element_size = 2.0
+material = {{ youngs_modulus = 205e9, poisson = 0.3, density = 7850 }}
+section = {{ kind = "tube", diameter = 8.0, thickness = 0.08 }}
+
+[[cargo]]
+beam = "pile"
+position = 30.0
+
+{saddles}
+{stoppers}
+{motion}
+
+[waves]
+omega = 0.8
+amplitude = 1.0
+
+[analysis]
+harmonics = 3
+"#
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("s.toml");
+    std::fs::write(&p, text).unwrap();
+    CoupledModel::from_path(&p).unwrap()
+}
+
+fn stopper<'a>(r: &'a RunResult, name: &str) -> &'a shipcargo_coupled::ContactResult {
+    r.stoppers.iter().find(|s| s.name == name).unwrap()
+}
+
+const LINEAR_STOPPERS: &str = r#"
+[[stopper]]
+name = "aft"
+cargo = "pile"
+at = 0.0
+stiffness = 2e8
+law = "linear"
+cargo_z = -4.0
+"#;
+
+/// A bow-up static trim (theta = dw/dx > 0 at every base, the bases on the trimmed deck): the aft stopper
+/// carries the pile's weight times the trim angle, the tilt of the saddle reactions.
+#[test]
+fn static_trim_loads_the_aft_stopper_with_the_weight_times_the_angle() {
+    let trim = 0.01;
+    let mut motion = String::new();
+    for (i, x) in SADDLES.iter().enumerate() {
+        // the deck through the hull point 30 + 20 m, rotated by `trim`
+        let w = (x - 20.0) * trim;
+        motion += &format!(
+            "[[deck_motion]]\nsaddle = \"S{n}\"\nharmonic = 0\ncos = {w}\n[[deck_motion]]\nsaddle = \"S{n}\"\ndof = \"theta\"\nharmonic = 0\ncos = {trim}\n",
+            n = i + 1
+        );
+    }
+    let m = scenario(LINEAR_STOPPERS, &motion, "");
+    let r = m.run(0.8, 0.0).unwrap();
+    let w = pile_mass() * G;
+    let f = r.static_stoppers[0].1;
+    let expected = w * trim;
+    let rel = (f - expected).abs() / expected;
+    println!(
+        "static aft stopper {f:.6e} N, W theta = {expected:.6e} N (W = {w:.6e} N), rel {rel:.1e}; saddles sum {:.6e}",
+        r.static_saddles.iter().map(|s| s.1).sum::<f64>()
+    );
+    assert!(rel < 1e-6, "{rel}");
+    // the saddles still carry the weight (the tilt acts along x only)
+    let sum: f64 = r.static_saddles.iter().map(|s| s.1).sum();
+    assert!((sum - w).abs() < 1e-6 * w);
+    println!(
+        "VALIDATION|coupled|pile on three saddles, static bow-up trim 0.01 rad, one linear aft stopper|W theta (tilt of the saddle reactions)|{rel:.1e}|1e-6|coupled/tests/stoppers.rs::static_trim_loads_the_aft_stopper_with_the_weight_times_the_angle"
+    );
+}
+
+/// Harmonic pitch and axial deck motion: the stopper force against the rigid-pile oscillator.
+#[test]
+fn harmonic_pitch_and_surge_against_the_rigid_pile_oscillator() {
+    let (theta, surge) = (0.02, 0.05);
+    let omega = 0.8;
+    let mut motion = String::new();
+    for (i, x) in SADDLES.iter().enumerate() {
+        let w = (x - 20.0) * theta;
+        motion += &format!(
+            "[[deck_motion]]\nsaddle = \"S{n}\"\ncos = {w}\n[[deck_motion]]\nsaddle = \"S{n}\"\ndof = \"theta\"\ncos = {theta}\n",
+            n = i + 1
+        );
+    }
+    motion += &format!("[[deck_motion]]\nstopper = \"aft\"\nsin = {surge}\n");
+    let m = scenario(LINEAR_STOPPERS, &motion, "");
+    let r = m.run(omega, 1.0).unwrap();
+    // reference: complex amplitudes q = qc - i qs; the pile pitches with the bases (theta_c = Theta cos)
+    let (mass, k, zc) = (pile_mass(), 2e8, -4.0);
+    let w = mass * G;
+    use num_complex::Complex64 as C;
+    let th = C::new(theta, 0.0);
+    let ud = C::new(0.0, -surge);
+    // m u'' + k (u - zc th - ud) = -W th
+    let u = (k * (zc * th + ud) - w * th) / (k - mass * omega * omega);
+    // compression of an aft stopper: -(delta) with delta = u - zc th - ud
+    let f = -k * (u - zc * th - ud);
+    let s = stopper(&r, "aft");
+    let got = C::new(s.force_cos[1], -s.force_sin[1]);
+    let rel = (got - f).norm() / f.norm();
+    println!(
+        "aft stopper first harmonic {got:.6e} N, rigid-pile oscillator {f:.6e} N, rel {rel:.1e}; static {:.3e} N",
+        s.force_cos[0]
+    );
+    assert!(rel < 2e-3, "{rel}");
+    println!(
+        "VALIDATION|coupled|pile on three saddles pitched 0.02 rad and moved 0.05 m axially at 0.8 rad/s, linear aft stopper 4 m below the axis|rigid-pile oscillator m u'' + k (u - z theta - U) = -W theta|{rel:.1e}|2e-3|coupled/tests/stoppers.rs::harmonic_pitch_and_surge_against_the_rigid_pile_oscillator"
+    );
+}
