@@ -144,3 +144,30 @@ def test_moment_envelope(steep, tmp_path):
         nl.moment_envelope("deckhouse")
     ax = plot.moment_envelope(nl, "pile", linear=li)
     ax.figure.savefig(tmp_path / "m.png")
+
+
+def test_stopper_series_agree_with_the_summary(tmp_path):
+    # the example with stoppers at both pile ends on the deck, against the end faces below the pile's axis
+    text = PATH.read_text().replace('"../../reference-vessel/', f'"{ROOT / "data" / "reference-vessel"}/')
+    text = text.replace(
+        "[waves]",
+        "\n".join(
+            f'[[stopper]]\nname = "{n}"\ncargo = "pile"\nat = {at}\nstiffness = 5e8\nhull_z = 2.0\ncargo_z = -4.0\n'
+            for n, at in [("aft", 0.0), ("fore", 74.0)]
+        )
+        + "\n[waves]",
+        1,
+    )
+    p = tmp_path / "s.toml"
+    p.write_text(text)
+    r = scenario.load(p).run(omega=0.6, amplitude=3.0)
+    assert [s["name"] for s in r["stoppers"]] == ["aft", "fore"]
+    t = np.linspace(0.0, r.period, 2001)
+    f, g = r.stopper_force(t), r.stopper_gap(t)
+    assert f.shape == (2, t.size)
+    for i, s in enumerate(r["stoppers"]):
+        assert f[i].max() == pytest.approx(s["force_max"], rel=2e-3)
+        # compression only: no force while open
+        assert np.all(f[i][g[i] > 0] == 0.0) and f[i].min() >= 0.0
+    b = scenario.load(p).sweep(0.55, 0.6, 0.025)
+    assert b.stoppers["names"] == ["aft", "fore"] and b.stoppers["force_max"].shape[1] == 2

@@ -177,14 +177,20 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
     outln!(
         out,
         "{:<12} {:>12} {:>12} {:>12} {:>12} {:>10}",
-        "saddle",
+        if r.stoppers.is_empty() {
+            "saddle"
+        } else {
+            "saddle/stop"
+        },
         "static MN",
         "F min MN",
         "F max MN",
         "gap max mm",
         "open"
     );
-    for (s, (_, f0)) in r.saddles.iter().zip(&r.static_saddles) {
+    let contacts =
+        (r.saddles.iter().zip(&r.static_saddles)).chain(r.stoppers.iter().zip(&r.static_stoppers));
+    for (s, (_, f0)) in contacts {
         outln!(
             out,
             "{:<12} {:12.4} {:12.4} {:12.4} {:12.3} {:10.3}",

@@ -55,6 +55,7 @@ fn member_axis(result: &str) -> String {
         ("saddle_", "saddle"),
         ("cargo_", "cargo"),
         ("lashing_", "lashing"),
+        ("stopper_", "stopper"),
     ] {
         if result.starts_with(prefix) {
             return axis.into();

@@ -190,6 +190,33 @@ fn maxima(points: &[RunResult]) -> BTreeMap<String, CaseResult> {
             "largest share of the period a saddle is open",
         ),
     );
+    let nst = points[0].stoppers.len();
+    if nst > 0 {
+        r.insert(
+            "stopper_force_max".into(),
+            array(
+                over(&|p, j| p.stoppers[j].force_max, nst, true),
+                "N",
+                "largest stopper force per item",
+            ),
+        );
+        r.insert(
+            "stopper_force_min".into(),
+            array(
+                over(&|p, j| p.stoppers[j].force_min, nst, false),
+                "N",
+                "smallest stopper force per item",
+            ),
+        );
+        r.insert(
+            "stopper_open_fraction".into(),
+            array(
+                over(&|p, j| p.stoppers[j].open_fraction, nst, true),
+                "1",
+                "largest share of the period a stopper is open",
+            ),
+        );
+    }
     r.insert(
         "cargo_max_abs_moment".into(),
         array(
