@@ -293,3 +293,76 @@ section = { kind = "tube", diameter = 1.0, thickness = 0.01 }
     let ok = text.replace("element_size = 1e-9", "element_size = 1e-5");
     schema::parse_model(&ok).unwrap();
 }
+
+/// An axial link between points off the beams' axes (a stopper against a pile's end face): the ends at
+/// height z move by u - z theta, so a rigid rotation about a point at the ends' common height H leaves the
+/// link unstrained (K q = 0 with the beams), while ends at different heights are strained by it; the spring
+/// force is k (u_b - z_b theta_b - u_a + z_a theta_a).
+#[test]
+fn offset_axial_link_follows_plane_sections() {
+    let props = BeamProperties::new(
+        Material::from_poisson(205e9, 0.3, 7850.0),
+        Section::Tube {
+            diameter: 2.0,
+            thickness: 0.05,
+            shear_coefficient: None,
+        },
+    )
+    .unwrap();
+    let (k, h) = (3e8, 2.5);
+    let model = |za: f64, zb: f64| {
+        let mut m = Model::new();
+        m.add_beam(BeamSpec::uniform(
+            "deck",
+            10.0,
+            1.0,
+            Theory::Timoshenko,
+            props,
+        ));
+        m.add_beam(BeamSpec::uniform(
+            "pile",
+            10.0,
+            1.0,
+            Theory::Timoshenko,
+            props,
+        ));
+        m.add_offset_axial_link(
+            "stopper",
+            At::new("deck", 4.0),
+            za,
+            At::new("pile", 4.0),
+            zb,
+            k,
+        );
+        m.assemble().unwrap()
+    };
+    // rigid rotation theta about the point (x = 0, z = H): u = H theta, w = x theta on both beams
+    let theta = 1e-3;
+    let rigid = |asm: &Assembly| -> Vec<f64> {
+        let mut q = vec![0.0; asm.dofs.len()];
+        for (b, bd) in asm.dofs.beams.iter().enumerate() {
+            for (i, &x) in bd.x.iter().enumerate() {
+                q[asm.dofs.index(b, i, Dof::U)] = h * theta;
+                q[asm.dofs.index(b, i, Dof::W)] = x * theta;
+                q[asm.dofs.index(b, i, Dof::Theta)] = theta;
+            }
+        }
+        q
+    };
+    let same = model(h, h);
+    let q = rigid(&same);
+    let r = shipcargo_beam::assembly::sparse_mul(&same.stiffness, &q);
+    let worst = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(worst < 1e-6 * k * theta, "residual {worst}");
+    assert!(same.spring_forces(&q)[0].abs() < 1e-9 * k * theta);
+    // the pile's contact point 1 m lower: the rotation moves it forward by theta relative to the deck's
+    let lower = model(h, h - 1.0);
+    let q = rigid(&lower);
+    let f = lower.spring_forces(&q)[0];
+    assert!(rel(f, k * theta) < 1e-12, "{f} vs {}", k * theta);
+    println!(
+        "VALIDATION|beam|axial link between points off the beams' axes under a rigid rotation|plane sections: u - z theta (no strain at equal heights, k theta per metre of height difference)|residual {:.1e} of k theta; force {:.1e} off|1e-6; 1e-12|beam/tests/features.rs::offset_axial_link_follows_plane_sections",
+        worst / (k * theta),
+        rel(f, k * theta)
+    );
+}
