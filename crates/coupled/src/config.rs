@@ -32,10 +32,10 @@ fn one() -> u32 {
     1
 }
 
-/// Contact law of a saddle.
+/// Contact law of a saddle or a stopper.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
-pub enum SaddleLaw {
+pub enum ContactLaw {
     /// Exact piecewise-linear contact (compression only).
     #[default]
     Unilateral,
@@ -56,7 +56,7 @@ pub struct SaddleFile {
     /// Contact stiffness, N/m (per item of a `count`).
     pub stiffness: f64,
     #[serde(default)]
-    pub law: SaddleLaw,
+    pub law: ContactLaw,
     pub regularization: Option<f64>,
     /// Clearance that must close before contact, m.
     #[serde(default)]
@@ -140,7 +140,7 @@ pub struct StopperFile {
     /// Axial contact stiffness, N/m (per item of a `count`).
     pub stiffness: f64,
     #[serde(default)]
-    pub law: SaddleLaw,
+    pub law: ContactLaw,
     pub regularization: Option<f64>,
     /// Clearance that must close before contact, m; negative: the stopper is wedged against the cargo
     /// with that interference (a preload).

@@ -11,7 +11,7 @@
 //! gap -gap and stiffness -k (the regularised law is odd in the same way: f_r(u) - k u = f_r(-u)).
 
 use crate::config::{
-    CargoFile, LashingLaw, Mode, SaddleFile, SaddleLaw, ScenarioTables, StopperDirection,
+    CargoFile, ContactLaw, LashingLaw, Mode, SaddleFile, ScenarioTables, StopperDirection,
 };
 use crate::oneway::{Base, OneWaySystem, StopperBase};
 use shipcargo_beam::{At, Dof, Model};
@@ -263,12 +263,12 @@ fn check_stopper_restraint(t: &ScenarioTables, cargo_len: impl Fn(&str) -> f64) 
         let mut clearance = [f64::INFINITY; 2];
         for st in t.stopper.iter().filter(|s| s.cargo == c.beam) {
             let ways: &[usize] = match (st.law, st.direction_on(len)) {
-                (SaddleLaw::Linear, _) => &[0, 1],
+                (ContactLaw::Linear, _) => &[0, 1],
                 (_, StopperDirection::Aft) => &[0],
                 (_, StopperDirection::Forward) => &[1],
             };
             for &w in ways {
-                let g = if st.law == SaddleLaw::Linear {
+                let g = if st.law == ContactLaw::Linear {
                     f64::NEG_INFINITY
                 } else {
                     st.gap
@@ -301,8 +301,8 @@ fn check_stopper_restraint(t: &ScenarioTables, cargo_len: impl Fn(&str) -> f64) 
     Ok(())
 }
 
-fn check_regularization(law: SaddleLaw, regularization: Option<f64>, f: &str) -> Result<()> {
-    if law == SaddleLaw::Regularized {
+fn check_regularization(law: ContactLaw, regularization: Option<f64>, f: &str) -> Result<()> {
+    if law == ContactLaw::Regularized {
         match regularization {
             Some(p) => positive(&format!("{f}.regularization"), p)?,
             None => {
@@ -332,11 +332,11 @@ pub(crate) fn scale_counts(model: &mut Model, t: &ScenarioTables) {
     }
 }
 
-fn saddle_law(law: SaddleLaw, k: f64, regularization: Option<f64>) -> Option<Law> {
+fn saddle_law(law: ContactLaw, k: f64, regularization: Option<f64>) -> Option<Law> {
     match law {
-        SaddleLaw::Linear => None,
-        SaddleLaw::Unilateral => Some(Law::Unilateral { stiffness: k }),
-        SaddleLaw::Regularized => Some(Law::RegularizedUnilateral {
+        ContactLaw::Linear => None,
+        ContactLaw::Unilateral => Some(Law::Unilateral { stiffness: k }),
+        ContactLaw::Regularized => Some(Law::RegularizedUnilateral {
             stiffness: k,
             form: Regularization::Tanh,
             parameter: regularization.expect("checked"),
