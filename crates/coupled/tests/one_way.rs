@@ -1,13 +1,12 @@
 //! One-way mode: bases moved by [[deck_motion]] (no vessel) against rigid-body dynamics, and one-way against
 //! two-way on a hull that is made stiffer and stiffer.
 
+use common::{root, stiffened};
 use num_complex::Complex64 as C64;
 use shipcargo_coupled::{ContactResult, CoupledModel, RunResult};
 use std::path::Path;
 
-fn root() -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+mod common;
 
 const PILE: &str = r#"
 gravity = 9.81
@@ -82,37 +81,6 @@ fn heaving_deck_accelerates_the_cargo_as_a_rigid_body() {
     // the static forces still carry the weight
     let s: f64 = r.static_saddles.iter().map(|s| s.1 * 4.0).sum();
     assert!((s / (mass * 9.81) - 1.0).abs() < 1e-9);
-}
-
-fn stiffened(dir: &Path, factor: f64) -> std::path::PathBuf {
-    let text = std::fs::read_to_string(root().join("data/reference-vessel/stations.csv")).unwrap();
-    let mut header: Vec<String> = vec![];
-    let mut out = String::new();
-    for line in text.lines() {
-        if line.starts_with('#') {
-            out += line;
-        } else if header.is_empty() {
-            header = line.split(',').map(|s| s.trim().into()).collect();
-            out += line;
-        } else {
-            let v: Vec<String> = line
-                .split(',')
-                .zip(&header)
-                .map(|(v, h)| {
-                    if h == "ei_n_m2" || h == "ga_n" {
-                        format!("{:e}", v.parse::<f64>().unwrap() * factor)
-                    } else {
-                        v.into()
-                    }
-                })
-                .collect();
-            out += &v.join(",");
-        }
-        out.push('\n');
-    }
-    let p = dir.join(format!("st{factor}.csv"));
-    std::fs::write(&p, out).unwrap();
-    p
 }
 
 /// One-way against two-way (linear variants: no contact loss to blur the comparison) on the base case

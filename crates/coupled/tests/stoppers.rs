@@ -4,10 +4,16 @@
 //! Physics checked (docs/coupled.md, "Stoppers"): on a deck rotated by theta the saddle reactions tilt and
 //! push the cargo by -W theta along x (the g sin(theta) of the ship's frame), so a static bow-up trim
 //! loads the aft stopper by W theta; under a harmonic pitch Theta and an axial deck motion U at the stopper
-//! the pile, axially rigid, is a mass m on the stopper spring k: m u'' + k (u - z_c theta_c - U) = -W Theta.
+//! the pile, axially rigid, is a mass m on the stopper spring k: m u'' + k (u - z_c theta_c - U) = -W Theta;
+//! on a near-rigid ship (two-way) the stopper force is the cargo-securing estimate m (a_x + g theta).
 
+use common::{root, stiffened};
+use num_complex::Complex64 as C;
+use shipcargo_beam::Dof;
 use shipcargo_coupled::{CoupledModel, RunResult};
 use std::f64::consts::PI;
+
+mod common;
 
 const G: f64 = 9.81;
 const L: f64 = 40.0;
@@ -128,7 +134,6 @@ fn harmonic_pitch_and_surge_against_the_rigid_pile_oscillator() {
     // reference: complex amplitudes q = qc - i qs; the pile pitches with the bases (theta_c = Theta cos)
     let (mass, k, zc) = (pile_mass(), 2e8, -4.0);
     let w = mass * G;
-    use num_complex::Complex64 as C;
     let th = C::new(theta, 0.0);
     let ud = C::new(0.0, -surge);
     // m u'' + k (u - zc th - ud) = -W th
@@ -145,5 +150,106 @@ fn harmonic_pitch_and_surge_against_the_rigid_pile_oscillator() {
     assert!(rel < 2e-3, "{rel}");
     println!(
         "VALIDATION|coupled|pile on three saddles pitched 0.02 rad and moved 0.05 m axially at 0.8 rad/s, linear aft stopper 4 m below the axis|rigid-pile oscillator m u'' + k (u - z theta - U) = -W theta|{rel:.1e}|2e-3|coupled/tests/stoppers.rs::harmonic_pitch_and_surge_against_the_rigid_pile_oscillator"
+    );
+}
+
+/// Two-way on the reference vessel made 1000 times stiffer: a linear stopper against the piles' aft end
+/// faces (4 m below their axes) on the deck 8 m above the hull's axis holds piles whose axes lie Z = 12 m
+/// above it. Rigidly, the piles move axially by -Z theta with the ship, so the stopper pushes them with
+/// m Z w^2 theta (their axial acceleration) plus W theta (the tilt of the saddle reactions): the classic
+/// longitudinal cargo-securing force m (a_x + g theta).
+#[test]
+fn stiff_ship_stopper_force_is_mass_times_axial_acceleration_plus_weight_times_pitch() {
+    let dir = tempfile::tempdir().unwrap();
+    let st = stiffened(dir.path(), 1000.0);
+    let (d, t, len) = (8.0f64, 0.08f64, 74.0);
+    let text = format!(
+        r#"gravity = 9.81
+linear = true
+
+[[beam]]
+name = "pile"
+length = {len}
+element_size = 2.0
+material = {{ youngs_modulus = 205e9, poisson = 0.3, density = 7850 }}
+section = {{ kind = "tube", diameter = {d}, thickness = {t} }}
+
+[vessel]
+stations = {st:?}
+hydro = {hydro:?}
+
+[[cargo]]
+beam = "pile"
+position = 48.5
+count = 4
+
+[[saddle]]
+name = "S1"
+cargo = "pile"
+at = 14.8
+stiffness = 1.1e9
+
+[[saddle]]
+name = "S2"
+cargo = "pile"
+at = 37.0
+stiffness = 1.1e9
+
+[[saddle]]
+name = "S3"
+cargo = "pile"
+at = 59.2
+stiffness = 1.1e9
+
+[[stopper]]
+name = "aft"
+cargo = "pile"
+at = 0.0
+stiffness = 1e9
+law = "linear"
+hull_z = 8.0
+cargo_z = -4.0
+
+[analysis]
+harmonics = 3
+"#,
+        st = st.display().to_string(),
+        hydro = root()
+            .join("data/reference-vessel/mc_like")
+            .display()
+            .to_string(),
+    );
+    let p = dir.path().join("s.toml");
+    std::fs::write(&p, text).unwrap();
+    let m = CoupledModel::from_path(&p).unwrap();
+    let v = m.vessel().unwrap();
+    let theta_dof = v
+        .assembly
+        .dofs
+        .dof_at(&v.hull_name, 48.5, Dof::Theta)
+        .unwrap();
+    let mass = 7850.0 * PI / 4.0 * (d * d - (d - 2.0 * t).powi(2)) * len;
+    let z = 12.0;
+    let mut worst: f64 = 0.0;
+    for omega in [0.4, 0.6, 0.8] {
+        let r = m.run(omega, 1.0).unwrap();
+        let n = r.coefficients.len() / (2 * r.harmonics + 1);
+        let c = &r.coefficients;
+        let theta = C::new(c[n + theta_dof], -c[2 * n + theta_dof]);
+        let expected = (mass * G + mass * z * omega * omega) * theta;
+        let s = stopper(&r, "aft");
+        let got = C::new(s.force_cos[1], -s.force_sin[1]);
+        let rel = (got - expected).norm() / expected.norm();
+        println!(
+            "omega {omega}: aft stopper {:.5e} N, m (g + Z w^2) theta = {:.5e} N (theta {:.3e} rad), rel {rel:.1e}",
+            got.norm(),
+            expected.norm(),
+            theta.norm()
+        );
+        worst = worst.max(rel);
+    }
+    assert!(worst < 5e-3, "{worst}");
+    println!(
+        "VALIDATION|coupled|two-way, reference vessel EI x 1000, four 74 m piles, a linear stopper 8 m above the hull axis against the end faces (pile axes 12 m up), 0.4-0.8 rad/s|cargo-securing force m (g + Z w^2) theta (tilt of the saddle reactions plus axial acceleration)|{worst:.1e}|5e-3|coupled/tests/stoppers.rs::stiff_ship_stopper_force_is_mass_times_axial_acceleration_plus_weight_times_pitch"
     );
 }
