@@ -27,6 +27,14 @@ fn pile_mass() -> f64 {
 
 /// The scenario: `stoppers` the `[[stopper]]` tables, `motion` the `[[deck_motion]]` tables.
 fn scenario(stoppers: &str, motion: &str, extra: &str) -> CoupledModel {
+    build(stoppers, motion, extra).unwrap()
+}
+
+fn build(
+    stoppers: &str,
+    motion: &str,
+    extra: &str,
+) -> Result<CoupledModel, shipcargo_vessel::VesselError> {
     let mut saddles = String::new();
     for (i, x) in SADDLES.iter().enumerate() {
         saddles += &format!(
@@ -65,7 +73,7 @@ harmonics = 3
     let dir = tempfile::tempdir().unwrap();
     let p = dir.path().join("s.toml");
     std::fs::write(&p, text).unwrap();
-    CoupledModel::from_path(&p).unwrap()
+    CoupledModel::from_path(&p)
 }
 
 fn stopper<'a>(r: &'a RunResult, name: &str) -> &'a shipcargo_coupled::ContactResult {
@@ -251,5 +259,51 @@ harmonics = 3
     assert!(worst < 5e-3, "{worst}");
     println!(
         "VALIDATION|coupled|two-way, reference vessel EI x 1000, four 74 m piles, a linear stopper 8 m above the hull axis against the end faces (pile axes 12 m up), 0.4-0.8 rad/s|cargo-securing force m (g + Z w^2) theta (tilt of the saddle reactions plus axial acceleration)|{worst:.1e}|5e-3|coupled/tests/stoppers.rs::stiff_ship_stopper_force_is_mass_times_axial_acceleration_plus_weight_times_pitch"
+    );
+}
+
+/// `[[deck_motion]]` entries that cannot be applied name the entry and the reason.
+#[test]
+fn deck_motion_errors_name_the_entry() {
+    let cases = [
+        (
+            "[[deck_motion]]\nstopper = \"nose\"\ncos = 0.01\n",
+            "deck_motion[0].stopper",
+            "'nose' is not a stopper",
+        ),
+        (
+            "[[deck_motion]]\nsaddle = \"S1\"\nstopper = \"aft\"\ncos = 0.01\n",
+            "deck_motion[0].stopper",
+            "not both",
+        ),
+        (
+            "[[deck_motion]]\nstopper = \"aft\"\ndof = \"theta\"\ncos = 0.01\n",
+            "deck_motion[0].dof",
+            "axial",
+        ),
+    ];
+    for (motion, field, message) in cases {
+        // (with stoppers the first static solve already moves the bases)
+        let text = build(LINEAR_STOPPERS, motion, "")
+            .and_then(|m| m.run(0.8, 1.0))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            text.contains(field) && text.contains(message),
+            "{motion}: {text}"
+        );
+    }
+    // a rotation of a base that does not rotate: a cargo without stoppers and saddles without k_theta
+    let e = scenario(
+        "",
+        "[[deck_motion]]\nsaddle = \"S2\"\ndof = \"theta\"\ncos = 0.01\n",
+        "",
+    )
+    .run(0.8, 1.0)
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("deck_motion[0].dof") && e.contains("does not rotate"),
+        "{e}"
     );
 }
