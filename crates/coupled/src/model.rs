@@ -332,7 +332,7 @@ pub(crate) fn scale_counts(model: &mut Model, t: &ScenarioTables) {
     }
 }
 
-fn saddle_law(law: ContactLaw, k: f64, regularization: Option<f64>) -> Option<Law> {
+fn contact_law(law: ContactLaw, k: f64, regularization: Option<f64>) -> Option<Law> {
     match law {
         ContactLaw::Linear => None,
         ContactLaw::Unilateral => Some(Law::Unilateral { stiffness: k }),
@@ -368,7 +368,7 @@ fn contacts(
             stiffness: k,
             parallel: cnt as f64 * sd.linear_stiffness.unwrap_or(0.0),
             gap: sd.gap,
-            law: saddle_law(sd.law, k, sd.regularization),
+            law: contact_law(sd.law, k, sd.regularization),
             element: None,
             count: cnt,
             support: None,
@@ -435,7 +435,7 @@ fn stopper_contacts(
                 stiffness: k,
                 parallel: 0.0,
                 gap: st.gap,
-                law: saddle_law(st.law, k, st.regularization),
+                law: contact_law(st.law, k, st.regularization),
                 element: None,
                 count: cnt,
                 support: None,
@@ -518,7 +518,8 @@ impl CoupledModel {
         }
         // The stoppers carry the axial load of the tilted saddle reactions, linear about the static
         // forces: a static solve of the model without the tilt gives them. The tilt acts on the axial
-        // DOFs alone, so the vertical static state it is taken from does not change with it.
+        // DOFs, which move the vertical static state it is taken from only through the stoppers' lever
+        // arms, by a second-order amount (docs/coupled.md section 11).
         let stat = model.static_coefficients(model.reference_omega())?;
         let linear = model.elements.is_empty();
         let total = |c: &Contact, of_stopper_cargo: bool| {
@@ -1005,11 +1006,7 @@ impl CoupledModel {
         );
         let mut extra = Vec::new();
         for (delta, k) in &stopper_links {
-            for &(i, ci) in delta {
-                for &(j, cj) in delta {
-                    extra.push((i, j, k * ci * cj));
-                }
-            }
+            extra.extend(crate::oneway::link_entries(delta, *k));
         }
         if let Some(tl) = &tilt {
             let base = |i: usize, saddle: bool| &bases[if saddle { i } else { ns + i }];

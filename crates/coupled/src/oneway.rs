@@ -61,6 +61,16 @@ fn input(f: impl Into<String>, m: impl Into<String>) -> VesselError {
     VesselError::input(f, m)
 }
 
+/// The stiffness entries k c c^T of a spring whose elongation is sum c_i q_i.
+pub(crate) fn link_entries(
+    terms: &[(usize, f64)],
+    k: f64,
+) -> impl Iterator<Item = (usize, usize, f64)> + '_ {
+    terms
+        .iter()
+        .flat_map(move |&(i, ci)| terms.iter().map(move |&(j, cj)| (i, j, k * ci * cj)))
+}
+
 pub(crate) fn matrix_triplets(a: &SparseColMat<usize, f64>, out: &mut Vec<(usize, usize, f64)>) {
     shipcargo_beam::assembly::for_each_entry(a, |i, j, v| out.push((i, j, v)));
 }
@@ -324,11 +334,7 @@ pub(crate) fn rigid_deck_reactions(
     let mut trip = Vec::new();
     matrix_triplets(&asm.stiffness, &mut trip);
     for (delta, k) in stoppers {
-        for &(i, ci) in delta.iter().filter(|t| t.0 < n) {
-            for &(j, cj) in delta.iter().filter(|t| t.0 < n) {
-                trip.push((i, j, k * ci * cj));
-            }
-        }
+        trip.extend(link_entries(delta, *k).filter(|&(i, j, _)| i < n && j < n));
     }
     for c in contacts {
         let k = c.stiffness + c.parallel;
