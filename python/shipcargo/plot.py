@@ -218,20 +218,25 @@ def bending_moment(
     return ax
 
 
-def saddle_forces(run: Any, linear: Any = None, ax: Any = None, samples: int = 400) -> Any:
+def saddle_forces(
+    run: Any, linear: Any = None, ax: Any = None, samples: int = 400, stoppers: bool = False
+) -> Any:
     """Saddle forces per item over one wave period (thesis fig. 6.12): the run solid, ``linear`` (the
-    same scenario's linear variant) dashed in the same colour; MN against t / T."""
+    same scenario's linear variant) dashed in the same colour; MN against t / T. ``stoppers=True`` draws
+    the stopper forces instead."""
     ax = _axes(ax)
     t = np.linspace(0.0, run.period, samples)
-    f = run.saddle_force(t) / 1e6
-    fl = linear.saddle_force(t) / 1e6 if linear is not None else None
-    for i, name in enumerate(run.saddle_names):
+    of = (lambda r: r.stopper_force(t)) if stoppers else (lambda r: r.saddle_force(t))
+    f = of(run) / 1e6
+    fl = of(linear) / 1e6 if linear is not None else None
+    names = [s["name"] for s in run["stoppers"]] if stoppers else run.saddle_names
+    for i, name in enumerate(names):
         (line,) = ax.plot(t / run.period, f[i], "-", label=f"{name}")
         if fl is not None:
             ax.plot(t / run.period, fl[i], "--", color=line.get_color(), label=f"{name}, linear")
     ax.axhline(0.0, color="0.6", lw=0.8)
     ax.set_xlabel("time over the wave period t / T [-]")
-    ax.set_ylabel("saddle force per item [MN] (compression +)")
+    ax.set_ylabel(f"{'stopper' if stoppers else 'saddle'} force per item [MN] (compression +)")
     ax.set_title(f"ω = {run['omega']:g} rad/s, wave amplitude {run['amplitude']:g} m")
     ax.grid(True, alpha=0.3)
     ax.legend(ncol=2, fontsize=8)

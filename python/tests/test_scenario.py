@@ -171,3 +171,11 @@ def test_stopper_series_agree_with_the_summary(tmp_path):
         assert np.all(f[i][g[i] > 0] == 0.0) and f[i].min() >= 0.0
     b = scenario.load(p).sweep(0.55, 0.6, 0.025)
     assert b.stoppers["names"] == ["aft", "fore"] and b.stoppers["force_max"].shape[1] == 2
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from shipcargo import plot
+
+    ax = plot.saddle_forces(r, stoppers=True)
+    assert "stopper" in ax.get_ylabel() and len(ax.get_lines()) == 3  # two stoppers and the zero line
+    ax.figure.savefig(tmp_path / "stoppers.png")
