@@ -6,9 +6,11 @@
 3. pile length x diameter (Table 6.11; figure like 6.22),
 4. the two 115 m piles of Table 6.12 with saddles x stiffness again and the limits of Table 6.13 (7 MN,
    20 MPa; figures like 6.23, 6.24),
-5. a Monte Carlo of saddle height tolerances (+-5 mm per saddle) against the nominal case.
+5. a Monte Carlo of saddle height tolerances (+-5 mm per saddle) against the nominal case,
+6. longitudinal stoppers at the piles' aft end: stiffness x deck height (not in the thesis, whose 2-D model
+   carries no axial load; docs/coupled.md section 11).
 
-Every study is one-way and two-way; 1-3 also linear and nonlinear. Each writes one HDF5 study file (read here
+Every study is one-way and two-way; 1-3 and 6 also linear and nonlinear. Each writes one HDF5 study file (read here
 with xarray); the figures (PNG), tables (CSV) and report.md go to results/ (python3 run.py [OUTDIR]
 [--jobs N]; needs the CLI, built by `cargo build --release -p shipcargo-cli` or named by $SHIPCARGO, and
 numpy, xarray, h5netcdf, matplotlib; about a minute on two cores)."""
@@ -318,6 +320,59 @@ for mode, q, nv, mean, std, p95, mx, _ in mc_rows:
                   f" {100 * (mx / nv - 1):+.0f} % from the nominal case.")
 report += ["", "Millimetres of saddle height matter as much as the sea state: the thesis' section 6.1.1"
            " observation, here as a distribution.", ""]
+
+# 6. Longitudinal stoppers ---------------------------------------------------------------------------------
+ds = study("stoppers")
+ks = ds["stopper.*.stiffness"].values
+zs = ds["stopper.*.hull_z"].values
+fst = ds.stopper_force_max.max("stopper")
+omega = 0.6  # the study's sea state (base case)
+m_pile = 7850.0 * np.pi / 4.0 * (8.0**2 - 7.84**2) * 74.0
+fig, axes = plt.subplots(1, 2, figsize=(12, 4.5), sharey=True)
+for ax, mode in zip(axes, MODES):
+    for j, z in enumerate(zs):
+        for linear, ls in ((False, "-"), (True, "--")):
+            v = sel_lin(fst, linear).sel(mode=mode).squeeze().isel({"stopper.*.hull_z": j}).values / 1e6
+            ax.semilogx(ks, v, ls, color=f"C{j}",
+                        label=f"deck {z:g} m above the hull axis" + (", linear" if linear else ""))
+    ax.set_title(mode)
+    ax.set_xlabel("stopper stiffness per pile [N/m]")
+    ax.grid(True, which="both", alpha=0.3)
+axes[0].set_ylabel("largest stopper force per pile [MN]")
+axes[0].legend(fontsize=7, ncol=2)
+fig.suptitle("Stoppers at the piles' aft end (0.6 rad/s, 3 m): nonlinear solid, linear variant dashed")
+fig.tight_layout()
+fig.savefig(OUT / "stoppers.png", dpi=120)
+plt.close(fig)
+report += ["## 6. Longitudinal stoppers at the piles' aft end", "", "![](stoppers.png)", "",
+           "A unilateral stopper against the end faces and one against a ring at the same place, both on the deck at"
+           " height z above the hull beam's axis and 4 m below the piles' axes (Z = z + 4 m);"
+           " `data/scenarios/base-case-stoppers.toml`. Largest stopper force per pile, MN:", "",
+           "| mode | model | " + " | ".join(f"z = {z:g} m" for z in zs) + " |",
+           "| --- | --- | " + " | ".join("---" for _ in zs) + " |"]
+stiff = {}
+for mode in MODES:
+    for linear in (False, True):
+        v = sel_lin(fst, linear).sel(mode=mode).squeeze().isel({"stopper.*.stiffness": -1}).values / 1e6
+        stiff[(mode, linear)] = v
+        report.append(f"| {mode} | {'linear' if linear else 'nonlinear'} (k = {ks[-1]:.0e} N/m) | "
+                      + " | ".join(f"{x:.3f}" for x in v) + " |")
+# the cargo-securing estimate F = m (g + Z w^2) theta: a line in Z whose slope and intercept both give theta
+report.append("")
+for mode in MODES:
+    v = stiff[(mode, False)] * 1e6
+    slope, intercept = np.polyfit(zs + 4.0, v, 1)
+    report.append(f"{mode}: F = {intercept / 1e6:.3f} MN + {slope / 1e6:.4f} MN/m x Z: the intercept is m g theta with"
+                  f" theta = {intercept / (m_pile * 9.81):.4f} rad, the slope m w^2 theta with"
+                  f" theta = {slope / (m_pile * omega**2):.4f} rad (the piles' pitch; the two agree when the stopper force"
+                  " is m (g + Z w^2) theta).")
+lo = sel_lin(fst, False).sel(mode="two-way").squeeze()
+report += ["", f"Stiff stoppers carry the load the pitch gives, whatever their stiffness; soft ones ({ks[0]:.0e} N/m per pile:"
+           f" the piles' axial mode sqrt(k / m) = {np.sqrt(ks[0] / m_pile):.2f} rad/s, near the wave's {omega} rad/s)"
+           f" amplify it ({float(lo.isel({'stopper.*.stiffness': 0}).max() / lo.isel({'stopper.*.stiffness': -1}).max()):.2f}x"
+           " two-way). The linear variant shares the load between the two stoppers (each pulls half the time), so its"
+           " largest force per stopper is about half the unilateral one, which carries it alone. One-way and two-way"
+           " agree within a few per cent: the piles' axial load does not move the ship.", ""]
 
 report += ["## Cost", "", "| study | cases | wall time | per case |", "| --- | --- | --- | --- |"]
 report += [f"| {n} | {c} | {w:.1f} s | {1e3 * w / c:.1f} ms |" for n, c, w in timings]
