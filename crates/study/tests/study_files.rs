@@ -14,6 +14,7 @@ fn shipped_study_files_expand_to_valid_scenarios() {
         ("studies/thesis-parametric/cargo-115m-8m.toml", 372),
         ("studies/thesis-parametric/cargo-115m-12m.toml", 372),
         ("studies/thesis-parametric/saddle-tolerances.toml", 600),
+        ("studies/thesis-parametric/stoppers.toml", 272),
     ] {
         let s = Study::from_path(&root.join(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
         let all = expand(&s);
