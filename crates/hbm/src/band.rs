@@ -136,10 +136,34 @@ impl<T: Scalar> BandLu<T> {
 
     /// Factor the matrix given in band storage `ab` (entries outside the original band zero), in place
     /// (LAPACK zgbtf2, unblocked).
-    pub(crate) fn new(n: usize, kl: usize, ku: usize, mut ab: Vec<T>) -> Self {
+    pub(crate) fn new(n: usize, kl: usize, ku: usize, ab: Vec<T>) -> Self {
+        let mut lu = Self {
+            n,
+            kl,
+            ku,
+            ab,
+            ipiv: Vec::new(),
+            inv_diag: Vec::new(),
+        };
+        lu.factor();
+        lu
+    }
+
+    /// Refactor a matrix of the same shape written by `fill` into this factor's band storage (which
+    /// `fill` clears and resizes), reusing its buffers.
+    pub(crate) fn refill(&mut self, fill: impl FnOnce(&mut Vec<T>)) {
+        fill(&mut self.ab);
+        self.factor();
+    }
+
+    fn factor(&mut self) {
+        let (n, kl, ku) = (self.n, self.kl, self.ku);
+        let ab = &mut self.ab;
         let ld = Self::ldab(kl, ku);
         debug_assert_eq!(ab.len(), ld * n);
-        let mut ipiv = vec![0usize; n];
+        let ipiv = &mut self.ipiv;
+        ipiv.clear();
+        ipiv.resize(n, 0);
         let kv = kl + ku;
         // last column touched so far by row interchanges
         let mut ju = 0usize;
@@ -184,17 +208,9 @@ impl<T: Scalar> BandLu<T> {
                 }
             }
         }
-        let inv_diag = (0..n)
-            .map(|j| T::one() / ab[Self::at(kl, ku, j, j)])
-            .collect();
-        Self {
-            n,
-            kl,
-            ku,
-            ab,
-            ipiv,
-            inv_diag,
-        }
+        self.inv_diag.clear();
+        self.inv_diag
+            .extend((0..n).map(|j| T::one() / ab[Self::at(kl, ku, j, j)]));
     }
 
     /// Smallest and largest |U_jj|.

@@ -360,9 +360,13 @@ impl<'a> Continuer<'a> {
     /// Frequency data at omega, with the omega derivatives only if asked for (a residual-only trial
     /// point of the line search does not need them; they are added when the point is accepted).
     fn fd_with(&mut self, omega: f64, derivatives: bool) -> Result<&mut FrequencyData, HbmError> {
-        let stale = self.fd.as_ref().is_none_or(|f| f.omega != omega);
-        if stale {
-            self.fd = Some(self.problem.frequency_data_with(omega, derivatives)?);
+        match &mut self.fd {
+            // refilled in place: one set of buffers per branch
+            Some(f) if f.omega != omega => {
+                self.problem.refresh_frequency_data(f, omega, derivatives)?
+            }
+            Some(_) => {}
+            None => self.fd = Some(self.problem.frequency_data_with(omega, derivatives)?),
         }
         let fd = self.fd.as_mut().expect("just set");
         if derivatives {

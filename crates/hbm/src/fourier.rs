@@ -24,6 +24,17 @@ pub struct FourierBasis {
     samples: usize,
     forward: Arc<dyn Fft<f64>>,
     inverse: Arc<dyn Fft<f64>>,
+    /// For even N: transforms of length N/2 and the twiddles e^{-2 pi i k / N}, k < N/2, for real
+    /// signals (one real signal of length N as N/2 complex samples; Press et al., Numerical Recipes,
+    /// ch. 12.3 "FFT of real functions"): half the work of a complex FFT of length N.
+    half: Option<HalfLength>,
+}
+
+#[derive(Clone)]
+struct HalfLength {
+    forward: Arc<dyn Fft<f64>>,
+    inverse: Arc<dyn Fft<f64>>,
+    twiddle: Vec<C64>,
 }
 
 impl std::fmt::Debug for FourierBasis {
@@ -52,11 +63,27 @@ impl FourierBasis {
             ));
         }
         let mut planner = FftPlanner::new();
+        let half = (samples % 2 == 0 && samples >= 4).then(|| {
+            let m = samples / 2;
+            HalfLength {
+                forward: planner.plan_fft_forward(m),
+                inverse: planner.plan_fft_inverse(m),
+                twiddle: (0..m)
+                    .map(|k| {
+                        C64::from_polar(
+                            1.0,
+                            -2.0 * std::f64::consts::PI * k as f64 / samples as f64,
+                        )
+                    })
+                    .collect(),
+            }
+        });
         Ok(Self {
             harmonics,
             samples,
             forward: planner.plan_fft_forward(samples),
             inverse: planner.plan_fft_inverse(samples),
+            half,
         })
     }
 
@@ -75,11 +102,42 @@ impl FourierBasis {
         2.0 * std::f64::consts::PI * j as f64 / self.samples as f64
     }
 
-    /// Samples x_j = x(tau_j) of the signal with coefficients `coef` (length 2H+1), by one inverse FFT.
+    /// Samples x_j = x(tau_j) of the signal with coefficients `coef` (length 2H+1), by one inverse FFT
+    /// (of length N/2 for even N).
     pub fn synthesize(&self, coef: &[f64], out: &mut [f64]) {
         let n = self.samples;
         FFT_WORK.with(|w| {
             let (buf, scratch) = &mut *w.borrow_mut();
+            if let Some(hl) = &self.half {
+                // x_j = sum_q X_q e^{i q tau_j}; even and odd samples z_m = x_2m + i x_2m+1 are the
+                // inverse DFT of length M = N/2 of Y_k = A_k + i B_k, A_k = X_k + X_{k+M},
+                // B_k = (X_k - X_{k+M}) e^{2 pi i k/N} (x real).
+                let m = n / 2;
+                buf.clear();
+                buf.resize(m, C64::new(0.0, 0.0));
+                let mut add = |q: usize, x: C64| {
+                    let (k, upper) = if q < m { (q, false) } else { (q - m, true) };
+                    let iw = C64::new(0.0, 1.0) * hl.twiddle[k].conj();
+                    buf[k] += if upper {
+                        x * (1.0 - iw)
+                    } else {
+                        x * (1.0 + iw)
+                    };
+                };
+                add(0, C64::new(coef[0], 0.0));
+                for k in 1..=self.harmonics {
+                    let half = C64::new(coef[2 * k - 1], -coef[2 * k]) * 0.5;
+                    add(k, half);
+                    add(n - k, half.conj());
+                }
+                scratch.resize(hl.inverse.get_inplace_scratch_len(), C64::new(0.0, 0.0));
+                hl.inverse.process_with_scratch(buf, scratch);
+                for (o, z) in out.chunks_exact_mut(2).zip(buf.iter()) {
+                    o[0] = z.re;
+                    o[1] = z.im;
+                }
+                return;
+            }
             buf.clear();
             buf.resize(n, C64::new(0.0, 0.0));
             buf[0] = C64::new(coef[0], 0.0);
@@ -93,6 +151,73 @@ impl FourierBasis {
             self.inverse.process_with_scratch(buf, scratch);
             for (o, b) in out.iter_mut().zip(buf.iter()) {
                 *o = b.re;
+            }
+        })
+    }
+
+    /// The discrete spectrum S_m (as [`Self::spectrum`]) of a real signal for m = 0..=kmax only
+    /// (kmax < N), into `out` (resized). One FFT of length N/2 for even N.
+    pub fn spectrum_low(&self, samples: &[f64], kmax: usize, out: &mut Vec<C64>) {
+        let n = self.samples;
+        let scale = 1.0 / n as f64;
+        out.clear();
+        let Some(hl) = &self.half else {
+            self.spectrum_into(samples, out);
+            out.truncate(kmax + 1);
+            return;
+        };
+        let m = n / 2;
+        FFT_WORK.with(|w| {
+            let (buf, scratch) = &mut *w.borrow_mut();
+            buf.clear();
+            buf.extend(
+                samples
+                    .chunks_exact(2)
+                    .map(|p| C64::new(p[0] * scale, p[1] * scale)),
+            );
+            scratch.resize(hl.forward.get_inplace_scratch_len(), C64::new(0.0, 0.0));
+            hl.forward.process_with_scratch(buf, scratch);
+            // X_k = E_k + e^{-2 pi i k/N} O_k with E, O the DFTs of the even and odd samples:
+            // E_k = (Z_k + conj Z_{M-k}) / 2, O_k = (Z_k - conj Z_{M-k}) / 2i (k mod M); X_{N-k} = conj X_k.
+            let x = |k: usize| -> C64 {
+                let (a, b) = (buf[k % m], buf[(m - k % m) % m].conj());
+                let e = (a + b) * 0.5;
+                let o = (a - b) * C64::new(0.0, -0.5);
+                let tw = if k < m {
+                    hl.twiddle[k]
+                } else {
+                    -hl.twiddle[k - m]
+                };
+                e + tw * o
+            };
+            out.extend((0..=kmax).map(|k| if k <= m { x(k) } else { x(n - k).conj() }));
+        })
+    }
+
+    /// The spectra S_m (m = 0..=kmax) of two real signals at once, by one complex FFT of x + i y:
+    /// X_k = (Z_k + conj Z_{N-k}) / 2, Y_k = (Z_k - conj Z_{N-k}) / 2i.
+    pub fn spectrum_pair_low(
+        &self,
+        x: &[f64],
+        y: &[f64],
+        kmax: usize,
+        sx: &mut Vec<C64>,
+        sy: &mut Vec<C64>,
+    ) {
+        let n = self.samples;
+        let scale = 1.0 / n as f64;
+        sx.clear();
+        sy.clear();
+        FFT_WORK.with(|w| {
+            let (buf, scratch) = &mut *w.borrow_mut();
+            buf.clear();
+            buf.extend(x.iter().zip(y).map(|(a, b)| C64::new(a * scale, b * scale)));
+            scratch.resize(self.forward.get_inplace_scratch_len(), C64::new(0.0, 0.0));
+            self.forward.process_with_scratch(buf, scratch);
+            for k in 0..=kmax {
+                let (a, b) = (buf[k], buf[(n - k) % n].conj());
+                sx.push((a + b) * 0.5);
+                sy.push((a - b) * C64::new(0.0, -0.5));
             }
         })
     }
@@ -130,7 +255,7 @@ impl FourierBasis {
     pub fn analyze(&self, samples: &[f64], out: &mut [f64]) {
         SPECTRUM.with(|s| {
             let s = &mut *s.borrow_mut();
-            self.spectrum_into(samples, s);
+            self.spectrum_low(samples, self.harmonics, s);
             self.analyze_from_spectrum(s, out);
         })
     }
@@ -154,6 +279,42 @@ impl FourierBasis {
         let a = |m: isize| d_spectrum[m.rem_euclid(n) as usize].re;
         // b_m = (1/N) sum d sin(m tau) = -Im S_m.
         let b = |m: isize| -d_spectrum[m.rem_euclid(n) as usize].im;
+        out[0] = a(0);
+        for l in 1..=h {
+            let li = l as isize;
+            out[2 * l - 1] = a(li);
+            out[2 * l] = b(li);
+        }
+        for k in 1..=h {
+            let ki = k as isize;
+            let rc = (2 * k - 1) * nc;
+            let rs = (2 * k) * nc;
+            out[rc] = 2.0 * a(ki);
+            out[rs] = 2.0 * b(ki);
+            for l in 1..=h {
+                let li = l as isize;
+                out[rc + 2 * l - 1] = a(ki - li) + a(ki + li);
+                out[rc + 2 * l] = b(li + ki) + b(li - ki);
+                out[rs + 2 * l - 1] = b(ki + li) + b(ki - li);
+                out[rs + 2 * l] = a(ki - li) - a(ki + li);
+            }
+        }
+    }
+
+    /// As [`Self::product_matrix`] from the low part S_0..S_2H of the spectrum of a real d
+    /// ([`Self::spectrum_low`] with kmax = 2H), using S_{-m} = conj S_m.
+    pub fn product_matrix_low(&self, s: &[C64], out: &mut [f64]) {
+        let h = self.harmonics;
+        let nc = self.n_coef();
+        let a = |m: isize| s[m.unsigned_abs()].re;
+        // b_m = -Im S_m, odd in m
+        let b = |m: isize| {
+            if m >= 0 {
+                -s[m as usize].im
+            } else {
+                s[m.unsigned_abs()].im
+            }
+        };
         out[0] = a(0);
         for l in 1..=h {
             let li = l as isize;
@@ -212,6 +373,53 @@ mod tests {
         b.analyze(&x, &mut back);
         for (a, c) in back.iter().zip(coef.iter()) {
             assert!((a - c).abs() < 1e-13);
+        }
+    }
+
+    /// The half-length transforms of real signals (even N) against the complex ones, for N with
+    /// 4H < N (disjoint halves) and N close to 2H + 1 (wrapped indices), and odd N (complex path).
+    #[test]
+    fn real_signal_transforms_match_the_complex_ones() {
+        for (h, n) in [(3usize, 32usize), (4, 10), (5, 12), (4, 11), (21, 1024)] {
+            let b = FourierBasis::new(h, n).unwrap();
+            let coef: Vec<f64> = (0..2 * h + 1)
+                .map(|i| ((i * 7 + 3) % 11) as f64 / 11.0 - 0.4)
+                .collect();
+            let mut x = vec![0.0; n];
+            b.synthesize(&coef, &mut x);
+            for (j, xj) in x.iter().enumerate() {
+                let t = b.tau(j);
+                let mut direct = coef[0];
+                for k in 1..=h {
+                    direct +=
+                        coef[2 * k - 1] * (k as f64 * t).cos() + coef[2 * k] * (k as f64 * t).sin();
+                }
+                assert!((xj - direct).abs() < 1e-13, "h {h} n {n} j {j}");
+            }
+            let x: Vec<f64> = (0..n)
+                .map(|j| (j as f64 * 0.37).sin().powi(3) + 0.1)
+                .collect();
+            let y: Vec<f64> = (0..n).map(|j| (j as f64 * 1.3).cos().max(0.0)).collect();
+            let (fx, fy) = (b.spectrum(&x), b.spectrum(&y));
+            let kmax = (2 * h).min(n - 1);
+            let mut low = Vec::new();
+            b.spectrum_low(&x, kmax, &mut low);
+            let (mut px, mut py) = (Vec::new(), Vec::new());
+            b.spectrum_pair_low(&x, &y, kmax, &mut px, &mut py);
+            for k in 0..=kmax {
+                assert!((low[k] - fx[k]).norm() < 1e-14, "h {h} n {n} k {k}");
+                assert!((px[k] - fx[k]).norm() < 1e-14);
+                assert!((py[k] - fy[k]).norm() < 1e-14);
+            }
+            if 2 * h < n {
+                let nc = 2 * h + 1;
+                let (mut full, mut lowm) = (vec![0.0; nc * nc], vec![0.0; nc * nc]);
+                b.product_matrix(&fx, &mut full);
+                b.product_matrix_low(&low, &mut lowm);
+                for (p, q) in full.iter().zip(&lowm) {
+                    assert!((p - q).abs() < 1e-13);
+                }
+            }
         }
     }
 

@@ -239,12 +239,13 @@ enum Factor {
 /// Dense LU with partial pivoting in one column-major buffer, for the small systems solved thousands of
 /// times per branch (Z^cc below [`DENSE_LIMIT`] DOFs, condensed Newton matrices): no work-space
 /// allocation per factorisation or solve (a general library LU allocates its scratch on every call, which
-/// dominated the 2-DOF benchmarks).
+/// dominated the 2-DOF benchmarks), and [`SmallLu::refill`] refactors into the same buffers.
 pub(crate) struct SmallLu<T> {
     n: usize,
     /// L (unit, below the diagonal) and U, column-major
     lu: Vec<T>,
-    perm: Vec<usize>,
+    /// Row interchanges in order (LAPACK's ipiv): row k was swapped with row ipiv[k] >= k.
+    ipiv: Vec<usize>,
 }
 
 pub(crate) trait Scalar:
@@ -255,16 +256,29 @@ pub(crate) trait Scalar:
     + std::ops::SubAssign
 {
     fn modulus(self) -> f64;
+    /// |x|^2: orders pivots like the modulus without its hypot.
+    fn modulus_sqr(self) -> f64;
     /// |Re| + |Im|: the pivot measure of LAPACK's izamax (dcabs1), without the hypot of the modulus.
     fn abs1(self) -> f64;
+    fn is_zero(self) -> bool;
+    fn zero() -> Self;
     fn one() -> Self;
 }
 impl Scalar for f64 {
     fn modulus(self) -> f64 {
         self.abs()
     }
+    fn modulus_sqr(self) -> f64 {
+        self * self
+    }
     fn abs1(self) -> f64 {
         self.abs()
+    }
+    fn is_zero(self) -> bool {
+        self == 0.0
+    }
+    fn zero() -> Self {
+        0.0
     }
     fn one() -> Self {
         1.0
@@ -274,8 +288,17 @@ impl Scalar for C64 {
     fn modulus(self) -> f64 {
         self.norm()
     }
+    fn modulus_sqr(self) -> f64 {
+        self.norm_sqr()
+    }
     fn abs1(self) -> f64 {
         self.re.abs() + self.im.abs()
+    }
+    fn is_zero(self) -> bool {
+        self.re == 0.0 && self.im == 0.0
+    }
+    fn zero() -> Self {
+        C64::new(0.0, 0.0)
     }
     fn one() -> Self {
         C64::new(1.0, 0.0)
@@ -284,42 +307,66 @@ impl Scalar for C64 {
 
 impl<T: Scalar> SmallLu<T> {
     /// Factor the column-major n x n matrix `a` (consumed).
-    pub(crate) fn new(n: usize, mut a: Vec<T>) -> Self {
-        let mut perm: Vec<usize> = (0..n).collect();
+    pub(crate) fn new(n: usize, a: Vec<T>) -> Self {
+        let mut lu = Self {
+            n,
+            lu: a,
+            ipiv: Vec::new(),
+        };
+        lu.factor();
+        lu
+    }
+
+    /// Refactor an n x n matrix written by `fill` into the zeroed column-major buffer of this one.
+    pub(crate) fn refill(&mut self, n: usize, fill: impl FnOnce(&mut [T])) {
+        self.n = n;
+        self.lu.clear();
+        self.lu.resize(n * n, T::zero());
+        fill(&mut self.lu);
+        self.factor();
+    }
+
+    fn factor(&mut self) {
+        let n = self.n;
+        let a = &mut self.lu;
+        self.ipiv.clear();
         for k in 0..n {
-            let (mut p, mut best) = (k, a[k * n + k].modulus());
+            // the largest |a_ik| (compared squared: the same order without a hypot per entry)
+            let (mut p, mut best) = (k, a[k * n + k].modulus_sqr());
             for i in k + 1..n {
-                let v = a[k * n + i].modulus();
+                let v = a[k * n + i].modulus_sqr();
                 if v > best {
                     best = v;
                     p = i;
                 }
             }
+            self.ipiv.push(p);
             if p != k {
-                perm.swap(k, p);
                 for j in 0..n {
                     a.swap(j * n + k, j * n + p);
                 }
             }
             let piv = a[k * n + k];
-            if piv.modulus() == 0.0 {
+            if piv.is_zero() {
                 continue;
             }
             for i in k + 1..n {
                 a[k * n + i] = a[k * n + i] / piv;
             }
-            for j in k + 1..n {
-                let akj = a[j * n + k];
-                if akj.modulus() == 0.0 {
+            // column k (the multipliers) and the columns right of it as disjoint slices, so that the
+            // update loop has no bounds checks and vectorises
+            let (left, right) = a.split_at_mut((k + 1) * n);
+            let lk = &left[k * n + k + 1..(k + 1) * n];
+            for col in right.chunks_exact_mut(n) {
+                let akj = col[k];
+                if akj.is_zero() {
                     continue;
                 }
-                for i in k + 1..n {
-                    let l = a[k * n + i];
-                    a[j * n + i] -= l * akj;
+                for (x, &l) in col[k + 1..].iter_mut().zip(lk) {
+                    *x -= l * akj;
                 }
             }
         }
-        Self { n, lu: a, perm }
     }
     /// Smallest and largest |U_ii|.
     pub(crate) fn pivot_range(&self) -> (f64, f64) {
@@ -329,26 +376,35 @@ impl<T: Scalar> SmallLu<T> {
             (lo.min(v), hi.max(v))
         })
     }
-    /// x <- A^-1 x for one column (`work` of length n).
+    /// x <- A^-1 x for one column (`work` unused; kept for the callers that pass one).
     pub(crate) fn solve_column(&self, x: &mut [T], work: &mut [T]) {
+        let _ = work;
+        self.solve_in_place(x);
+    }
+    /// x <- A^-1 x for one column, in place (row interchanges applied in order, then L and U).
+    pub(crate) fn solve_in_place(&self, x: &mut [T]) {
         let n = self.n;
-        for i in 0..n {
-            work[i] = x[self.perm[i]];
+        for (k, &p) in self.ipiv.iter().enumerate() {
+            if p != k {
+                x.swap(k, p);
+            }
         }
+        let x = &mut x[..n];
         for k in 0..n {
-            let wk = work[k];
-            for i in k + 1..n {
-                work[i] -= self.lu[k * n + i] * wk;
+            let xk = x[k];
+            let col = &self.lu[k * n..(k + 1) * n];
+            for (xi, &l) in x[k + 1..].iter_mut().zip(&col[k + 1..]) {
+                *xi -= l * xk;
             }
         }
         for k in (0..n).rev() {
-            work[k] = work[k] / self.lu[k * n + k];
-            let wk = work[k];
-            for i in 0..k {
-                work[i] -= self.lu[k * n + i] * wk;
+            let col = &self.lu[k * n..(k + 1) * n];
+            x[k] = x[k] / col[k];
+            let xk = x[k];
+            for (xi, &u) in x[..k].iter_mut().zip(&col[..k]) {
+                *xi -= u * xk;
             }
         }
-        x[..n].copy_from_slice(&work[..n]);
     }
 }
 
@@ -358,7 +414,8 @@ pub struct HarmonicFactor {
     pub omega: f64,
     values: Vec<C64>,
     dvalues: Vec<C64>,
-    factor: Factor,
+    /// None only after a failed refactorisation.
+    factor: Option<Factor>,
     /// Z^cc and dZ^cc/domega equal their transposes (complex symmetric, not Hermitian).
     symmetric: bool,
 }
@@ -516,36 +573,75 @@ impl LinearSolver {
         k: usize,
         omega: f64,
     ) -> Result<HarmonicFactor, HbmError> {
+        let mut f = HarmonicFactor {
+            harmonic: k,
+            omega,
+            values: Vec::new(),
+            dvalues: Vec::new(),
+            factor: None,
+            symmetric: false,
+        };
+        self.refactor(linear, k, omega, &mut f)?;
+        Ok(f)
+    }
+
+    /// Factorise Z_k^cc(omega) into `f`, reusing its buffers (values, LU storage) when the factorisation
+    /// is of the same kind: the continuation refactors every harmonic at every new frequency, and for small
+    /// models allocating them again cost more than the factorisation itself. On error `f` holds no factor.
+    pub fn refactor(
+        &self,
+        linear: &dyn LinearPart,
+        k: usize,
+        omega: f64,
+        f: &mut HarmonicFactor,
+    ) -> Result<(), HbmError> {
         let nnz = linear.pattern().row_idx().len();
-        let mut values = vec![C64::new(0.0, 0.0); nnz];
-        let mut dvalues = vec![C64::new(0.0, 0.0); nnz];
-        linear.values(k, omega, &mut values);
-        linear.values_domega(k, omega, &mut dvalues);
+        f.harmonic = k;
+        f.omega = omega;
+        let old = f.factor.take();
+        f.values.clear();
+        f.values.resize(nnz, C64::new(0.0, 0.0));
+        f.dvalues.clear();
+        f.dvalues.resize(nnz, C64::new(0.0, 0.0));
+        linear.values(k, omega, &mut f.values);
+        linear.values_domega(k, omega, &mut f.dvalues);
+        let values = &f.values;
         let nc = self.free.len();
         let singular = |detail: String| HbmError::Singular {
             harmonic: k,
             omega,
             detail,
         };
-        let cc_vals: Vec<C64> = self.cc_map.iter().map(|&p| values[p]).collect();
-        if cc_vals
-            .iter()
-            .any(|v| !v.re.is_finite() || !v.im.is_finite())
-        {
+        if self.cc_map.iter().any(|&p| {
+            let v = values[p];
+            !v.re.is_finite() || !v.im.is_finite()
+        }) {
             return Err(singular("non-finite entries".into()));
         }
+        let cc_map = &self.cc_map;
         let factor = match (&self.band, &self.symbolic) {
             (Some(plan), _) => {
-                let mut ab = Vec::new();
-                fill_band(
-                    &self.cc_pattern,
-                    &plan.iperm,
-                    plan.kl,
-                    plan.ku,
-                    |p| cc_vals[p],
-                    &mut ab,
-                );
-                let lu = BandLu::new(nc, plan.kl, plan.ku, ab);
+                let fill = |ab: &mut Vec<C64>| {
+                    fill_band(
+                        &self.cc_pattern,
+                        &plan.iperm,
+                        plan.kl,
+                        plan.ku,
+                        |p| values[cc_map[p]],
+                        ab,
+                    )
+                };
+                let lu = match old {
+                    Some(Factor::Band(mut lu)) => {
+                        lu.refill(fill);
+                        lu
+                    }
+                    _ => {
+                        let mut ab = Vec::new();
+                        fill(&mut ab);
+                        BandLu::new(nc, plan.kl, plan.ku, ab)
+                    }
+                };
                 let (mind, maxd) = lu.pivot_range();
                 if !is_well_conditioned(mind, 1e-14 * maxd) {
                     return Err(singular(format!("pivot ratio {:.2e}", mind / maxd)));
@@ -553,14 +649,25 @@ impl LinearSolver {
                 Factor::Band(lu)
             }
             (None, None) => {
-                let mut a = vec![C64::new(0.0, 0.0); nc * nc];
                 let (cp, ri) = (self.cc_pattern.col_ptr(), self.cc_pattern.row_idx());
-                for j in 0..nc {
-                    for p in cp[j]..cp[j + 1] {
-                        a[j * nc + ri[p]] += cc_vals[p];
+                let fill = |a: &mut [C64]| {
+                    for j in 0..nc {
+                        for p in cp[j]..cp[j + 1] {
+                            a[j * nc + ri[p]] += values[cc_map[p]];
+                        }
                     }
-                }
-                let lu = SmallLu::new(nc, a);
+                };
+                let lu = match old {
+                    Some(Factor::Dense(mut lu)) => {
+                        lu.refill(nc, fill);
+                        lu
+                    }
+                    _ => {
+                        let mut a = vec![C64::new(0.0, 0.0); nc * nc];
+                        fill(&mut a);
+                        SmallLu::new(nc, a)
+                    }
+                };
                 // Partial pivoting does not fail on singular matrices; check the pivots of U.
                 let (mind, maxd) = lu.pivot_range();
                 if nc > 0 && !is_well_conditioned(mind, 1e-14 * maxd) {
@@ -569,26 +676,22 @@ impl LinearSolver {
                 Factor::Dense(lu)
             }
             (None, Some(sym)) => {
+                let cc_vals: Vec<C64> = cc_map.iter().map(|&p| values[p]).collect();
                 let mat = SparseColMatRef::new(self.cc_pattern.as_ref(), &cc_vals);
                 let lu = SparseLu::try_new_with_symbolic(sym.clone(), mat)
                     .map_err(|e| singular(format!("{e:?}")))?;
                 Factor::Sparse(Box::new(lu))
             }
         };
-        let symmetric = self.cc_transpose.as_ref().is_some_and(|tr| {
+        let dvalues = &f.dvalues;
+        f.symmetric = self.cc_transpose.as_ref().is_some_and(|tr| {
             tr.iter().enumerate().all(|(p, &q)| {
-                let (a, b) = (self.cc_map[p], self.cc_map[q]);
+                let (a, b) = (cc_map[p], cc_map[q]);
                 values[a] == values[b] && dvalues[a] == dvalues[b]
             })
         });
-        Ok(HarmonicFactor {
-            harmonic: k,
-            omega,
-            values,
-            dvalues,
-            factor,
-            symmetric,
-        })
+        f.factor = Some(factor);
+        Ok(())
     }
 
     /// The linear response of harmonic k at omega to the load `f` (all DOFs) with the imposed DOFs moving by
@@ -621,47 +724,54 @@ impl LinearSolver {
 
     /// rhs <- (Z^cc)^{-1} rhs (columns of an nc x m matrix). Fails on non-finite results (singular Z).
     pub fn solve(&self, f: &HarmonicFactor, rhs: &mut Mat<C64>) -> Result<(), HbmError> {
-        match &f.factor {
+        self.solve_columns(f, rhs, 0)
+    }
+
+    /// As [`Self::solve`] for the columns `first..` of `rhs` only.
+    pub fn solve_columns(
+        &self,
+        f: &HarmonicFactor,
+        rhs: &mut Mat<C64>,
+        first: usize,
+    ) -> Result<(), HbmError> {
+        let bad = || HbmError::Singular {
+            harmonic: f.harmonic,
+            omega: f.omega,
+            detail: "non-finite solution".into(),
+        };
+        match f.factor.as_ref().ok_or_else(bad)? {
             Factor::Dense(lu) => {
-                let n = rhs.nrows();
-                let mut col = vec![C64::new(0.0, 0.0); n];
-                let mut work = vec![C64::new(0.0, 0.0); n];
-                for j in 0..rhs.ncols() {
-                    for i in 0..n {
-                        col[i] = rhs[(i, j)];
-                    }
-                    lu.solve_column(&mut col, &mut work);
-                    for i in 0..n {
-                        rhs[(i, j)] = col[i];
-                    }
+                for j in first..rhs.ncols() {
+                    lu.solve_in_place(rhs.col_as_slice_mut(j));
                 }
             }
             Factor::Band(lu) => {
                 let plan = self.band.as_ref().expect("band factor has a plan");
                 let n = rhs.nrows();
                 let mut col = vec![C64::new(0.0, 0.0); n];
-                for j in 0..rhs.ncols() {
+                for j in first..rhs.ncols() {
+                    let c = rhs.col_as_slice_mut(j);
                     for (new, &old) in plan.perm.iter().enumerate() {
-                        col[new] = rhs[(old, j)];
+                        col[new] = c[old];
                     }
                     lu.solve_column(&mut col);
                     for (new, &old) in plan.perm.iter().enumerate() {
-                        rhs[(old, j)] = col[new];
+                        c[old] = col[new];
                     }
                 }
             }
-            Factor::Sparse(lu) => lu.solve_in_place(rhs.as_mut()),
+            Factor::Sparse(lu) => {
+                let m = rhs.ncols() - first;
+                lu.solve_in_place(rhs.as_mut().subcols_mut(first, m))
+            }
         }
-        for j in 0..rhs.ncols() {
-            for i in 0..rhs.nrows() {
-                let v = rhs[(i, j)];
-                if !v.re.is_finite() || !v.im.is_finite() {
-                    return Err(HbmError::Singular {
-                        harmonic: f.harmonic,
-                        omega: f.omega,
-                        detail: "non-finite solution".into(),
-                    });
-                }
+        for j in first..rhs.ncols() {
+            if rhs
+                .col_as_slice(j)
+                .iter()
+                .any(|v| !v.re.is_finite() || !v.im.is_finite())
+            {
+                return Err(bad());
             }
         }
         Ok(())

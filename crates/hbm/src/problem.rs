@@ -115,7 +115,9 @@ const SOURCE_STEP: f64 = 1e-6;
 /// Real block forms of Z^cc and dZ^cc/domega per harmonic.
 type RealBlocks = (Vec<Mat<f64>>, Vec<Mat<f64>>);
 
-/// Everything that depends on the frequency only: factorisations, receptances, linear responses.
+/// Everything that depends on the frequency only: factorisations, receptances, linear responses. A
+/// continuation refills one instance at every new frequency ([`HbmProblem::refresh_frequency_data`]), so
+/// its buffers are allocated once per branch.
 pub struct FrequencyData {
     pub omega: f64,
     /// The excitation at omega, and its omega derivative for a varying source (None: constant).
@@ -124,9 +126,13 @@ pub struct FrequencyData {
     factors: Vec<HarmonicFactor>,
     /// Y_k = (Z_k^cc)^{-1} W_c (nc x ne)
     y: Vec<Mat<C64>>,
-    /// H_k = W_c^T Y_k and dH_k/domega (ne x ne)
+    /// H_k = W_c^T Y_k (ne x ne)
     h: Vec<Mat<C64>>,
+    /// dH_k/domega for the harmonics whose Z is not complex symmetric (empty matrix otherwise: there
+    /// dH F = -Y^T Z' (Y F) is formed per evaluation, see [`HbmProblem::eval_condensed`]).
     dh: Vec<Mat<C64>>,
+    /// True once dH (or its symmetric shortcut) and dg_ex are there.
+    derivatives: bool,
     /// q_ex,k = Z^-1 (F_c,k - Z^co Q^o_k) and its omega derivative (unit amplitude scale)
     qex: Vec<Vec<C64>>,
     /// g_ex,k = W_c^T q_ex,k + W_o^T Q^o_k and its omega derivative
@@ -134,6 +140,8 @@ pub struct FrequencyData {
     dgex: Vec<Vec<C64>>,
     /// Real block form of Z^cc (and derivative) per harmonic, built on demand for the full formulation.
     zreal: Option<RealBlocks>,
+    /// Right-hand sides of the solves (nc x (ne + 1)), kept for the next refill.
+    rhs: Mat<C64>,
 }
 
 /// AFT result for one element.
@@ -196,6 +204,7 @@ struct AftWork {
     dg: Vec<f64>,
     dv: Vec<f64>,
     spec: Vec<C64>,
+    sf: Vec<C64>,
 }
 
 thread_local! {
@@ -540,6 +549,33 @@ impl HbmProblem {
         omega: f64,
         derivatives: bool,
     ) -> Result<FrequencyData, HbmError> {
+        let mut fd = FrequencyData {
+            omega: f64::NAN,
+            ex: Arc::new(ExcitationHarmonics::zeros(0, 0, 0)),
+            dex: None,
+            factors: Vec::new(),
+            y: Vec::new(),
+            h: Vec::new(),
+            dh: Vec::new(),
+            derivatives: false,
+            qex: Vec::new(),
+            gex: Vec::new(),
+            dgex: Vec::new(),
+            zreal: None,
+            rhs: Mat::new(),
+        };
+        self.refresh_frequency_data(&mut fd, omega, derivatives)?;
+        Ok(fd)
+    }
+
+    /// Recompute `fd` (of this problem) at `omega` in place, reusing its buffers. On error `fd` is left
+    /// invalid (omega NaN), so that no stale data are used.
+    pub fn refresh_frequency_data(
+        &self,
+        fd: &mut FrequencyData,
+        omega: f64,
+        derivatives: bool,
+    ) -> Result<(), HbmError> {
         if !omega.is_finite() || omega <= 0.0 {
             return Err(HbmError::input(
                 "omega",
@@ -547,40 +583,51 @@ impl HbmProblem {
             ));
         }
         let _t = Timer::start(Part::FrequencyData);
+        fd.omega = f64::NAN;
+        fd.derivatives = false;
+        fd.dex = None;
+        fd.zreal = None;
         let (nc, ne) = (self.n_free(), self.elements.len());
         let h = self.settings.harmonics;
         let ex = self.excitation_at(omega)?;
-        let mut fd = FrequencyData {
-            omega,
-            ex: ex.clone(),
-            dex: None,
-            factors: Vec::with_capacity(h + 1),
-            y: Vec::with_capacity(h + 1),
-            h: Vec::with_capacity(h + 1),
-            dh: Vec::new(),
-            qex: Vec::with_capacity(h + 1),
-            gex: Vec::with_capacity(h + 1),
-            dgex: Vec::new(),
-            zreal: None,
-        };
-        let mut ybuf = vec![czero(); nc];
+        fd.ex = ex.clone();
+        fd.factors.truncate(h + 1);
+        fd.y.resize_with(h + 1, || Mat::zeros(nc, ne));
+        fd.h.resize_with(h + 1, || Mat::zeros(ne, ne));
+        fd.qex.resize_with(h + 1, || vec![czero(); nc]);
+        fd.gex.resize_with(h + 1, || vec![czero(); ne]);
+        if fd.rhs.nrows() != nc || fd.rhs.ncols() != ne + 1 {
+            fd.rhs = Mat::zeros(nc, ne + 1);
+        }
         for k in 0..=h {
-            let f = self.solver.factor(self.linear.as_ref(), k, omega)?;
-            // columns: W_c of every element, then the excitation b_k
-            let mut rhs = Mat::<C64>::zeros(nc, ne + 1);
-            for (e, w) in self.wc.iter().enumerate() {
-                for &(i, v) in w {
+            if k < fd.factors.len() {
+                self.solver
+                    .refactor(self.linear.as_ref(), k, omega, &mut fd.factors[k])?;
+            } else {
+                fd.factors
+                    .push(self.solver.factor(self.linear.as_ref(), k, omega)?);
+            }
+            let f = &fd.factors[k];
+            // columns: W_c of every element, then the excitation b_k = F_c - Z^co Q^o
+            let rhs = &mut fd.rhs;
+            for e in 0..ne {
+                rhs.col_as_slice_mut(e).fill(czero());
+                for &(i, v) in &self.wc[e] {
                     rhs[(i, e)] = C64::new(v, 0.0);
                 }
             }
-            ybuf.iter_mut().for_each(|v| *v = czero());
-            self.solver.apply_co(&f, false, &ex.qo[k], &mut ybuf);
-            for i in 0..nc {
-                rhs[(i, ne)] = ex.fc[k][i] - ybuf[i];
+            {
+                let b = rhs.col_as_slice_mut(ne);
+                b.fill(czero());
+                self.solver.apply_co(f, false, &ex.qo[k], b);
+                for (bi, fi) in b.iter_mut().zip(&ex.fc[k]) {
+                    *bi = fi - *bi;
+                }
             }
-            self.solver.solve(&f, &mut rhs)?;
-            let mut hk = Mat::<C64>::zeros(ne, ne);
-            let mut g = vec![czero(); ne];
+            self.solver.solve(f, rhs)?;
+            let (hk, g) = (&mut fd.h[k], &mut fd.gex[k]);
+            hk.fill(czero());
+            g.fill(czero());
             for (r, w) in self.wc.iter().enumerate() {
                 for &(i, v) in w {
                     for c in 0..ne {
@@ -592,24 +639,29 @@ impl HbmProblem {
                     g[r] += ex.qo[k][i] * v;
                 }
             }
-            fd.qex.push((0..nc).map(|i| rhs[(i, ne)]).collect());
-            fd.y.push(rhs.subcols(0, ne).to_owned());
-            fd.h.push(hk);
-            fd.gex.push(g);
-            fd.factors.push(f);
+            fd.qex[k].copy_from_slice(rhs.col_as_slice(ne));
+            let yk = &mut fd.y[k];
+            for e in 0..ne {
+                yk.col_as_slice_mut(e).copy_from_slice(rhs.col_as_slice(e));
+            }
         }
+        fd.omega = omega;
         drop(_t);
         if derivatives {
-            self.ensure_derivatives(&mut fd)?;
+            self.ensure_derivatives(fd)?;
         }
-        Ok(fd)
+        Ok(())
     }
 
     /// Adds dH_k/dw and dg_ex,k/dw to frequency data made without them:
     /// d(Z^-1 x) = Z^-1 (dx - Z' Z^-1 x), with dx = dF^c - Z'^co Q^o - Z^co dQ^o for the excitation
     /// column and dg_ex = W_c^T dq_ex + W_o^T dQ^o (dF, dQ zero unless the excitation varies with omega).
+    /// With a complex-symmetric Z (symmetric M, D, K), dH = -W^T Z^-1 Z' Z^-1 W = -Y^T (Z' Y) is not
+    /// formed: its product with the force harmonics is three matrix-vector products per evaluation
+    /// (2 n_e n_c + nnz), while forming it costs n_e^2 n_c per frequency (the 1000-DOF chain with 12
+    /// contacts: 144 000 complex products per harmonic).
     pub(crate) fn ensure_derivatives(&self, fd: &mut FrequencyData) -> Result<(), HbmError> {
-        if !fd.dh.is_empty() {
+        if fd.derivatives {
             return Ok(());
         }
         let _t = Timer::start(Part::FrequencyData);
@@ -623,16 +675,15 @@ impl HbmProblem {
         let (nc, ne) = (self.n_free(), self.elements.len());
         let mut xbuf = vec![czero(); nc];
         let mut ybuf = vec![czero(); nc];
-        let mut dh = Vec::with_capacity(fd.factors.len());
-        let mut dgex = Vec::with_capacity(fd.factors.len());
+        let nh = fd.factors.len();
+        fd.dh.resize_with(nh, Mat::new);
+        fd.dgex.resize_with(nh, Vec::new);
         for (k, f) in fd.factors.iter().enumerate() {
-            // With a complex-symmetric Z (symmetric M, D, K), dH = -W^T Z^-1 Z' Z^-1 W = -Y^T (Z' Y) needs
-            // no solve; only the excitation column does. Otherwise every column is solved.
+            // Symmetric: only the excitation column is solved (dH is applied per evaluation).
             let symmetric = f.symmetric();
             let first = if symmetric { ne } else { 0 };
-            let mut drhs = Mat::<C64>::zeros(nc, ne + 1 - first);
-            let mut dhk = Mat::<C64>::zeros(ne, ne);
-            for col in 0..=ne {
+            let drhs = &mut fd.rhs;
+            for col in first..=ne {
                 for i in 0..nc {
                     xbuf[i] = if col < ne {
                         fd.y[k][(i, col)]
@@ -651,23 +702,20 @@ impl HbmProblem {
                         self.solver.apply_co(f, false, &dex.qo[k], &mut ybuf);
                     }
                 }
-                if col < first {
-                    // dH[r, col] = -Y[:, r]^T (Z' Y[:, col])
-                    for r in 0..ne {
-                        let mut acc = czero();
-                        for i in 0..nc {
-                            acc += fd.y[k][(i, r)] * ybuf[i];
-                        }
-                        dhk[(r, col)] = -acc;
-                    }
-                    continue;
-                }
                 for i in 0..nc {
-                    drhs[(i, col - first)] = -ybuf[i];
+                    drhs[(i, col)] = -ybuf[i];
                 }
             }
-            self.solver.solve(f, &mut drhs)?;
-            let mut dg = vec![czero(); ne];
+            self.solver.solve_columns(f, drhs, first)?;
+            let dhk = &mut fd.dh[k];
+            if symmetric {
+                *dhk = Mat::new();
+            } else {
+                *dhk = Mat::zeros(ne, ne);
+            }
+            let dg = &mut fd.dgex[k];
+            dg.clear();
+            dg.resize(ne, czero());
             for (r, w) in self.wc.iter().enumerate() {
                 for &(i, v) in w {
                     if !symmetric {
@@ -675,7 +723,7 @@ impl HbmProblem {
                             dhk[(r, c)] += drhs[(i, c)] * v;
                         }
                     }
-                    dg[r] += drhs[(i, ne - first)] * v;
+                    dg[r] += drhs[(i, ne)] * v;
                 }
                 if let Some(dex) = &fd.dex {
                     for &(i, v) in &self.wo[r] {
@@ -683,12 +731,29 @@ impl HbmProblem {
                     }
                 }
             }
-            dh.push(dhk);
-            dgex.push(dg);
         }
-        fd.dh = dh;
-        fd.dgex = dgex;
+        fd.derivatives = true;
         Ok(())
+    }
+
+    /// dH_k/domega as a matrix (for checks; the evaluations use its product with the forces).
+    #[cfg(test)]
+    fn dh_matrix(&self, fd: &FrequencyData, k: usize) -> Mat<C64> {
+        let f = &fd.factors[k];
+        if !f.symmetric() {
+            return fd.dh[k].clone();
+        }
+        let (nc, ne) = (self.n_free(), self.elements.len());
+        let mut out = Mat::<C64>::zeros(ne, ne);
+        for c in 0..ne {
+            let mut zy = vec![czero(); nc];
+            self.solver
+                .apply_cc(f, true, fd.y[k].col_as_slice(c), &mut zy);
+            for r in 0..ne {
+                out[(r, c)] = -(0..nc).map(|i| fd.y[k][(i, r)] * zy[i]).sum::<C64>();
+            }
+        }
+        out
     }
 
     fn ensure_zreal(&self, fd: &mut FrequencyData) {
@@ -763,14 +828,17 @@ impl HbmProblem {
                 wk.dg[j] = ev.dfdg;
                 wk.dv[j] = ev.dfdgdot;
             }
-            b.analyze(&wk.fs, &mut force);
             if jacobian {
-                b.spectrum_into(&wk.dg, &mut wk.spec);
-                b.product_matrix(&wk.spec, &mut jac);
+                // the force and df/dg by one complex FFT; the product matrices need S_0..S_2H only
+                b.spectrum_pair_low(&wk.fs, &wk.dg, 2 * b.harmonics(), &mut wk.sf, &mut wk.spec);
+                b.analyze_from_spectrum(&wk.sf, &mut force);
+                b.product_matrix_low(&wk.spec, &mut jac);
                 if velocity {
-                    b.spectrum_into(&wk.dv, &mut wk.spec);
-                    b.product_matrix(&wk.spec, &mut jac_velocity);
+                    b.spectrum_low(&wk.dv, 2 * b.harmonics(), &mut wk.spec);
+                    b.product_matrix_low(&wk.spec, &mut jac_velocity);
                 }
+            } else {
+                b.analyze(&wk.fs, &mut force);
             }
         });
         if jacobian && velocity {
@@ -848,33 +916,66 @@ impl HbmProblem {
         let mut r = x.to_vec();
         let mut dw = vec![0.0; nx];
         let mut dl = vec![0.0; nx];
+        let with_d = derivatives && fd.derivatives;
+        let nc = self.n_free();
+        let (mut fk, mut dfk) = (vec![czero(); ne], vec![czero(); ne]);
+        let mut dhf = vec![czero(); ne];
+        let (mut u, mut v) = if with_d {
+            (vec![czero(); nc], vec![czero(); nc])
+        } else {
+            (Vec::new(), Vec::new())
+        };
         for k in 0..=h {
             let lk = Self::lam_k(k, lambda);
-            for i in 0..ne {
-                let gx = fd.gex[k][i] * lk;
-                let with_d = derivatives && !fd.dh.is_empty();
-                let dgx = if with_d { fd.dgex[k][i] * lk } else { czero() };
-                let mut hf = czero();
-                let mut dhf = czero();
-                let mut hdf = czero();
-                for j in 0..ne {
-                    let f = &afts[j];
-                    let fk = if k == 0 {
-                        C64::new(f.force[0], 0.0)
-                    } else {
-                        C64::new(f.force[2 * k - 1], -f.force[2 * k])
-                    };
-                    let dfk = if k == 0 {
-                        C64::new(f.domega[0], 0.0)
-                    } else {
-                        C64::new(f.domega[2 * k - 1], -f.domega[2 * k])
-                    };
-                    hf += fd.h[k][(i, j)] * fk;
-                    if with_d {
-                        dhf += fd.dh[k][(i, j)] * fk;
-                        hdf += fd.h[k][(i, j)] * dfk;
+            for (j, f) in afts.iter().enumerate() {
+                (fk[j], dfk[j]) = if k == 0 {
+                    (C64::new(f.force[0], 0.0), C64::new(f.domega[0], 0.0))
+                } else {
+                    (
+                        C64::new(f.force[2 * k - 1], -f.force[2 * k]),
+                        C64::new(f.domega[2 * k - 1], -f.domega[2 * k]),
+                    )
+                };
+            }
+            if with_d {
+                let fac = &fd.factors[k];
+                if fac.symmetric() {
+                    // dH F = -Y^T Z' (Y F) (complex symmetric Z; see ensure_derivatives)
+                    let yk = &fd.y[k];
+                    u.fill(czero());
+                    for (j, fj) in fk.iter().enumerate() {
+                        for (ul, yl) in u.iter_mut().zip(yk.col_as_slice(j)) {
+                            *ul += yl * fj;
+                        }
+                    }
+                    v.fill(czero());
+                    self.solver.apply_cc(fac, true, &u, &mut v);
+                    for (i, d) in dhf.iter_mut().enumerate() {
+                        *d = -yk
+                            .col_as_slice(i)
+                            .iter()
+                            .zip(&v)
+                            .map(|(a, b)| a * b)
+                            .sum::<C64>();
+                    }
+                } else {
+                    for (i, d) in dhf.iter_mut().enumerate() {
+                        *d = (0..ne).map(|j| fd.dh[k][(i, j)] * fk[j]).sum();
                     }
                 }
+            }
+            for i in 0..ne {
+                let gx = fd.gex[k][i] * lk;
+                let dgx = if with_d { fd.dgex[k][i] * lk } else { czero() };
+                let mut hf = czero();
+                let mut hdf = czero();
+                for j in 0..ne {
+                    hf += fd.h[k][(i, j)] * fk[j];
+                    if with_d {
+                        hdf += fd.h[k][(i, j)] * dfk[j];
+                    }
+                }
+                let dhf = if with_d { dhf[i] } else { czero() };
                 if k == 0 {
                     r[i] += -gx.re + hf.re;
                     dw[i] = -dgx.re + dhf.re + hdf.re;
@@ -1562,10 +1663,11 @@ mod tests {
             );
             let mut worst = 0.0f64;
             for kk in 0..=3 {
+                let dh = p.dh_matrix(&fd, kk);
                 for r in 0..2 {
                     for col in 0..2 {
                         let cd = (up.h[kk][(r, col)] - down.h[kk][(r, col)]) / (2.0 * dw);
-                        worst = worst.max((fd.dh[kk][(r, col)] - cd).norm() / (1.0 + cd.norm()));
+                        worst = worst.max((dh[(r, col)] - cd).norm() / (1.0 + cd.norm()));
                     }
                     let cd = (up.gex[kk][r] - down.gex[kk][r]) / (2.0 * dw);
                     worst = worst.max((fd.dgex[kk][r] - cd).norm() / (1.0 + cd.norm()));
