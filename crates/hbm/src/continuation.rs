@@ -343,6 +343,22 @@ struct Continuer<'a> {
     ps: f64,
     rs: f64,
     fd: Option<FrequencyData>,
+    /// The last evaluation with a Jacobian that has not been used yet (see [`Continuer::trial`]).
+    cached: Option<Cached>,
+    /// Line-search trials at a new frequency take the residual from the frequency data in hand, shifted
+    /// to first order ([`HbmProblem::residual_near`]), instead of refactorising every harmonic. Used where
+    /// that refactorisation is what a trial costs: frequency continuation of the condensed form with Z^cc
+    /// beyond the dense limit (the 1000-DOF chain: ~8 ms per refactorisation against ~0.1 ms for the AFT of
+    /// a trial). Below it the exact trials cost less than the AFT itself and are kept.
+    near_trials: bool,
+}
+
+/// A scaled residual and Jacobian at scaled y: `a` is [J_u, J_p] (n x (n+1)) if `full`, else J_u.
+struct Cached {
+    y: Vec<f64>,
+    r: Vec<f64>,
+    a: Mat<f64>,
+    full: bool,
 }
 
 impl<'a> Continuer<'a> {
@@ -377,6 +393,62 @@ impl<'a> Continuer<'a> {
 
     /// Scaled residual, Jacobian [J_u, J_s] (n x (n+1)) at scaled y = [x/xs; p/ps].
     fn eval(&mut self, y: &[f64], jac: bool) -> Result<(Vec<f64>, Option<Mat<f64>>), HbmError> {
+        if let Some(c) = self.cached.as_ref().filter(|c| c.y == y) {
+            if !jac {
+                return Ok((c.r.clone(), None));
+            }
+            if c.full {
+                let c = self.cached.take().expect("checked");
+                return Ok((c.r, Some(c.a)));
+            }
+        }
+        self.eval_uncached(y, jac)
+    }
+
+    /// A line-search trial at scaled y that is likely to become the next iterate (the full step): the
+    /// residual, with the Jacobian the next iteration (or the tangent at a converged point) needs computed
+    /// now and kept, so that the AFT and assembly at y run once. `full`: [J_u, J_p] for the plane and
+    /// sphere correctors, else J_u alone (fixed parameter).
+    fn trial(&mut self, y: &[f64], full: bool) -> Result<Vec<f64>, HbmError> {
+        let (r, a) = if full {
+            let (r, a) = self.eval_uncached(y, true)?;
+            (r, a.expect("requested"))
+        } else {
+            self.eval_x_uncached(y)?
+        };
+        self.cached = Some(Cached {
+            y: y.to_vec(),
+            r: r.clone(),
+            a,
+            full,
+        });
+        Ok(r)
+    }
+
+    /// Scaled residual for a line-search trial at scaled y, and whether it is exact (see `near_trials`).
+    fn eval_near(&mut self, y: &[f64]) -> Result<(Vec<f64>, bool), HbmError> {
+        if self.near_trials {
+            let n = y.len() - 1;
+            let (omega, lambda) = self.omega_lambda(y[n] * self.ps);
+            if let Some(fd) = self
+                .fd
+                .as_ref()
+                .filter(|f| f.omega.is_finite() && f.omega != omega)
+            {
+                let x: Vec<f64> = y[..n].iter().map(|v| v * self.xs).collect();
+                if let Some(r) = self.problem.residual_near(fd, &x, lambda, omega - fd.omega) {
+                    return Ok((r.iter().map(|v| v / self.rs).collect(), false));
+                }
+            }
+        }
+        Ok((self.eval(y, false)?.0, true))
+    }
+
+    fn eval_uncached(
+        &mut self,
+        y: &[f64],
+        jac: bool,
+    ) -> Result<(Vec<f64>, Option<Mat<f64>>), HbmError> {
         let n = y.len() - 1;
         let p = y[n] * self.ps;
         let x: Vec<f64> = y[..n].iter().map(|v| v * self.xs).collect();
@@ -420,6 +492,20 @@ impl Continuer<'_> {
     /// Scaled residual and Jacobian J_u (n x n) at scaled y with the parameter held fixed: the frequency
     /// data of y's parameter without their omega derivatives (a fixed-parameter corrector never needs them).
     fn eval_x(&mut self, y: &[f64]) -> Result<(Vec<f64>, Mat<f64>), HbmError> {
+        if self.cached.as_ref().is_some_and(|c| c.y == y) {
+            let n = y.len() - 1;
+            let c = self.cached.take().expect("checked");
+            let a = if c.full {
+                Mat::<f64>::from_fn(n, n, |i, k| c.a[(i, k)])
+            } else {
+                c.a
+            };
+            return Ok((c.r, a));
+        }
+        self.eval_x_uncached(y)
+    }
+
+    fn eval_x_uncached(&mut self, y: &[f64]) -> Result<(Vec<f64>, Mat<f64>), HbmError> {
         let n = y.len() - 1;
         let p = y[n] * self.ps;
         let x: Vec<f64> = y[..n].iter().map(|v| v * self.xs).collect();
@@ -488,7 +574,12 @@ pub fn continue_branch_from(
         ps: 1.0,
         rs: 1.0,
         fd: None,
+        cached: None,
+        near_trials: false,
     };
+    c.near_trials = par == Parameter::Frequency
+        && problem.settings().formulation == Formulation::Condensed
+        && problem.n_free() > crate::linear::DENSE_LIMIT;
     let (omega0, lambda0) = c.omega_lambda(settings.from);
     // First point: fixed-parameter Newton from the linear response.
     // (with the amplitude homotopy of HbmProblem::solve if Newton from the linear response fails)
@@ -931,6 +1022,19 @@ const WATCHDOG_IN_CORRECTOR: bool = false;
 
 type CorrectorOutcome = Result<(Vec<f64>, usize, f64), NewtonFailure>;
 
+/// A line-search trial: damping, merit, point, augmented residual, whether the residual is exact.
+type Trial = (f64, f64, Vec<f64>, Vec<f64>, bool);
+
+/// A corrector gives up after [`STALL_ITERATIONS`] consecutive iterations whose line search ended at a
+/// damping of at most this. The Newton direction is then no descent direction of the merit: the iterate
+/// sits at a kink of the exact-penalty residual, on the wrong piece for the local linearisation, and the
+/// iteration creeps at the minimal damping until `max_corrector_iterations` (observed on the NLvib
+/// unilateral example and the 1000-DOF chain: no corrector run with two such iterations in a row ever
+/// converged; such failed runs were ~90 % of all AFT evaluations of those branches). Giving up early lets
+/// the sphere corrector, and then the halved step, run sooner; converged runs are unchanged.
+const STALL_DAMPING: f64 = 1.0 / 128.0;
+const STALL_ITERATIONS: usize = 3;
+
 /// Newton on [R(y) = 0; t . (y - y_p) = 0] with backtracking.
 /// Arc-length constraint of the corrector.
 #[derive(Clone, Copy)]
@@ -1074,12 +1178,15 @@ fn corrector_with(
             Constraint::Parameter => (0..=n).map(|k| if k == n { 1.0 } else { 0.0 }).collect(),
         }
     };
-    let (r, _) = c.eval(&y, false)?;
+    // the first iteration needs the Jacobian at the predictor (unless it already satisfies the tolerance)
+    let full = !matches!(con, Constraint::Parameter);
+    let r = c.trial(&y, full)?;
     let mut ra = aug(&r, &y);
     let mut rn = inf_norm_scaled(&ra, 1.0);
     let mut last_step = 0.0;
     let mut last_damping = 1.0;
     let mut watchdog_used = false;
+    let mut stalled = 0;
     for it in 0..=max_it {
         if rn <= tol {
             return Ok(Ok((y, it, rn)));
@@ -1121,7 +1228,7 @@ fn corrector_with(
             }));
         };
         let mut alpha = 1.0;
-        let mut best: Option<(f64, f64, Vec<f64>, Vec<f64>)> = None;
+        let mut best: Option<Trial> = None;
         let m0 = two_norm_scaled(&ra, 1.0);
         loop {
             let yt: Vec<f64> = y
@@ -1129,14 +1236,19 @@ fn corrector_with(
                 .zip(dy.iter())
                 .map(|(a, d)| a + alpha * d)
                 .collect();
-            let rt = match c.eval(&yt, false) {
-                Ok((r, _)) => aug(&r, &yt),
-                Err(_) => vec![f64::INFINITY],
+            let ev = if alpha == 1.0 {
+                c.trial(&yt, full).map(|r| (r, true))
+            } else {
+                c.eval_near(&yt)
+            };
+            let (rt, exact) = match ev {
+                Ok((r, exact)) => (aug(&r, &yt), exact),
+                Err(_) => (vec![f64::INFINITY], true),
             };
             let mt = two_norm_scaled(&rt, 1.0);
             let mt = if mt.is_finite() { mt } else { f64::INFINITY };
             if best.as_ref().is_none_or(|b| mt < b.1) {
-                best = Some((alpha, mt, yt, rt));
+                best = Some((alpha, mt, yt, rt, exact));
             }
             // Watchdog: accept a full step that increases the merit at most every other iteration.
             // Next to a kink of a piecewise-linear contact law the full step lands on the other side,
@@ -1159,7 +1271,20 @@ fn corrector_with(
             }
             alpha *= 0.5;
         }
-        let (al, bm, yb, rb) = best.expect("one trial");
+        let (al, bm, yb, rb, exact) = best.expect("one trial");
+        // an approximate trial residual is replaced by the exact one (the iteration tests and solves with it)
+        let (bm, rb) = if exact {
+            (bm, rb)
+        } else {
+            match c.trial(&yb, full) {
+                Ok(r) => {
+                    let r = aug(&r, &yb);
+                    let m = two_norm_scaled(&r, 1.0);
+                    (if m.is_finite() { m } else { f64::INFINITY }, r)
+                }
+                Err(_) => (f64::INFINITY, vec![f64::INFINITY]),
+            }
+        };
         let bn = if bm.is_finite() {
             inf_norm_scaled(&rb, 1.0)
         } else {
@@ -1181,6 +1306,16 @@ fn corrector_with(
         rn = bn;
         if last_step < 1e-9 && rn <= 100.0 * tol {
             return Ok(Ok((y, it + 1, rn)));
+        }
+        stalled = if al <= STALL_DAMPING { stalled + 1 } else { 0 };
+        if stalled >= STALL_ITERATIONS {
+            return Ok(Err(NewtonFailure {
+                iterations: it + 1,
+                residual_norm: rn,
+                last_step_norm: last_step,
+                last_damping,
+                reason: "stalled (line search at minimal damping)".into(),
+            }));
         }
     }
     Ok(Err(NewtonFailure {
@@ -1234,6 +1369,8 @@ pub fn refine_maximum(
         ps: settings.from.abs().max(settings.to.abs()).max(1e-300),
         rs: 1.0,
         fd: None,
+        cached: None,
+        near_trials: false,
     };
     let pval = |p: &BranchPoint| match par {
         Parameter::Frequency => p.omega,

@@ -903,9 +903,38 @@ impl HbmProblem {
         lambda: f64,
         derivatives: bool,
     ) -> Evaluation {
+        self.eval_condensed_shifted(fd, x, lambda, derivatives, 0.0)
+    }
+
+    /// The condensed residual at omega = fd.omega + `shift` from the frequency data at fd.omega, to first
+    /// order in the shift: H + shift dH/dw and g_ex + shift dg_ex/dw (the AFT at the shifted omega is
+    /// exact). Needs the derivatives in `fd` (None without them, or in the full formulation). Error
+    /// O(shift^2 |d^2H/dw^2| |F|): for line-search trials of the corrector, whose frequencies differ from
+    /// the last one by a fraction of a corrector step, instead of refactorising every harmonic per trial.
+    pub(crate) fn residual_near(
+        &self,
+        fd: &FrequencyData,
+        x: &[f64],
+        lambda: f64,
+        shift: f64,
+    ) -> Option<Vec<f64>> {
+        (fd.derivatives && self.settings.formulation == Formulation::Condensed).then(|| {
+            self.eval_condensed_shifted(fd, x, lambda, false, shift)
+                .residual
+        })
+    }
+
+    fn eval_condensed_shifted(
+        &self,
+        fd: &FrequencyData,
+        x: &[f64],
+        lambda: f64,
+        derivatives: bool,
+        shift: f64,
+    ) -> Evaluation {
         let (ne, h) = (self.elements.len(), self.settings.harmonics);
         let nco = 2 * h + 1;
-        let omega = fd.omega;
+        let omega = fd.omega + shift;
         let afts: Vec<ElementAft> = (0..ne)
             .map(|e| {
                 let g: Vec<f64> = (0..nco).map(|b| x[b * ne + e]).collect();
@@ -916,7 +945,8 @@ impl HbmProblem {
         let mut r = x.to_vec();
         let mut dw = vec![0.0; nx];
         let mut dl = vec![0.0; nx];
-        let with_d = derivatives && fd.derivatives;
+        // dH F is needed for the omega derivative and for a shifted residual
+        let with_d = (derivatives || shift != 0.0) && fd.derivatives;
         let nc = self.n_free();
         let (mut fk, mut dfk) = (vec![czero(); ne], vec![czero(); ne]);
         let mut dhf = vec![czero(); ne];
@@ -965,8 +995,9 @@ impl HbmProblem {
                 }
             }
             for i in 0..ne {
-                let gx = fd.gex[k][i] * lk;
                 let dgx = if with_d { fd.dgex[k][i] * lk } else { czero() };
+                let dhf = if with_d { dhf[i] } else { czero() };
+                let mut gx = fd.gex[k][i] * lk;
                 let mut hf = czero();
                 let mut hdf = czero();
                 for j in 0..ne {
@@ -975,7 +1006,10 @@ impl HbmProblem {
                         hdf += fd.h[k][(i, j)] * dfk[j];
                     }
                 }
-                let dhf = if with_d { dhf[i] } else { czero() };
+                if shift != 0.0 {
+                    gx += dgx * shift;
+                    hf += dhf * shift;
+                }
                 if k == 0 {
                     r[i] += -gx.re + hf.re;
                     dw[i] = -dgx.re + dhf.re + hdf.re;

@@ -18,6 +18,7 @@ pub(crate) enum Part {
 
 thread_local! {
     static NANOS: Cell<[u64; 5]> = const { Cell::new([0; 5]) };
+    static CALLS: Cell<[u64; 5]> = const { Cell::new([0; 5]) };
 }
 
 /// Adds the time from its creation to its drop to one part.
@@ -35,6 +36,11 @@ impl Drop for Timer {
         NANOS.with(|c| {
             let mut v = c.get();
             v[self.0 as usize] += dt;
+            c.set(v);
+        });
+        CALLS.with(|c| {
+            let mut v = c.get();
+            v[self.0 as usize] += 1;
             c.set(v);
         });
     }
@@ -56,16 +62,22 @@ pub struct Timings {
     pub output_s: f64,
     /// Whole continuation.
     pub total_s: f64,
+    /// Timed calls per part (AFT, frequency data, linear solves, stability, output): a load-independent
+    /// measure of the work (each frequency-data call factorises every harmonic; a derivative completion
+    /// counts as a call too).
+    #[serde(default)]
+    pub calls: [u64; 5],
 }
 
-pub(crate) fn snapshot() -> [u64; 5] {
-    NANOS.with(|c| c.get())
+pub(crate) fn snapshot() -> ([u64; 5], [u64; 5]) {
+    (NANOS.with(|c| c.get()), CALLS.with(|c| c.get()))
 }
 
 impl Timings {
     /// Times accumulated on this thread since `start` (a [`snapshot`]).
-    pub(crate) fn since(start: [u64; 5], total_s: f64) -> Self {
-        let now = snapshot();
+    pub(crate) fn since(start: ([u64; 5], [u64; 5]), total_s: f64) -> Self {
+        let (now, calls) = snapshot();
+        let (start, calls0) = start;
         let d = |i: usize| (now[i] - start[i]) as f64 * 1e-9;
         Timings {
             aft_s: d(0),
@@ -74,6 +86,7 @@ impl Timings {
             stability_s: d(3),
             output_s: d(4),
             total_s,
+            calls: std::array::from_fn(|i| calls[i] - calls0[i]),
         }
     }
 }
