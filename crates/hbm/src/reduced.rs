@@ -115,6 +115,29 @@ pub struct ReducedModel {
     /// T^T W_c, r x n_elements.
     w_r: Mat<f64>,
     info: BasisInfo,
+    /// K, M, D on the full pattern and T^T M T, T^T D T (K's projection is `k_r`), if the model has a
+    /// mass/damping split.
+    split: Option<Split>,
+}
+
+/// See [`ReducedModel::split`].
+struct Split {
+    k: Vec<f64>,
+    m: Vec<f64>,
+    d: Vec<f64>,
+    m_r: Mat<f64>,
+    d_r: Mat<f64>,
+}
+
+/// True if the values `z` of Z_k(omega) on the pattern are K - (k w)^2 M + i k w D (to round-off), so that
+/// the projected Z_k is the combination of the projected K, M, D.
+fn is_kmd(z: &[C64], s: &Split, kw: f64) -> bool {
+    z.iter()
+        .zip(s.k.iter().zip(s.m.iter().zip(&s.d)))
+        .all(|(z, (k, (m, d)))| {
+            let tol = 1e-13 * (k.abs() + kw * kw * m.abs() + kw * d.abs());
+            (z.re - (k - kw * kw * m)).abs() <= tol && (z.im - kw * d).abs() <= tol
+        })
 }
 
 fn cc_real(solver: &LinearSolver, full: &[f64]) -> Vec<f64> {
@@ -242,6 +265,29 @@ impl ReducedModel {
         omega_max: f64,
         settings: &ReductionSettings,
     ) -> Result<Self, HbmError> {
+        let mut model = Self::build(problem, omega_ref, omega_max, settings)?;
+        let lin = problem.linear();
+        let solver = problem.linear_solver();
+        if let Some((m, d)) = lin.mass_damping_at(1, omega_ref) {
+            let mut z0 = vec![C64::new(0.0, 0.0); lin.pattern().row_idx().len()];
+            lin.values(0, omega_ref, &mut z0);
+            model.split = Some(Split {
+                k: z0.iter().map(|z| z.re).collect(),
+                m_r: model.project_real(solver, &m),
+                d_r: model.project_real(solver, &d),
+                m,
+                d,
+            });
+        }
+        Ok(model)
+    }
+
+    fn build(
+        problem: &HbmProblem,
+        omega_ref: f64,
+        omega_max: f64,
+        settings: &ReductionSettings,
+    ) -> Result<Self, HbmError> {
         let lin = problem.linear();
         let solver = problem.linear_solver();
         let nc = problem.n_free();
@@ -281,6 +327,7 @@ impl ReducedModel {
                 basis: None,
                 k_r,
                 w_r: wc,
+                split: None,
                 info: BasisInfo {
                     free_dofs: nc,
                     size: nc,
@@ -383,6 +430,7 @@ impl ReducedModel {
             basis: Some(t),
             k_r,
             w_r,
+            split: None,
             info: BasisInfo {
                 free_dofs: nc,
                 size: r,
@@ -444,14 +492,31 @@ impl ReducedModel {
         let mut last: Option<(Vec<f64>, Vec<f64>)> = None;
         for k in 0..=h {
             lin.values(k, omega, &mut zbuf);
-            zk.push(self.project_complex(solver, &zbuf));
             let Some(md) = lin.mass_damping_at(k, omega) else {
                 return Err(HbmError::input(
                     "stability",
                     "the linear part provides no mass/damping split (LinearPart::mass_damping_at) for Hill's method",
                 ));
             };
-            if last.as_ref() == Some(&md) {
+            let kw = k as f64 * omega;
+            // A constant K, M, D (checked on the values, O(nnz)): the projection is the combination of the
+            // projected matrices. Projecting Z_k costs 2 n_c r^2 per part and harmonic (the 1000-DOF chain,
+            // r = 52, H = 15: ~170 Mflop per point).
+            if let Some(sp) = self
+                .split
+                .as_ref()
+                .filter(|sp| md.0 == sp.m && md.1 == sp.d && is_kmd(&zbuf, sp, kw))
+            {
+                let zr =
+                    Mat::<f64>::from_fn(r, r, |i, j| self.k_r[(i, j)] - kw * kw * sp.m_r[(i, j)]);
+                let zi = Mat::<f64>::from_fn(r, r, |i, j| kw * sp.d_r[(i, j)]);
+                zk.push((zr, zi));
+                mk.push(sp.m_r.clone());
+                dk.push(sp.d_r.clone());
+                continue;
+            }
+            zk.push(self.project_complex(solver, &zbuf));
+            if last.as_ref() == Some(&md) && k > 0 {
                 mk.push(mk[k - 1].clone());
                 dk.push(dk[k - 1].clone());
             } else {
@@ -520,21 +585,36 @@ impl ReducedModel {
                 }
             }
         };
-        // G(s) = blockdiag_e(dF_e/dG + s dF_e/dG'), contact-index layout
-        let gmat = |s: f64| -> Mat<f64> {
-            let mut g = Mat::<f64>::zeros(nq, nq);
-            for (e, a) in afts.iter().enumerate() {
-                for rb in 0..nco {
-                    for cb in 0..nco {
-                        let mut v = a.jac[rb * nco + cb];
-                        if velocity[e] {
-                            v += s * a.jac_velocity[rb * nco + cb];
-                        }
-                        g[(ci(rb, e), ci(cb, e))] = v;
+        // G(s) = blockdiag_e(dF_e/dG + s dF_e/dG'): one dense (2H+1)^2 block per element (row-major); in the
+        // contact-index layout it couples only (b, e) with (b', e), so products with it cost n_e (2H+1)^2
+        // per vector instead of (n_e (2H+1))^2.
+        let gmat = |s: f64| -> Vec<Vec<f64>> {
+            afts.iter()
+                .enumerate()
+                .map(|(e, a)| {
+                    if velocity[e] {
+                        a.jac
+                            .iter()
+                            .zip(&a.jac_velocity)
+                            .map(|(g, gv)| g + s * gv)
+                            .collect()
+                    } else {
+                        a.jac.clone()
                     }
+                })
+                .collect()
+        };
+        // y = G t in the contact-index layout
+        let apply_g = |g: &[Vec<f64>], t: &[f64], y: &mut [f64]| {
+            let mut te = vec![0.0; nco];
+            for (e, ge) in g.iter().enumerate() {
+                for (cb, x) in te.iter_mut().enumerate() {
+                    *x = t[ci(cb, e)];
+                }
+                for (rb, row) in ge.chunks_exact(nco).enumerate() {
+                    y[ci(rb, e)] = dot(row, &te);
                 }
             }
-            g
         };
         // Factor Q(s) = L(s) + W~ G(s) W~^T by Woodbury: LU of every L_k(s) and of C = I + G S,
         // S = W~^T L^-1 W~ (block diagonal per harmonic); s = 0 unless singular (an exact fold).
@@ -543,7 +623,7 @@ impl ReducedModel {
             l: Vec<SmallLu<f64>>,
             /// L_k^-1 W_k (s_k x ne nb_k) per harmonic
             lw: Vec<Mat<f64>>,
-            g: Mat<f64>,
+            g: Vec<Vec<f64>>,
             c: SmallLu<f64>,
         }
         let pivots_ok = |lu: &SmallLu<f64>, tol: f64| {
@@ -611,12 +691,16 @@ impl ReducedModel {
                     }
                 }
             }
-            let gs = &g * &sm;
+            // C = I + G S, column by column (column-major for the LU)
             let mut cm = vec![0.0; nq * nq];
+            let mut scol = vec![0.0; nq];
             for b in 0..nq {
-                for a in 0..nq {
-                    cm[b * nq + a] = gs[(a, b)] + if a == b { 1.0 } else { 0.0 };
+                for (a, x) in scol.iter_mut().enumerate() {
+                    *x = sm[(a, b)];
                 }
+                let col = &mut cm[b * nq..(b + 1) * nq];
+                apply_g(&g, &scol, col);
+                col[b] += 1.0;
             }
             let c = SmallLu::new(nq, cm);
             if !pivots_ok(&c, 1e-13) {
@@ -641,25 +725,45 @@ impl ReducedModel {
         let shift = fac.shift;
         let dim = 2 * nr;
         // y = Ct v (linear blocks plus the contact velocity terms) and Mt v
+        // (column by column: contiguous in the column-major blocks)
         let apply_blocks = |blks: &[Mat<f64>], v: &[f64], out: &mut [f64]| {
             for k in 0..=h {
                 let (o, sk) = (off(k), size(k));
-                for a in 0..sk {
-                    out[o + a] = (0..sk).map(|c| blks[k][(a, c)] * v[o + c]).sum();
+                let out = &mut out[o..o + sk];
+                out.fill(0.0);
+                for c in 0..sk {
+                    let vc = v[o + c];
+                    for (x, b) in out.iter_mut().zip(blks[k].col_as_slice(c)) {
+                        *x += b * vc;
+                    }
                 }
             }
         };
+        // work vectors of the operator, allocated once per point
+        let scratch = std::cell::RefCell::new((
+            vec![0.0; nr],
+            vec![0.0; nr],
+            vec![0.0; nr],
+            vec![0.0; nr],
+            vec![0.0; nq],
+            vec![0.0; nq],
+        ));
         let op = |v: &[f64], out: &mut [f64]| {
             let (v1, v2) = v.split_at(nr);
-            let mut cv = vec![0.0; nr];
-            let mut mv1 = vec![0.0; nr];
-            let mut mv2 = vec![0.0; nr];
-            apply_blocks(&cblk, v1, &mut cv);
-            apply_blocks(&mblk, v1, &mut mv1);
-            apply_blocks(&mblk, v2, &mut mv2);
+            let sc = &mut *scratch.borrow_mut();
+            let (cv, mv1, mv2, zs, t, y) = (
+                &mut sc.0[..],
+                &mut sc.1[..],
+                &mut sc.2[..],
+                &mut sc.3[..],
+                &mut sc.4[..],
+                &mut sc.5[..],
+            );
+            apply_blocks(&cblk, v1, cv);
+            apply_blocks(&mblk, v1, mv1);
+            apply_blocks(&mblk, v2, mv2);
             if velocity.iter().any(|&x| x) {
-                let mut t = vec![0.0; nq];
-                wt(v1, &mut t);
+                wt(v1, t);
                 for (e, a) in afts.iter().enumerate() {
                     if !velocity[e] {
                         continue;
@@ -675,22 +779,16 @@ impl ReducedModel {
                 }
             }
             // rhs = -Mt v2 - (Ct + s Mt) v1; x1 = Q(s)^-1 rhs (Woodbury)
-            let mut zs = vec![0.0; nr];
             for a in 0..nr {
                 zs[a] = -mv2[a] - cv[a] - shift * mv1[a];
             }
-            let mut work = vec![0.0; 2 * r];
             for k in 0..=h {
                 let (o, sk) = (off(k), size(k));
-                fac.l[k].solve_column(&mut zs[o..o + sk], &mut work[..sk]);
+                fac.l[k].solve_in_place(&mut zs[o..o + sk]);
             }
-            let mut t = vec![0.0; nq];
-            wt(&zs, &mut t);
-            let mut y: Vec<f64> = (0..nq)
-                .map(|i| (0..nq).map(|c| fac.g[(i, c)] * t[c]).sum::<f64>())
-                .collect();
-            let mut wq = vec![0.0; nq];
-            fac.c.solve_column(&mut y, &mut wq);
+            wt(zs, t);
+            apply_g(&fac.g, t, y);
+            fac.c.solve_in_place(y);
             for k in 0..=h {
                 let (o, sk) = (off(k), size(k));
                 let b0 = if k == 0 { 0 } else { 2 * k - 1 };
@@ -745,6 +843,23 @@ impl ReducedModel {
             m = dim.min(m + m / 2);
         }
     }
+}
+
+/// Dot product with four partial sums: a single running sum waits for every addition (latency-bound),
+/// which made the Arnoldi orthogonalisation the largest part of a small model's stability.
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
+    let mut acc = [0.0f64; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for l in 0..4 {
+            acc[l] += x[l] * y[l];
+        }
+    }
+    let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
 /// Largest first-order size 2 r (2H+1) of the reduced Hill pencil solved densely when Arnoldi finds no
@@ -876,18 +991,18 @@ impl Arnoldi {
         while self.h.len() < m && !self.exhausted {
             let jj = self.h.len();
             op(&self.v[jj], &mut w);
-            let wn0 = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let wn0 = dot(&w, &w).sqrt();
             let mut hc = vec![0.0; jj + 2];
             for _ in 0..2 {
                 for (i, vi) in self.v.iter().enumerate() {
-                    let d: f64 = vi.iter().zip(w.iter()).map(|(a, b)| a * b).sum();
+                    let d = dot(vi, &w);
                     hc[i] += d;
                     for (x, a) in w.iter_mut().zip(vi.iter()) {
                         *x -= d * a;
                     }
                 }
             }
-            let wn = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+            let wn = dot(&w, &w).sqrt();
             hc[jj + 1] = wn;
             self.h.push(hc);
             if wn <= 1e-13 * wn0.max(1e-300) || self.v.len() == self.dim {
