@@ -16,8 +16,9 @@ fn breakdown(b: &Branch, io_s: f64) -> String {
     let rest =
         t.total_s - t.aft_s - t.frequency_data_s - t.linear_solve_s - t.stability_s - t.output_s;
     format!(
-        "      AFT {:.3} s, frequency data {:.3} s, linear solves {:.3} s, stability {:.3} s, output {:.3} s, rest {:.3} s, I/O {:.3} s",
-        t.aft_s, t.frequency_data_s, t.linear_solve_s, t.stability_s, t.output_s, rest, io_s
+        "      AFT {:.3} s, frequency data {:.3} s, linear solves {:.3} s, stability {:.3} s, output {:.3} s, rest {:.3} s, I/O {:.3} s; calls: AFT {}, frequency data {}, linear solves {}",
+        t.aft_s, t.frequency_data_s, t.linear_solve_s, t.stability_s, t.output_s, rest, io_s,
+        t.calls[0], t.calls[1], t.calls[2]
     )
 }
 
@@ -261,12 +262,14 @@ fn main() {
                 per_point[slot] = (b.wall_time_s - cold) / (b.points.len() - 1) as f64;
                 if stab {
                     println!(
-                        "      continuation, {} points: {:.1} ms/point without stability, {:.1} ms/point with (stability {:.1} ms/point incl. basis, frequency data {:.1} ms/point)",
+                        "      continuation, {} points: {:.1} ms/point without stability, {:.1} ms/point with (stability {:.1} ms/point incl. basis, frequency data {:.1} ms/point, {:.1} frequency-data calls/point, linear solves {:.1} ms/point)",
                         b.points.len(),
                         1e3 * per_point[0],
                         1e3 * per_point[1],
                         1e3 * t.stability_s / b.points.len() as f64,
-                        1e3 * t.frequency_data_s / b.points.len() as f64
+                        1e3 * t.frequency_data_s / b.points.len() as f64,
+                        t.calls[1] as f64 / b.points.len() as f64,
+                        1e3 * t.linear_solve_s / b.points.len() as f64
                     );
                 }
             }
