@@ -17,6 +17,9 @@ thread_local! {
     static FFT_WORK: RefCell<(Vec<C64>, Vec<C64>)> = const { RefCell::new((Vec::new(), Vec::new())) };
 }
 
+/// Orders 2H up to which [`FourierBasis::product_matrix_low`] tabulates the spectrum on the stack.
+const MAX_TABLE: usize = 128;
+
 /// Fourier basis with cached FFT plans.
 #[derive(Clone)]
 pub struct FourierBasis {
@@ -305,34 +308,55 @@ impl FourierBasis {
     /// ([`Self::spectrum_low`] with kmax = 2H), using S_{-m} = conj S_m.
     pub fn product_matrix_low(&self, s: &[C64], out: &mut [f64]) {
         let h = self.harmonics;
+        // a_m = Re S_m (even in m), b_m = -Im S_m (odd), tabulated for m = -2H..2H at index m + 2H
+        let (mut ta, mut tb) = ([0.0f64; 2 * MAX_TABLE + 1], [0.0f64; 2 * MAX_TABLE + 1]);
+        if 2 * h > MAX_TABLE {
+            let (mut va, mut vb) = (vec![0.0; 4 * h + 1], vec![0.0; 4 * h + 1]);
+            Self::fill_tables(s, h, &mut va, &mut vb);
+            return self.product_matrix_tables(&va, &vb, out);
+        }
+        Self::fill_tables(s, h, &mut ta[..4 * h + 1], &mut tb[..4 * h + 1]);
+        self.product_matrix_tables(&ta[..4 * h + 1], &tb[..4 * h + 1], out)
+    }
+
+    fn fill_tables(s: &[C64], h: usize, ta: &mut [f64], tb: &mut [f64]) {
+        let z = 2 * h;
+        for m in 0..=z {
+            ta[z + m] = s[m].re;
+            ta[z - m] = s[m].re;
+            tb[z + m] = -s[m].im;
+            tb[z - m] = s[m].im;
+        }
+    }
+
+    fn product_matrix_tables(&self, ta: &[f64], tb: &[f64], out: &mut [f64]) {
+        let h = self.harmonics;
         let nc = self.n_coef();
-        let a = |m: isize| s[m.unsigned_abs()].re;
-        // b_m = -Im S_m, odd in m
-        let b = |m: isize| {
-            if m >= 0 {
-                -s[m as usize].im
-            } else {
-                s[m.unsigned_abs()].im
-            }
-        };
-        out[0] = a(0);
+        let z = 2 * h;
+        let a = |m: usize| ta[m];
+        let b = |m: usize| tb[m];
+        // indices are m + 2H
+        out[0] = a(z);
         for l in 1..=h {
-            let li = l as isize;
-            out[2 * l - 1] = a(li);
-            out[2 * l] = b(li);
+            out[2 * l - 1] = a(z + l);
+            out[2 * l] = b(z + l);
         }
         for k in 1..=h {
-            let ki = k as isize;
             let rc = (2 * k - 1) * nc;
             let rs = (2 * k) * nc;
-            out[rc] = 2.0 * a(ki);
-            out[rs] = 2.0 * b(ki);
+            out[rc] = 2.0 * a(z + k);
+            out[rs] = 2.0 * b(z + k);
+            let (rowc, rows) = {
+                let (lo, hi) = out.split_at_mut(rs);
+                (&mut lo[rc..rc + nc], &mut hi[..nc])
+            };
             for l in 1..=h {
-                let li = l as isize;
-                out[rc + 2 * l - 1] = a(ki - li) + a(ki + li);
-                out[rc + 2 * l] = b(li + ki) + b(li - ki);
-                out[rs + 2 * l - 1] = b(ki + li) + b(ki - li);
-                out[rs + 2 * l] = a(ki - li) - a(ki + li);
+                let (dif, sum) = (z + k - l, z + k + l);
+                let ldif = z + l - k;
+                rowc[2 * l - 1] = a(dif) + a(sum);
+                rowc[2 * l] = b(sum) + b(ldif);
+                rows[2 * l - 1] = b(sum) + b(dif);
+                rows[2 * l] = a(dif) - a(sum);
             }
         }
     }
