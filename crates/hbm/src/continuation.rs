@@ -513,7 +513,7 @@ impl Continuer<'_> {
         let (xs, rs) = (self.xs, self.rs);
         let problem = self.problem;
         let fd = self.fd_with(omega, false)?;
-        let ev = problem.eval(fd, &x, lambda, true);
+        let ev = problem.eval_fixed_frequency(fd, &x, lambda, true);
         let r: Vec<f64> = ev.residual.iter().map(|v| v / rs).collect();
         let j = ev.jacobian.expect("requested");
         let a = Mat::<f64>::from_fn(n, n, |i, k| j[(i, k)] * xs / rs);

@@ -903,7 +903,7 @@ impl HbmProblem {
         lambda: f64,
         derivatives: bool,
     ) -> Evaluation {
-        self.eval_condensed_shifted(fd, x, lambda, derivatives, 0.0)
+        self.eval_condensed_shifted(fd, x, lambda, derivatives, 0.0, true)
     }
 
     /// The condensed residual at omega = fd.omega + `shift` from the frequency data at fd.omega, to first
@@ -919,11 +919,14 @@ impl HbmProblem {
         shift: f64,
     ) -> Option<Vec<f64>> {
         (fd.derivatives && self.settings.formulation == Formulation::Condensed).then(|| {
-            self.eval_condensed_shifted(fd, x, lambda, false, shift)
+            self.eval_condensed_shifted(fd, x, lambda, false, shift, false)
                 .residual
         })
     }
 
+    /// `d_omega`: with `derivatives`, also the omega derivative (only the continuation's plane and sphere
+    /// correctors and tangents use it; Newton at fixed frequency does not, and for a complex-symmetric Z it
+    /// costs three matrix-vector products per harmonic).
     fn eval_condensed_shifted(
         &self,
         fd: &FrequencyData,
@@ -931,6 +934,7 @@ impl HbmProblem {
         lambda: f64,
         derivatives: bool,
         shift: f64,
+        d_omega: bool,
     ) -> Evaluation {
         let (ne, h) = (self.elements.len(), self.settings.harmonics);
         let nco = 2 * h + 1;
@@ -946,7 +950,7 @@ impl HbmProblem {
         let mut dw = vec![0.0; nx];
         let mut dl = vec![0.0; nx];
         // dH F is needed for the omega derivative and for a shifted residual
-        let with_d = (derivatives || shift != 0.0) && fd.derivatives;
+        let with_d = ((derivatives && d_omega) || shift != 0.0) && fd.derivatives;
         let nc = self.n_free();
         let (mut fk, mut dfk) = (vec![czero(); ne], vec![czero(); ne]);
         let mut dhf = vec![czero(); ne];
@@ -1227,6 +1231,22 @@ impl HbmProblem {
             jacobian: Some(jac),
             d_omega: Some(dw),
             d_lambda: Some(dl),
+        }
+    }
+
+    /// As [`Self::eval`] with the Jacobian but without the omega derivative (Newton at fixed frequency).
+    pub(crate) fn eval_fixed_frequency(
+        &self,
+        fd: &mut FrequencyData,
+        x: &[f64],
+        lambda: f64,
+        derivatives: bool,
+    ) -> Evaluation {
+        match self.settings.formulation {
+            Formulation::Condensed => {
+                self.eval_condensed_shifted(fd, x, lambda, derivatives, 0.0, false)
+            }
+            Formulation::Full => self.eval_full(fd, x, lambda, derivatives),
         }
     }
 
@@ -1535,7 +1555,7 @@ impl HbmProblem {
         let outcome = {
             let mut res =
                 |x: &[f64], jac: bool| -> Result<(Vec<f64>, Option<Mat<f64>>), HbmError> {
-                    let ev = self.eval(fd, x, lambda, jac);
+                    let ev = self.eval_fixed_frequency(fd, x, lambda, jac);
                     Ok((ev.residual, ev.jacobian))
                 };
             newton::solve(&mut res, &x0, &vec![xs; nx], rs, &self.settings.newton)?
