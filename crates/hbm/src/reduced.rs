@@ -20,7 +20,7 @@
 //! is factorised by Woodbury: an LU of every harmonic block of L and one of I + G W~^T L^-1 W~, size
 //! n_e (2H+1). The selection by smallest |Im| is the dense method's (not Lazarus & Thomas' eigenvector
 //! weights), so that the fast and the dense verdicts can be compared one to one.
-//! Arnoldi (full re-orthogonalisation) converges to the eigenvalues nearest s first; those within the
+//! Arnoldi (re-orthogonalised by the DGKS criterion) converges to the eigenvalues nearest s first; those within the
 //! converged radius R that lie in the fundamental strip |Im| <= w/2 are the Floquet exponents (one per
 //! family lambda + i k w, selected by |Im| as in the dense method). The Krylov space grows until 2r
 //! exponents are found or R >= w: an unstable exponent is missed only if |lambda| > R, i.e. with
@@ -739,6 +739,25 @@ impl ReducedModel {
                 }
             }
         };
+        // Mt v: Mt is blockdiag(M_k) per harmonic block (cosine and sine rows alike), so the r x r blocks
+        // are applied alone instead of the zero-padded 2r x 2r ones
+        let apply_mass = |v: &[f64], out: &mut [f64]| {
+            for k in 0..=h {
+                let o = off(k);
+                for b in 0..size(k) / r {
+                    let (vb, ob) = (
+                        &v[o + b * r..o + (b + 1) * r],
+                        &mut out[o + b * r..o + (b + 1) * r],
+                    );
+                    ob.fill(0.0);
+                    for (c, &vc) in vb.iter().enumerate() {
+                        for (x, mm) in ob.iter_mut().zip(mk[k].col_as_slice(c)) {
+                            *x += mm * vc;
+                        }
+                    }
+                }
+            }
+        };
         // work vectors of the operator, allocated once per point
         let scratch = std::cell::RefCell::new((
             vec![0.0; nr],
@@ -760,8 +779,11 @@ impl ReducedModel {
                 &mut sc.5[..],
             );
             apply_blocks(&cblk, v1, cv);
-            apply_blocks(&mblk, v1, mv1);
-            apply_blocks(&mblk, v2, mv2);
+            // Mt v1 is needed only with a shift (s = 0 unless J is singular)
+            if shift != 0.0 {
+                apply_mass(v1, mv1);
+            }
+            apply_mass(v2, mv2);
             if velocity.iter().any(|&x| x) {
                 wt(v1, t);
                 for (e, a) in afts.iter().enumerate() {
@@ -950,7 +972,7 @@ fn dense_exponents(
 /// Selected exponents (Re, Im), the converged radius, and how many lie in the strip.
 type RitzSelection = (Vec<(f64, f64)>, f64, usize);
 
-/// Arnoldi factorisation A V_m = V_{m+1} H_m with full (twice iterated Gram-Schmidt) re-orthogonalisation.
+/// Arnoldi factorisation A V_m = V_{m+1} H_m, Gram-Schmidt with a second pass when the DGKS criterion asks.
 struct Arnoldi {
     dim: usize,
     v: Vec<Vec<f64>>,
@@ -993,6 +1015,12 @@ impl Arnoldi {
             op(&self.v[jj], &mut w);
             let wn0 = dot(&w, &w).sqrt();
             let mut hc = vec![0.0; jj + 2];
+            // Gram-Schmidt, repeated only when the first pass cancelled more than 1 - 1/sqrt(2) of the norm
+            // (the DGKS criterion of Daniel, Gragg, Kaufman & Stewart 1976, as in ARPACK): each pass streams
+            // the whole Krylov basis from memory (the chain: 124 vectors of 3224), which bounded the cost
+            // of a point.
+            let mut before = wn0;
+            let mut wn = wn0;
             for _ in 0..2 {
                 for (i, vi) in self.v.iter().enumerate() {
                     let d = dot(vi, &w);
@@ -1001,8 +1029,12 @@ impl Arnoldi {
                         *x -= d * a;
                     }
                 }
+                wn = dot(&w, &w).sqrt();
+                if wn > std::f64::consts::FRAC_1_SQRT_2 * before {
+                    break;
+                }
+                before = wn;
             }
-            let wn = dot(&w, &w).sqrt();
             hc[jj + 1] = wn;
             self.h.push(hc);
             if wn <= 1e-13 * wn0.max(1e-300) || self.v.len() == self.dim {
