@@ -1029,9 +1029,10 @@ type Trial = (f64, f64, Vec<f64>, Vec<f64>, bool);
 /// damping of at most this. The Newton direction is then no descent direction of the merit: the iterate
 /// sits at a kink of the exact-penalty residual, on the wrong piece for the local linearisation, and the
 /// iteration creeps at the minimal damping until `max_corrector_iterations` (observed on the NLvib
-/// unilateral example and the 1000-DOF chain: no corrector run with two such iterations in a row ever
-/// converged; such failed runs were ~90 % of all AFT evaluations of those branches). Giving up early lets
-/// the sphere corrector, and then the halved step, run sooner; converged runs are unchanged.
+/// unilateral example, its contact variant and the 1000-DOF chain: no corrector run with three such
+/// iterations in a row converged, one of the contact variant converged after two; the failed runs were
+/// ~90 % of all AFT evaluations of the NLvib branch). Giving up early lets the sphere corrector, and then
+/// the halved step, run sooner; the runs that converged on those branches are unchanged.
 const STALL_DAMPING: f64 = 1.0 / 128.0;
 const STALL_ITERATIONS: usize = 3;
 
