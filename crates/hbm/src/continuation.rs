@@ -577,9 +577,16 @@ pub fn continue_branch_from(
         cached: None,
         near_trials: false,
     };
+    // The first-order shift needs Z and the excitation smooth in omega: constant M, D, K (Z quadratic in
+    // omega) and a fixed excitation. Tabulated hydrodynamics (interpolated between grid frequencies, dZ/dw
+    // jumping there) and a wave load evaluated per frequency take exact trials: with shifted ones the
+    // coupled ship-cargo sweep of the base case turned back at 0.33 rad/s.
     c.near_trials = par == Parameter::Frequency
         && problem.settings().formulation == Formulation::Condensed
-        && problem.n_free() > crate::linear::DENSE_LIMIT;
+        && problem.n_free() > crate::linear::DENSE_LIMIT
+        && !problem.varying_excitation()
+        && problem.linear().mass_values().is_some()
+        && problem.linear().damping_values().is_some();
     let (omega0, lambda0) = c.omega_lambda(settings.from);
     // First point: fixed-parameter Newton from the linear response.
     // (with the amplitude homotopy of HbmProblem::solve if Newton from the linear response fails)
