@@ -343,6 +343,22 @@ struct Continuer<'a> {
     ps: f64,
     rs: f64,
     fd: Option<FrequencyData>,
+    /// The last evaluation with a Jacobian that has not been used yet (see [`Continuer::trial`]).
+    cached: Option<Cached>,
+    /// Line-search trials at a new frequency take the residual from the frequency data in hand, shifted
+    /// to first order ([`HbmProblem::residual_near`]), instead of refactorising every harmonic. Used where
+    /// that refactorisation is what a trial costs: frequency continuation of the condensed form with Z^cc
+    /// beyond the dense limit (the 1000-DOF chain: ~8 ms per refactorisation against ~0.1 ms for the AFT of
+    /// a trial). Below it the exact trials cost less than the AFT itself and are kept.
+    near_trials: bool,
+}
+
+/// A scaled residual and Jacobian at scaled y: `a` is [J_u, J_p] (n x (n+1)) if `full`, else J_u.
+struct Cached {
+    y: Vec<f64>,
+    r: Vec<f64>,
+    a: Mat<f64>,
+    full: bool,
 }
 
 impl<'a> Continuer<'a> {
@@ -360,9 +376,13 @@ impl<'a> Continuer<'a> {
     /// Frequency data at omega, with the omega derivatives only if asked for (a residual-only trial
     /// point of the line search does not need them; they are added when the point is accepted).
     fn fd_with(&mut self, omega: f64, derivatives: bool) -> Result<&mut FrequencyData, HbmError> {
-        let stale = self.fd.as_ref().is_none_or(|f| f.omega != omega);
-        if stale {
-            self.fd = Some(self.problem.frequency_data_with(omega, derivatives)?);
+        match &mut self.fd {
+            // refilled in place: one set of buffers per branch
+            Some(f) if f.omega != omega => {
+                self.problem.refresh_frequency_data(f, omega, derivatives)?
+            }
+            Some(_) => {}
+            None => self.fd = Some(self.problem.frequency_data_with(omega, derivatives)?),
         }
         let fd = self.fd.as_mut().expect("just set");
         if derivatives {
@@ -373,6 +393,62 @@ impl<'a> Continuer<'a> {
 
     /// Scaled residual, Jacobian [J_u, J_s] (n x (n+1)) at scaled y = [x/xs; p/ps].
     fn eval(&mut self, y: &[f64], jac: bool) -> Result<(Vec<f64>, Option<Mat<f64>>), HbmError> {
+        if let Some(c) = self.cached.as_ref().filter(|c| c.y == y) {
+            if !jac {
+                return Ok((c.r.clone(), None));
+            }
+            if c.full {
+                let c = self.cached.take().expect("checked");
+                return Ok((c.r, Some(c.a)));
+            }
+        }
+        self.eval_uncached(y, jac)
+    }
+
+    /// A line-search trial at scaled y that is likely to become the next iterate (the full step): the
+    /// residual, with the Jacobian the next iteration (or the tangent at a converged point) needs computed
+    /// now and kept, so that the AFT and assembly at y run once. `full`: [J_u, J_p] for the plane and
+    /// sphere correctors, else J_u alone (fixed parameter).
+    fn trial(&mut self, y: &[f64], full: bool) -> Result<Vec<f64>, HbmError> {
+        let (r, a) = if full {
+            let (r, a) = self.eval_uncached(y, true)?;
+            (r, a.expect("requested"))
+        } else {
+            self.eval_x_uncached(y)?
+        };
+        self.cached = Some(Cached {
+            y: y.to_vec(),
+            r: r.clone(),
+            a,
+            full,
+        });
+        Ok(r)
+    }
+
+    /// Scaled residual for a line-search trial at scaled y, and whether it is exact (see `near_trials`).
+    fn eval_near(&mut self, y: &[f64]) -> Result<(Vec<f64>, bool), HbmError> {
+        if self.near_trials {
+            let n = y.len() - 1;
+            let (omega, lambda) = self.omega_lambda(y[n] * self.ps);
+            if let Some(fd) = self
+                .fd
+                .as_ref()
+                .filter(|f| f.omega.is_finite() && f.omega != omega)
+            {
+                let x: Vec<f64> = y[..n].iter().map(|v| v * self.xs).collect();
+                if let Some(r) = self.problem.residual_near(fd, &x, lambda, omega - fd.omega) {
+                    return Ok((r.iter().map(|v| v / self.rs).collect(), false));
+                }
+            }
+        }
+        Ok((self.eval(y, false)?.0, true))
+    }
+
+    fn eval_uncached(
+        &mut self,
+        y: &[f64],
+        jac: bool,
+    ) -> Result<(Vec<f64>, Option<Mat<f64>>), HbmError> {
         let n = y.len() - 1;
         let p = y[n] * self.ps;
         let x: Vec<f64> = y[..n].iter().map(|v| v * self.xs).collect();
@@ -416,6 +492,20 @@ impl Continuer<'_> {
     /// Scaled residual and Jacobian J_u (n x n) at scaled y with the parameter held fixed: the frequency
     /// data of y's parameter without their omega derivatives (a fixed-parameter corrector never needs them).
     fn eval_x(&mut self, y: &[f64]) -> Result<(Vec<f64>, Mat<f64>), HbmError> {
+        if self.cached.as_ref().is_some_and(|c| c.y == y) {
+            let n = y.len() - 1;
+            let c = self.cached.take().expect("checked");
+            let a = if c.full {
+                Mat::<f64>::from_fn(n, n, |i, k| c.a[(i, k)])
+            } else {
+                c.a
+            };
+            return Ok((c.r, a));
+        }
+        self.eval_x_uncached(y)
+    }
+
+    fn eval_x_uncached(&mut self, y: &[f64]) -> Result<(Vec<f64>, Mat<f64>), HbmError> {
         let n = y.len() - 1;
         let p = y[n] * self.ps;
         let x: Vec<f64> = y[..n].iter().map(|v| v * self.xs).collect();
@@ -423,7 +513,7 @@ impl Continuer<'_> {
         let (xs, rs) = (self.xs, self.rs);
         let problem = self.problem;
         let fd = self.fd_with(omega, false)?;
-        let ev = problem.eval(fd, &x, lambda, true);
+        let ev = problem.eval_fixed_frequency(fd, &x, lambda, true);
         let r: Vec<f64> = ev.residual.iter().map(|v| v / rs).collect();
         let j = ev.jacobian.expect("requested");
         let a = Mat::<f64>::from_fn(n, n, |i, k| j[(i, k)] * xs / rs);
@@ -484,7 +574,19 @@ pub fn continue_branch_from(
         ps: 1.0,
         rs: 1.0,
         fd: None,
+        cached: None,
+        near_trials: false,
     };
+    // The first-order shift needs Z and the excitation smooth in omega: constant M, D, K (Z quadratic in
+    // omega) and a fixed excitation. Tabulated hydrodynamics (interpolated between grid frequencies, dZ/dw
+    // jumping there) and a wave load evaluated per frequency take exact trials: with shifted ones the
+    // coupled ship-cargo sweep of the base case turned back at 0.33 rad/s.
+    c.near_trials = par == Parameter::Frequency
+        && problem.settings().formulation == Formulation::Condensed
+        && problem.n_free() > crate::linear::DENSE_LIMIT
+        && !problem.varying_excitation()
+        && problem.linear().mass_values().is_some()
+        && problem.linear().damping_values().is_some();
     let (omega0, lambda0) = c.omega_lambda(settings.from);
     // First point: fixed-parameter Newton from the linear response.
     // (with the amplitude homotopy of HbmProblem::solve if Newton from the linear response fails)
@@ -927,6 +1029,20 @@ const WATCHDOG_IN_CORRECTOR: bool = false;
 
 type CorrectorOutcome = Result<(Vec<f64>, usize, f64), NewtonFailure>;
 
+/// A line-search trial: damping, merit, point, augmented residual, whether the residual is exact.
+type Trial = (f64, f64, Vec<f64>, Vec<f64>, bool);
+
+/// A corrector gives up after [`STALL_ITERATIONS`] consecutive iterations whose line search ended at a
+/// damping of at most this. The Newton direction is then no descent direction of the merit: the iterate
+/// sits at a kink of the exact-penalty residual, on the wrong piece for the local linearisation, and the
+/// iteration creeps at the minimal damping until `max_corrector_iterations` (observed on the NLvib
+/// unilateral example, its contact variant and the 1000-DOF chain: no corrector run with three such
+/// iterations in a row converged, one of the contact variant converged after two; the failed runs were
+/// ~90 % of all AFT evaluations of the NLvib branch). Giving up early lets the sphere corrector, and then
+/// the halved step, run sooner; the runs that converged on those branches are unchanged.
+const STALL_DAMPING: f64 = 1.0 / 128.0;
+const STALL_ITERATIONS: usize = 3;
+
 /// Newton on [R(y) = 0; t . (y - y_p) = 0] with backtracking.
 /// Arc-length constraint of the corrector.
 #[derive(Clone, Copy)]
@@ -1070,12 +1186,15 @@ fn corrector_with(
             Constraint::Parameter => (0..=n).map(|k| if k == n { 1.0 } else { 0.0 }).collect(),
         }
     };
-    let (r, _) = c.eval(&y, false)?;
+    // the first iteration needs the Jacobian at the predictor (unless it already satisfies the tolerance)
+    let full = !matches!(con, Constraint::Parameter);
+    let r = c.trial(&y, full)?;
     let mut ra = aug(&r, &y);
     let mut rn = inf_norm_scaled(&ra, 1.0);
     let mut last_step = 0.0;
     let mut last_damping = 1.0;
     let mut watchdog_used = false;
+    let mut stalled = 0;
     for it in 0..=max_it {
         if rn <= tol {
             return Ok(Ok((y, it, rn)));
@@ -1117,7 +1236,7 @@ fn corrector_with(
             }));
         };
         let mut alpha = 1.0;
-        let mut best: Option<(f64, f64, Vec<f64>, Vec<f64>)> = None;
+        let mut best: Option<Trial> = None;
         let m0 = two_norm_scaled(&ra, 1.0);
         loop {
             let yt: Vec<f64> = y
@@ -1125,14 +1244,19 @@ fn corrector_with(
                 .zip(dy.iter())
                 .map(|(a, d)| a + alpha * d)
                 .collect();
-            let rt = match c.eval(&yt, false) {
-                Ok((r, _)) => aug(&r, &yt),
-                Err(_) => vec![f64::INFINITY],
+            let ev = if alpha == 1.0 {
+                c.trial(&yt, full).map(|r| (r, true))
+            } else {
+                c.eval_near(&yt)
+            };
+            let (rt, exact) = match ev {
+                Ok((r, exact)) => (aug(&r, &yt), exact),
+                Err(_) => (vec![f64::INFINITY], true),
             };
             let mt = two_norm_scaled(&rt, 1.0);
             let mt = if mt.is_finite() { mt } else { f64::INFINITY };
             if best.as_ref().is_none_or(|b| mt < b.1) {
-                best = Some((alpha, mt, yt, rt));
+                best = Some((alpha, mt, yt, rt, exact));
             }
             // Watchdog: accept a full step that increases the merit at most every other iteration.
             // Next to a kink of a piecewise-linear contact law the full step lands on the other side,
@@ -1155,7 +1279,20 @@ fn corrector_with(
             }
             alpha *= 0.5;
         }
-        let (al, bm, yb, rb) = best.expect("one trial");
+        let (al, bm, yb, rb, exact) = best.expect("one trial");
+        // an approximate trial residual is replaced by the exact one (the iteration tests and solves with it)
+        let (bm, rb) = if exact {
+            (bm, rb)
+        } else {
+            match c.trial(&yb, full) {
+                Ok(r) => {
+                    let r = aug(&r, &yb);
+                    let m = two_norm_scaled(&r, 1.0);
+                    (if m.is_finite() { m } else { f64::INFINITY }, r)
+                }
+                Err(_) => (f64::INFINITY, vec![f64::INFINITY]),
+            }
+        };
         let bn = if bm.is_finite() {
             inf_norm_scaled(&rb, 1.0)
         } else {
@@ -1177,6 +1314,16 @@ fn corrector_with(
         rn = bn;
         if last_step < 1e-9 && rn <= 100.0 * tol {
             return Ok(Ok((y, it + 1, rn)));
+        }
+        stalled = if al <= STALL_DAMPING { stalled + 1 } else { 0 };
+        if stalled >= STALL_ITERATIONS {
+            return Ok(Err(NewtonFailure {
+                iterations: it + 1,
+                residual_norm: rn,
+                last_step_norm: last_step,
+                last_damping,
+                reason: "stalled (line search at minimal damping)".into(),
+            }));
         }
     }
     Ok(Err(NewtonFailure {
@@ -1230,6 +1377,8 @@ pub fn refine_maximum(
         ps: settings.from.abs().max(settings.to.abs()).max(1e-300),
         rs: 1.0,
         fd: None,
+        cached: None,
+        near_trials: false,
     };
     let pval = |p: &BranchPoint| match par {
         Parameter::Frequency => p.omega,
