@@ -49,7 +49,7 @@ def test_frequency_response_matches_nlvib(nlvib_dir, case, dof):
     ref = peaks[key] if key else peaks[f"a_fund_dof{dof + 1}"]["refined_peak"]
     amp = b.amplitude[:, dof]
     k = int(np.argmax(amp))
-    # issue 3 tolerance: peak amplitude and frequency within 0.1 %
+    # the required agreement with NLvib: peak amplitude and frequency within 0.1 %
     assert amp[k] == pytest.approx(ref["amplitude"], rel=1e-3)
     assert b.omega[k] == pytest.approx(ref["Om"], rel=1e-3)
     # every NLvib point lies on our curve (scaled distance), through both folds

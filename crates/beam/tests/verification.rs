@@ -341,7 +341,7 @@ fn monopile_on_middle_saddle_hand_calculation() {
         p.section.shear_area.unwrap() / p.section.area
     );
     assert!(rel(fe, hand) < 1e-3, "{fe} vs {hand}");
-    // About 12.6 mm in the estimate; the thesis' own beam tool gave 12 mm.
+    // About 12.6 mm by the hand formula above; the thesis' own beam tool gave 12 mm.
     assert!(fe > 0.0115 && fe < 0.0135, "{fe}");
     // The saddle carries the whole weight: spring force = q L (compression positive).
     assert!(rel(sol.spring_forces[0], q * l) < 1e-9);

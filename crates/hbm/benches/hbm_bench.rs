@@ -1,7 +1,7 @@
 #![allow(clippy::needless_range_loop)]
 //! Benchmarks that print their figures (run: cargo bench -p shipcargo-hbm). Single thread (faer Par::Seq).
-//! 1. the 2-DOF unilateral sweep of the schema example (H 21, N 1024, w 0.8 -> 0.5) and its contact
-//!    variant (gap 0.5, w 1.5 -> 0.7), with and without Hill stability;
+//! 1. the NLvib 2-DOF unilateral sweep (data/examples/hbm-2dof-nlvib-unilateral.toml: H 21, N 1024,
+//!    w 0.8 -> 0.5) and its contact variant (gap 0.5, w 1.5 -> 0.7), with and without Hill stability;
 //! 2. a 101-node Euler-Bernoulli beam (202 DOFs, banded) with three unilateral supports: one frequency with
 //!    H = 5, and a 200-point frequency sweep with H = 20.
 use shipcargo_hbm::fourier::default_samples;
