@@ -129,12 +129,15 @@ def test_bad_inputs_raise_input_error_naming_the_field():
 
 
 def test_non_convergence_is_a_convergence_error_with_diagnostics():
-    # One Newton iteration allowed, at a strongly nonlinear point with a stiff unilateral contact.
+    # A strongly nonlinear point with a stiff unilateral contact, one Newton iteration allowed and a
+    # tolerance below the residual's round-off (about 4e-15 here): neither Newton from the linear response nor
+    # the amplitude homotopy behind it can meet it. (With tolerance 1e-14 the homotopy now reaches the
+    # solution and the last Newton step meets it.)
     s = hbm.System([[1.0]], [[0.01]], [[1.0]], nonlinear=[dict(type="unilateral_spring", direction=[1.0],
                                                                stiffness=1e4, gap=0.01)],
                    excitation=dict(cos=[1.0]))
     with pytest.raises(ConvergenceError) as info:
-        s.solve(1.0, harmonics=5, newton=dict(tolerance=1e-14, max_iterations=1, min_damping=0.5))
+        s.solve(1.0, harmonics=5, newton=dict(tolerance=1e-20, max_iterations=1, min_damping=0.5))
     e = info.value
     assert isinstance(e, RuntimeError) and isinstance(e, ShipcargoError)
     assert e.iterations is not None and e.iterations >= 1
