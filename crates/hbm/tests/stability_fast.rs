@@ -9,6 +9,9 @@ use shipcargo_hbm::linear::sparse_from_triplets;
 use shipcargo_hbm::*;
 use std::sync::Arc;
 
+#[path = "../examples/support/chain.rs"]
+mod support;
+
 fn spec(name: &str) -> SystemSpec {
     let path = format!("{}/../../data/examples/{name}", env!("CARGO_MANIFEST_DIR"));
     SystemSpec::from_toml_str(&std::fs::read_to_string(path).unwrap()).unwrap()
@@ -293,56 +296,9 @@ fn frequency_dependent_twin_with_constant_coefficients_gives_the_same_verdicts()
     }
 }
 
-/// The benchmark's chain (k = ((n+1)/pi)^2, first mode ~1 rad/s, damping 0.02 M + 1e-4 K) with 12
-/// unilateral springs (2k, gap 0.1), mid-span force.
-fn chain12(n: usize, h: usize) -> HbmProblem {
-    let k = ((n + 1) as f64 / std::f64::consts::PI).powi(2);
-    let (mut tm, mut td, mut tk) = (Vec::new(), Vec::new(), Vec::new());
-    for i in 0..n {
-        tm.push((i, i, 1.0));
-        tk.push((i, i, 2.0 * k));
-        td.push((i, i, 0.02 + 1e-4 * 2.0 * k));
-        if i + 1 < n {
-            for (a, b) in [(i, i + 1), (i + 1, i)] {
-                tk.push((a, b, -k));
-                td.push((a, b, -1e-4 * k));
-            }
-        }
-    }
-    let lin = ConstantMdk::from_sparse(
-        &sparse_from_triplets(n, &tm).unwrap(),
-        &sparse_from_triplets(n, &td).unwrap(),
-        &sparse_from_triplets(n, &tk).unwrap(),
-    )
-    .unwrap();
-    let elements = (0..12)
-        .map(|c| {
-            let mut w = vec![0.0; n];
-            w[(c + 1) * n / 13] = 1.0;
-            NonlinearElement {
-                law: Law::Unilateral { stiffness: 2.0 * k },
-                direction: w,
-                gap: 0.1,
-            }
-        })
-        .collect();
-    let mut f = vec![Complex64::new(0.0, 0.0); n];
-    f[n / 2] = Complex64::new(0.2 * k / (n + 1) as f64, 0.0);
-    HbmProblem::new(
-        Arc::new(lin),
-        elements,
-        &Excitation {
-            force: vec![(1, f)],
-            ..Default::default()
-        },
-        HbmSettings::new(h),
-    )
-    .unwrap()
-}
-
 #[test]
 fn twelve_contact_chain_reduced_fast_hill_against_dense_hill() {
-    let problem = chain12(120, 3);
+    let problem = support::chain(120, 12, 3);
     let full = problem.with_formulation(Formulation::Full).unwrap();
     let red = ReducedModel::new(&problem, 0.8, 1.0, &ReductionSettings::default()).unwrap();
     println!("basis {:?}", red.info());
