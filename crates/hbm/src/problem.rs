@@ -1242,12 +1242,7 @@ impl HbmProblem {
         lambda: f64,
         derivatives: bool,
     ) -> Evaluation {
-        match self.settings.formulation {
-            Formulation::Condensed => {
-                self.eval_condensed_shifted(fd, x, lambda, derivatives, 0.0, false)
-            }
-            Formulation::Full => self.eval_full(fd, x, lambda, derivatives),
-        }
+        self.eval_with(fd, x, lambda, derivatives, false)
     }
 
     /// Evaluate the configured formulation.
@@ -1258,8 +1253,22 @@ impl HbmProblem {
         lambda: f64,
         derivatives: bool,
     ) -> Evaluation {
+        self.eval_with(fd, x, lambda, derivatives, true)
+    }
+
+    /// `d_omega`: with `derivatives`, also the condensed form's omega derivative.
+    fn eval_with(
+        &self,
+        fd: &mut FrequencyData,
+        x: &[f64],
+        lambda: f64,
+        derivatives: bool,
+        d_omega: bool,
+    ) -> Evaluation {
         match self.settings.formulation {
-            Formulation::Condensed => self.eval_condensed(fd, x, lambda, derivatives),
+            Formulation::Condensed => {
+                self.eval_condensed_shifted(fd, x, lambda, derivatives, 0.0, d_omega)
+            }
             Formulation::Full => self.eval_full(fd, x, lambda, derivatives),
         }
     }
