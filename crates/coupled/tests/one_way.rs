@@ -1,52 +1,12 @@
 //! One-way mode: bases moved by [[deck_motion]] (no vessel) against rigid-body dynamics, and one-way against
 //! two-way on a hull that is made stiffer and stiffer.
 
-use common::{root, stiffened};
+use common::{root, stiffened, PILE};
 use num_complex::Complex64 as C64;
 use shipcargo_coupled::{ContactResult, CoupledModel, RunResult};
 use std::path::Path;
 
 mod common;
-
-const PILE: &str = r#"
-gravity = 9.81
-[[beam]]
-name = "pile"
-length = 74.0
-element_size = 1.0
-material = { youngs_modulus = 205e9, poisson = 0.3, density = 7850 }
-section = { kind = "tube", diameter = 8.0, thickness = 0.08 }
-
-[[cargo]]
-beam = "pile"
-position = 48.5
-count = 4
-
-[[saddle]]
-name = "S1"
-cargo = "pile"
-at = 14.8
-stiffness = 1.1e9
-linear_stiffness = 6.5e3
-rotational_stiffness = 1.46e6
-
-[[saddle]]
-name = "S2"
-cargo = "pile"
-at = 37.0
-stiffness = 1.1e9
-
-[[saddle]]
-name = "S3"
-cargo = "pile"
-at = 59.2
-stiffness = 1.1e9
-linear_stiffness = 6.5e3
-rotational_stiffness = 1.46e6
-
-[analysis]
-harmonics = 8
-"#;
 
 #[test]
 fn heaving_deck_accelerates_the_cargo_as_a_rigid_body() {

@@ -7,7 +7,7 @@
 //! the pile, axially rigid, is a mass m on the stopper spring k: m u'' + k (u - z_c theta_c - U) = -W Theta;
 //! on a near-rigid ship (two-way) the stopper force is the cargo-securing estimate m (a_x + g theta).
 
-use common::{root, stiffened};
+use common::{root, stiffened, PILE};
 use num_complex::Complex64 as C;
 use shipcargo_beam::Dof;
 use shipcargo_coupled::{CoupledModel, RunResult};
@@ -172,43 +172,8 @@ fn stiff_ship_stopper_force_is_mass_times_axial_acceleration_plus_weight_times_p
     let st = stiffened(dir.path(), 1000.0);
     let (d, t, len) = (8.0f64, 0.08f64, 74.0);
     let text = format!(
-        r#"gravity = 9.81
-linear = true
-
-[[beam]]
-name = "pile"
-length = {len}
-element_size = 2.0
-material = {{ youngs_modulus = 205e9, poisson = 0.3, density = 7850 }}
-section = {{ kind = "tube", diameter = {d}, thickness = {t} }}
-
-[vessel]
-stations = {st:?}
-hydro = {hydro:?}
-
-[[cargo]]
-beam = "pile"
-position = 48.5
-count = 4
-
-[[saddle]]
-name = "S1"
-cargo = "pile"
-at = 14.8
-stiffness = 1.1e9
-
-[[saddle]]
-name = "S2"
-cargo = "pile"
-at = 37.0
-stiffness = 1.1e9
-
-[[saddle]]
-name = "S3"
-cargo = "pile"
-at = 59.2
-stiffness = 1.1e9
-
+        r#"linear = true
+{PILE}
 [[stopper]]
 name = "aft"
 cargo = "pile"
@@ -218,8 +183,9 @@ law = "linear"
 hull_z = 8.0
 cargo_z = -4.0
 
-[analysis]
-harmonics = 3
+[vessel]
+stations = {st:?}
+hydro = {hydro:?}
 "#,
         st = st.display().to_string(),
         hydro = root()
