@@ -1,8 +1,8 @@
 //! Cost per continuation point of the benchmark chain (n unit masses, 12 unilateral contacts, H = 15, the
-//! sweep of `benches/hbm_bench.rs` from 0.9 rad/s), free of the cold start: branches of 11 and 21 points are
-//! computed and the difference is divided by 10 (the first point, an amplitude homotopy, and the basis of
-//! the stability reduction are the same in both). Uses only the library's long-standing API, so the same
-//! file measures older revisions side by side.
+//! sweep of `benches/hbm_bench.rs` from 0.9 rad/s), free of the cold start: branches of 11 and 41 points are
+//! computed (the fastest of three runs each) and the difference is divided by 30 (the first point, an
+//! amplitude homotopy, and the basis of the stability reduction are the same in both). Uses only the
+//! library's long-standing API, so the same file measures older revisions side by side.
 //!
 //! `cargo run --release -p shipcargo-hbm --example chain_points -- [N ...]` (default 250 1000 4000)
 use shipcargo_hbm::*;
@@ -34,9 +34,14 @@ fn main() {
                     stability,
                     ..Default::default()
                 };
-                continue_branch(&p, &settings, &mut |_| true).expect("branch")
+                // the fastest of three runs: the difference of two branch times is sensitive to the
+                // load of a shared machine
+                (0..3)
+                    .map(|_| continue_branch(&p, &settings, &mut |_| true).expect("branch"))
+                    .min_by(|a, b| a.wall_time_s.total_cmp(&b.wall_time_s))
+                    .expect("three runs")
             };
-            let (short, long) = (run(11), run(21));
+            let (short, long) = (run(11), run(41));
             let d = (long.points.len() - short.points.len()) as f64;
             let per = |f: fn(&Branch) -> f64| 1e3 * (f(&long) - f(&short)) / d;
             println!(

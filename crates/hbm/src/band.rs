@@ -221,30 +221,46 @@ impl<T: Scalar> BandLu<T> {
         })
     }
 
-    /// b <- A^-1 b for one column (LAPACK zgbtrs, no transpose).
-    pub(crate) fn solve_column(&self, b: &mut [T]) {
+    /// B <- A^-1 B (LAPACK zgbtrs, no transpose) for `m` right-hand sides stored row by row
+    /// (`b[i * m + c]`, row i of column c): the columns of one row are independent, so the inner loops over
+    /// them have no dependency chain (a single column's band solve waits on every previous row) and
+    /// vectorise.
+    pub(crate) fn solve_rows(&self, b: &mut [T], m: usize) {
         let (n, kl, ku) = (self.n, self.kl, self.ku);
         let ld = Self::ldab(kl, ku);
         let kv = kl + ku;
+        debug_assert_eq!(b.len(), n * m);
         for j in 0..n {
             let p = self.ipiv[j];
             if p != j {
-                b.swap(j, p);
+                let (lo, hi) = b.split_at_mut(p * m);
+                lo[j * m..(j + 1) * m].swap_with_slice(&mut hi[..m]);
             }
-            let bj = b[j];
             let km = kl.min(n - 1 - j);
             let col = j * ld + kv;
+            let (head, tail) = b.split_at_mut((j + 1) * m);
+            let bj = &head[j * m..];
             for i in 1..=km {
-                b[j + i] -= self.ab[col + i] * bj;
+                let l = self.ab[col + i];
+                for (x, &y) in tail[(i - 1) * m..i * m].iter_mut().zip(bj) {
+                    *x -= l * y;
+                }
             }
         }
         for j in (0..n).rev() {
             let col = j * ld + kv;
-            b[j] = b[j] * self.inv_diag[j];
-            let bj = b[j];
+            let (head, tail) = b.split_at_mut(j * m);
+            let bj = &mut tail[..m];
+            let d = self.inv_diag[j];
+            for x in bj.iter_mut() {
+                *x = *x * d;
+            }
             let top = j.saturating_sub(kv);
             for i in top..j {
-                b[i] -= self.ab[col + i - j] * bj;
+                let u = self.ab[col + i - j];
+                for (x, &y) in head[i * m..(i + 1) * m].iter_mut().zip(bj.iter()) {
+                    *x -= u * y;
+                }
             }
         }
     }
@@ -307,33 +323,39 @@ pub(crate) mod tests {
                 }
             }
             let lu = BandLu::new(n, kl, ku, ab);
-            let x: Vec<C64> = (0..n)
+            // three right-hand sides at once, interleaved by row
+            let m = 3;
+            let x: Vec<C64> = (0..n * m)
                 .map(|_| C64::new(lcg(&mut st), lcg(&mut st)))
                 .collect();
-            let mut b = vec![C64::new(0.0, 0.0); n];
-            for j in 0..n {
-                for i in 0..n {
-                    b[i] += dense[j * n + i] * x[j];
+            let mut b = vec![C64::new(0.0, 0.0); n * m];
+            for c in 0..m {
+                for j in 0..n {
+                    for i in 0..n {
+                        b[i * m + c] += dense[j * n + i] * x[j * m + c];
+                    }
                 }
             }
             let mut y = b.clone();
-            lu.solve_column(&mut y);
-            // residual of the computed solution, relative to |A| |y|
-            let mut worst = 0.0f64;
-            let (mut an, mut yn) = (0.0f64, 0.0f64);
-            for i in 0..n {
-                let mut r = -b[i];
-                for j in 0..n {
-                    r += dense[j * n + i] * y[j];
-                    an = an.max(dense[j * n + i].norm());
+            lu.solve_rows(&mut y, m);
+            // residual of each computed solution, relative to |A| |y|
+            for c in 0..m {
+                let mut worst = 0.0f64;
+                let (mut an, mut yn) = (0.0f64, 0.0f64);
+                for i in 0..n {
+                    let mut r = -b[i * m + c];
+                    for j in 0..n {
+                        r += dense[j * n + i] * y[j * m + c];
+                        an = an.max(dense[j * n + i].norm());
+                    }
+                    worst = worst.max(r.norm());
+                    yn = yn.max(y[i * m + c].norm());
                 }
-                worst = worst.max(r.norm());
-                yn = yn.max(y[i].norm());
+                assert!(
+                    worst <= 1e-12 * an * yn * n as f64,
+                    "n {n} kl {kl} ku {ku} column {c}: residual {worst:.2e}"
+                );
             }
-            assert!(
-                worst <= 1e-12 * an * yn * n as f64,
-                "n {n} kl {kl} ku {ku}: residual {worst:.2e}"
-            );
         }
     }
 

@@ -331,7 +331,8 @@ pub fn amplitudes_and_peaks(problem: &HbmProblem, coefficients: &[f64]) -> (Vec<
 enum Engine {
     /// The problem in the full formulation (dense Hill).
     Hill(Box<HbmProblem>),
-    Reduced(Box<ReducedModel>),
+    /// The reduced model and the Krylov size of the previous point.
+    Reduced(Box<ReducedModel>, std::cell::Cell<usize>),
 }
 
 struct Continuer<'a> {
@@ -627,7 +628,7 @@ pub fn continue_branch_from(
                 match ReducedModel::new(problem, omega0, omega_max, &red) {
                     Ok(m) => {
                         stability_basis = Some(m.info().clone());
-                        Some(Engine::Reduced(Box::new(m)))
+                        Some(Engine::Reduced(Box::new(m), std::cell::Cell::new(0)))
                     }
                     Err(e) => {
                         stability_note = Some(format!("no stability: {e}"));
@@ -699,7 +700,12 @@ pub fn continue_branch_from(
                         let q = problem.to_full_unknowns(fd, &x, lambda);
                         stability::hill(full, fd, &q, lambda)
                     }
-                    Engine::Reduced(m) => m.stability(problem, omega, &x, lambda),
+                    Engine::Reduced(m, krylov) => m
+                        .stability_sized(problem, omega, &x, lambda, krylov.get())
+                        .map(|(s, size)| {
+                            krylov.set(size);
+                            s
+                        }),
                 };
                 match result {
                     Ok(s) => {

@@ -317,6 +317,25 @@ impl<T: Scalar> SmallLu<T> {
         lu
     }
 
+    /// The factors of P A = L U computed elsewhere (faer's blocked LU, for the larger dense blocks):
+    /// `lu` holds L (unit, below the diagonal) and U column-major, `perm[i]` is the row of A that is row i
+    /// of P A.
+    pub(crate) fn from_factors(n: usize, lu: Vec<T>, perm: &[usize]) -> Self {
+        // the permutation as LAPACK's sequence of interchanges, which the solve applies in order
+        let mut at: Vec<usize> = (0..n).collect();
+        let mut pos: Vec<usize> = (0..n).collect();
+        let mut ipiv = Vec::with_capacity(n);
+        for (k, &want) in perm.iter().enumerate().take(n) {
+            let p = pos[want];
+            ipiv.push(p);
+            let (rk, rp) = (at[k], at[p]);
+            at.swap(k, p);
+            pos[rk] = p;
+            pos[rp] = k;
+        }
+        Self { n, lu, ipiv }
+    }
+
     /// Refactor an n x n matrix written by `fill` into the zeroed column-major buffer of this one.
     pub(crate) fn refill(&mut self, n: usize, fill: impl FnOnce(&mut [T])) {
         self.n = n;
@@ -406,6 +425,33 @@ impl<T: Scalar> SmallLu<T> {
             }
         }
     }
+}
+
+impl SmallLu<f64> {
+    /// Factor `a` by faer's blocked LU (for blocks of order ~100 and up, where the unblocked elimination
+    /// streams the matrix once per column), kept in this type's layout for its single-column solves.
+    pub(crate) fn blocked(a: faer::MatRef<'_, f64>) -> Self {
+        Self::from_faer(&a.partial_piv_lu())
+    }
+
+    /// The factors of faer's LU in this type's layout.
+    pub(crate) fn from_faer(f: &faer::linalg::solvers::PartialPivLu<f64>) -> Self {
+        let (l, u) = (f.L(), f.U());
+        let n = u.nrows();
+        let mut lu = vec![0.0; n * n];
+        for j in 0..n {
+            for i in 0..n {
+                lu[j * n + i] = if i > j { l[(i, j)] } else { u[(i, j)] };
+            }
+        }
+        Self::from_factors(n, lu, f.P().arrays().0)
+    }
+}
+
+thread_local! {
+    /// Right-hand sides of banded solves, interleaved by row; kept per thread, as a fresh buffer of this
+    /// size (~200 kB for 1000 DOFs and 13 columns) was zeroed and page-faulted per call.
+    static BAND_ROWS: std::cell::RefCell<Vec<C64>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
 /// Z_k(omega) of one harmonic: values, derivative values and the LU of Z^cc.
@@ -722,6 +768,59 @@ impl LinearSolver {
         Ok(q)
     }
 
+    /// With a banded factor: `y[:, e] = (Z^cc)^{-1} w_e` for the sparse columns `w_e` (entries (i, v)) and
+    /// `q = (Z^cc)^{-1} b`, assembled and solved in the band's row-interleaved layout without a dense
+    /// right-hand side (the frequency data of large models: the copies of that matrix into and out of the
+    /// solve were about a third of their time). Returns false, touching nothing, for other factors.
+    pub(crate) fn solve_sparse_columns(
+        &self,
+        f: &HarmonicFactor,
+        w: &[Vec<(usize, f64)>],
+        b: &[C64],
+        y: &mut Mat<C64>,
+        q: &mut [C64],
+    ) -> Result<bool, HbmError> {
+        let (Some(Factor::Band(lu)), Some(plan)) = (f.factor.as_ref(), self.band.as_ref()) else {
+            return Ok(false);
+        };
+        let (n, ne) = (b.len(), w.len());
+        let m = ne + 1;
+        let finite = BAND_ROWS.with_borrow_mut(|rows| {
+            rows.clear();
+            rows.resize(n * m, C64::new(0.0, 0.0));
+            for (e, col) in w.iter().enumerate() {
+                for &(i, v) in col {
+                    rows[plan.iperm[i] * m + e] += C64::new(v, 0.0);
+                }
+            }
+            for (new, &old) in plan.perm.iter().enumerate() {
+                rows[new * m + ne] = b[old];
+            }
+            lu.solve_rows(&mut rows[..n * m], m);
+            for e in 0..ne {
+                let col = y.col_as_slice_mut(e);
+                for (new, &old) in plan.perm.iter().enumerate() {
+                    col[old] = rows[new * m + e];
+                }
+            }
+            for (new, &old) in plan.perm.iter().enumerate() {
+                q[old] = rows[new * m + ne];
+            }
+            rows[..n * m]
+                .iter()
+                .all(|v| v.re.is_finite() && v.im.is_finite())
+        });
+        if finite {
+            Ok(true)
+        } else {
+            Err(HbmError::Singular {
+                harmonic: f.harmonic,
+                omega: f.omega,
+                detail: "non-finite solution".into(),
+            })
+        }
+    }
+
     /// rhs <- (Z^cc)^{-1} rhs (columns of an nc x m matrix). Fails on non-finite results (singular Z).
     pub fn solve(&self, f: &HarmonicFactor, rhs: &mut Mat<C64>) -> Result<(), HbmError> {
         self.solve_columns(f, rhs, 0)
@@ -747,18 +846,23 @@ impl LinearSolver {
             }
             Factor::Band(lu) => {
                 let plan = self.band.as_ref().expect("band factor has a plan");
-                let n = rhs.nrows();
-                let mut col = vec![C64::new(0.0, 0.0); n];
-                for j in first..rhs.ncols() {
-                    let c = rhs.col_as_slice_mut(j);
-                    for (new, &old) in plan.perm.iter().enumerate() {
-                        col[new] = c[old];
+                let (n, m) = (rhs.nrows(), rhs.ncols() - first);
+                BAND_ROWS.with_borrow_mut(|rows| {
+                    rows.resize(n * m, C64::new(0.0, 0.0));
+                    for c in 0..m {
+                        let col = rhs.col_as_slice(first + c);
+                        for (new, &old) in plan.perm.iter().enumerate() {
+                            rows[new * m + c] = col[old];
+                        }
                     }
-                    lu.solve_column(&mut col);
-                    for (new, &old) in plan.perm.iter().enumerate() {
-                        c[old] = col[new];
+                    lu.solve_rows(&mut rows[..n * m], m);
+                    for c in 0..m {
+                        let col = rhs.col_as_slice_mut(first + c);
+                        for (new, &old) in plan.perm.iter().enumerate() {
+                            col[old] = rows[new * m + c];
+                        }
                     }
-                }
+                });
             }
             Factor::Sparse(lu) => {
                 let m = rhs.ncols() - first;
@@ -880,6 +984,30 @@ pub fn sparse_from_triplets(
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn blocked_lu_solves_as_the_unblocked_one() {
+        use super::SmallLu;
+        let n = 37;
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
+        };
+        let a = faer::Mat::<f64>::from_fn(n, n, |_, _| next());
+        let b: Vec<f64> = (0..n).map(|_| next()).collect();
+        let unblocked = SmallLu::new(n, (0..n * n).map(|p| a[(p % n, p / n)]).collect());
+        let blocked = SmallLu::blocked(a.as_ref());
+        let (mut x1, mut x2) = (b.clone(), b.clone());
+        unblocked.solve_in_place(&mut x1);
+        blocked.solve_in_place(&mut x2);
+        // A x = b to round-off, and both the same
+        for i in 0..n {
+            let ax: f64 = (0..n).map(|j| a[(i, j)] * x2[j]).sum();
+            assert!((ax - b[i]).abs() < 1e-12, "row {i}: {ax} vs {}", b[i]);
+            assert!((x1[i] - x2[i]).abs() < 1e-10 * x1[i].abs().max(1.0));
+        }
+    }
+
     use super::*;
     use crate::band::tests::lcg;
 

@@ -610,12 +610,6 @@ impl HbmProblem {
             let f = &fd.factors[k];
             // columns: W_c of every element, then the excitation b_k = F_c - Z^co Q^o
             let rhs = &mut fd.rhs;
-            for e in 0..ne {
-                rhs.col_as_slice_mut(e).fill(czero());
-                for &(i, v) in &self.wc[e] {
-                    rhs[(i, e)] = C64::new(v, 0.0);
-                }
-            }
             {
                 let b = rhs.col_as_slice_mut(ne);
                 b.fill(czero());
@@ -624,25 +618,36 @@ impl HbmProblem {
                     *bi = fi - *bi;
                 }
             }
-            self.solver.solve(f, rhs)?;
+            let (yk, qk) = (&mut fd.y[k], &mut fd.qex[k]);
+            if !self
+                .solver
+                .solve_sparse_columns(f, &self.wc, rhs.col_as_slice(ne), yk, qk)?
+            {
+                for e in 0..ne {
+                    rhs.col_as_slice_mut(e).fill(czero());
+                    for &(i, v) in &self.wc[e] {
+                        rhs[(i, e)] = C64::new(v, 0.0);
+                    }
+                }
+                self.solver.solve(f, rhs)?;
+                qk.copy_from_slice(rhs.col_as_slice(ne));
+                for e in 0..ne {
+                    yk.col_as_slice_mut(e).copy_from_slice(rhs.col_as_slice(e));
+                }
+            }
             let (hk, g) = (&mut fd.h[k], &mut fd.gex[k]);
             hk.fill(czero());
             g.fill(czero());
             for (r, w) in self.wc.iter().enumerate() {
                 for &(i, v) in w {
                     for c in 0..ne {
-                        hk[(r, c)] += rhs[(i, c)] * v;
+                        hk[(r, c)] += yk[(i, c)] * v;
                     }
-                    g[r] += rhs[(i, ne)] * v;
+                    g[r] += qk[i] * v;
                 }
                 for &(i, v) in &self.wo[r] {
                     g[r] += ex.qo[k][i] * v;
                 }
-            }
-            fd.qex[k].copy_from_slice(rhs.col_as_slice(ne));
-            let yk = &mut fd.y[k];
-            for e in 0..ne {
-                yk.col_as_slice_mut(e).copy_from_slice(rhs.col_as_slice(e));
             }
         }
         fd.omega = omega;
@@ -975,22 +980,49 @@ impl HbmProblem {
                 let fac = &fd.factors[k];
                 if fac.symmetric() {
                     // dH F = -Y^T Z' (Y F) (complex symmetric Z; see ensure_derivatives)
+                    // (matrix-vector products by faer's SIMD complex kernels for large models, where
+                    // the plain loops summed each dot product serially; below 64 DOFs its dispatch costs
+                    // more than the loops)
+                    use faer::linalg::matmul::matmul;
+                    use faer::{Accum, MatMut, MatRef, Par};
                     let yk = &fd.y[k];
-                    u.fill(czero());
-                    for (j, fj) in fk.iter().enumerate() {
-                        for (ul, yl) in u.iter_mut().zip(yk.col_as_slice(j)) {
-                            *ul += yl * fj;
+                    if nc >= 64 {
+                        matmul(
+                            MatMut::from_column_major_slice_mut(&mut u, nc, 1),
+                            Accum::Replace,
+                            yk,
+                            MatRef::from_column_major_slice(&fk, ne, 1),
+                            C64::new(1.0, 0.0),
+                            Par::Seq,
+                        );
+                    } else {
+                        u.fill(czero());
+                        for (j, fj) in fk.iter().enumerate() {
+                            for (ul, yl) in u.iter_mut().zip(yk.col_as_slice(j)) {
+                                *ul += yl * fj;
+                            }
                         }
                     }
                     v.fill(czero());
                     self.solver.apply_cc(fac, true, &u, &mut v);
-                    for (i, d) in dhf.iter_mut().enumerate() {
-                        *d = -yk
-                            .col_as_slice(i)
-                            .iter()
-                            .zip(&v)
-                            .map(|(a, b)| a * b)
-                            .sum::<C64>();
+                    if nc >= 64 {
+                        matmul(
+                            MatMut::from_column_major_slice_mut(&mut dhf, ne, 1),
+                            Accum::Replace,
+                            yk.transpose(),
+                            MatRef::from_column_major_slice(&v, nc, 1),
+                            C64::new(-1.0, 0.0),
+                            Par::Seq,
+                        );
+                    } else {
+                        for (i, d) in dhf.iter_mut().enumerate() {
+                            *d = -yk
+                                .col_as_slice(i)
+                                .iter()
+                                .zip(&v)
+                                .map(|(a, b)| a * b)
+                                .sum::<C64>();
+                        }
                     }
                 } else {
                     for (i, d) in dhf.iter_mut().enumerate() {

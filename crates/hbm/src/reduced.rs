@@ -15,16 +15,24 @@
 //! with `Mt = blockdiag(M_k)`, `Ct = 2 Nabla (x) M_k + blockdiag(D_k) + W A_v W^T` and J the harmonic
 //! balance Jacobian (block k uses `Z_k(w)` and `mass_damping_at(k, w)`). Its first-order form H has the
 //! shift-invert `(H - s)^-1 [v1; v2] = [x1; v1 + s x1]` with `Q(s) x1 = -Mt v2 - (Ct + s Mt) v1`, so one
-//! factorisation of the real matrix Q(s) (s = 0 unless J is singular, i.e. at an exact fold) serves all
-//! Arnoldi steps. Q(s) = L(s) + W~ G W~^T (L block diagonal per harmonic, the contacts of rank n_e (2H+1))
-//! is factorised by Woodbury: an LU of every harmonic block of L and one of I + G W~^T L^-1 W~, size
-//! n_e (2H+1). The selection by smallest |Im| is the dense method's (not Lazarus & Thomas' eigenvector
-//! weights), so that the fast and the dense verdicts can be compared one to one.
-//! Arnoldi (re-orthogonalised by the DGKS criterion) converges to the eigenvalues nearest s first; those within the
-//! converged radius R that lie in the fundamental strip |Im| <= w/2 are the Floquet exponents (one per
-//! family lambda + i k w, selected by |Im| as in the dense method). The Krylov space grows until 2r
-//! exponents are found or R >= w: an unstable exponent is missed only if |lambda| > R, i.e. with
-//! Re > 0.87 w in the strip (multiplier beyond ~235); R is reported as `Stability::search_radius`.
+//! factorisation of the real matrix Q(s) serves all Arnoldi steps. Q(s) = L(s) + W~ G W~^T (L block
+//! diagonal per harmonic, the contacts of rank n_e (2H+1)) is factorised by Woodbury: an LU of every
+//! harmonic block of L and one of I + G W~^T L^-1 W~, size n_e (2H+1). The selection by smallest |Im| is
+//! the dense method's (not Lazarus & Thomas' eigenvector weights), so that the fast and the dense verdicts
+//! can be compared one to one.
+//!
+//! Arnoldi (classical Gram-Schmidt, re-orthogonalised by the DGKS criterion) converges to the eigenvalues
+//! nearest the shift first. For a reduced basis the shift is s = 0.4 w on the positive real axis (regular
+//! for a stable linear part, also at a fold where J is singular); a full basis (a small model, whose 2r
+//! exponents are usually all found by count) keeps s = 0. With Re_c the largest real part found in the
+//! fundamental strip |Im| <= 0.55 w (0.55, as the truncation puts a period-doubling pair slightly outside
+//! w/2), the Krylov space grows until 2r exponents are found or the converged radius R around s reaches
+//! both |s - min(Re_c, 0) + 0.55 i w| and |0.8 w - s + 0.55 i w|: then every exponent of the strip with
+//! Re >= min(Re_c, 0) lies inside, so the verdict and the critical exponent are those of the whole strip,
+//! and unstable exponents are found up to Re = 0.8 w at the strip's edges (multipliers up to ~150; with
+//! s = 0.4 w up to 1.08 w on the real axis). R is reported as `Stability::search_radius` (measured from
+//! s). Unlike a disc around 0, the one around 0.4 w holds only the strip's copy of the lightly damped
+//! exponents near the axis, so fewer Ritz values must converge.
 //!
 //! Reduced basis (only when the free DOFs exceed [`FULL_BASIS_LIMIT`]): the lowest modes of (K, M) plus the
 //! static modes `(K + sigma M)^-1 W` of the contact coordinates (residual flexibility, MacNeal/Rubin; the
@@ -476,6 +484,21 @@ impl ReducedModel {
         x: &[f64],
         lambda: f64,
     ) -> Result<Stability, HbmError> {
+        self.stability_sized(problem, omega, x, lambda, 0)
+            .map(|(s, _)| s)
+    }
+
+    /// As [`Self::stability`], with the first Krylov space of `krylov_start` vectors (0: the default; a
+    /// continuation passes the size its previous point needed, so that a point costs one Ritz check
+    /// instead of one per growth step); returns the size used.
+    pub(crate) fn stability_sized(
+        &self,
+        problem: &HbmProblem,
+        omega: f64,
+        x: &[f64],
+        lambda: f64,
+        krylov_start: usize,
+    ) -> Result<(Stability, usize), HbmError> {
         let lin = problem.linear();
         let solver = problem.linear_solver();
         let h = problem.harmonics();
@@ -579,9 +602,20 @@ impl ReducedModel {
         let ci = |b: usize, e: usize| b * ne + e;
         // W~^T v and W~ y
         let wt = |v: &[f64], out: &mut [f64]| {
-            for b in 0..nco {
-                for e in 0..ne {
-                    out[ci(b, e)] = (0..r).map(|i| self.w_r[(i, e)] * v[b * r + i]).sum();
+            if r >= FAER_MIN {
+                faer::linalg::matmul::matmul(
+                    faer::MatMut::from_column_major_slice_mut(out, ne, nco),
+                    faer::Accum::Replace,
+                    self.w_r.transpose(),
+                    faer::MatRef::from_column_major_slice(v, r, nco),
+                    1.0,
+                    faer::Par::Seq,
+                );
+            } else {
+                for b in 0..nco {
+                    for e in 0..ne {
+                        out[ci(b, e)] = dot(self.w_r.col_as_slice(e), &v[b * r..(b + 1) * r]);
+                    }
                 }
             }
         };
@@ -630,32 +664,22 @@ impl ReducedModel {
             let (mind, maxd) = lu.pivot_range();
             maxd == 0.0 || is_well_conditioned(mind, tol * maxd)
         };
-        let solve_mat = |lu: &SmallLu<f64>, m: &mut Mat<f64>| {
-            let n = m.nrows();
-            let (mut col, mut work) = (vec![0.0; n], vec![0.0; n]);
-            for c in 0..m.ncols() {
-                for i in 0..n {
-                    col[i] = m[(i, c)];
-                }
-                lu.solve_column(&mut col, &mut work);
-                for i in 0..n {
-                    m[(i, c)] = col[i];
-                }
-            }
-        };
         let factor = |s: f64| -> Option<Factored> {
             let mut l = Vec::with_capacity(h + 1);
             let mut lw = Vec::with_capacity(h + 1);
             for k in 0..=h {
                 let sk = size(k);
-                let mut q = vec![0.0; sk * sk];
-                for b in 0..sk {
-                    for a in 0..sk {
-                        q[b * sk + a] =
-                            zblk[k][(a, b)] + s * cblk[k][(a, b)] + s * s * mblk[k][(a, b)];
+                let q = Mat::<f64>::from_fn(sk, sk, |a, b| {
+                    zblk[k][(a, b)] + s * cblk[k][(a, b)] + s * s * mblk[k][(a, b)]
+                });
+                // blocked LU and triangular solves for L_k^-1 W_k (faer) from order FAER_MIN on
+                let blocked = (sk >= FAER_MIN).then(|| q.partial_piv_lu());
+                let f = match &blocked {
+                    Some(lu) => SmallLu::from_faer(lu),
+                    None => {
+                        SmallLu::new(sk, q.col_iter().flat_map(|c| c.iter().copied()).collect())
                     }
-                }
-                let f = SmallLu::new(sk, q);
+                };
                 if !pivots_ok(&f, 1e-13) {
                     return None;
                 }
@@ -668,7 +692,14 @@ impl ReducedModel {
                         }
                     }
                 }
-                solve_mat(&f, &mut w);
+                match &blocked {
+                    Some(lu) => lu.solve_in_place(w.as_mut()),
+                    None => {
+                        for c in 0..w.ncols() {
+                            f.solve_in_place(w.col_as_slice_mut(c));
+                        }
+                    }
+                }
                 l.push(f);
                 lw.push(w);
             }
@@ -691,18 +722,26 @@ impl ReducedModel {
                     }
                 }
             }
-            // C = I + G S, column by column (column-major for the LU)
+            // C = I + G S (column-major for the LU): per element e, the rows (., e) of C are G_e times the
+            // same rows of S, one (2H+1) x (2H+1) by (2H+1) x n_q product each
             let mut cm = vec![0.0; nq * nq];
-            let mut scol = vec![0.0; nq];
-            for b in 0..nq {
-                for (a, x) in scol.iter_mut().enumerate() {
-                    *x = sm[(a, b)];
+            for (e, ge) in g.iter().enumerate() {
+                let se = Mat::<f64>::from_fn(nco, nq, |cb, b| sm[(ci(cb, e), b)]);
+                let ce = faer::MatRef::from_row_major_slice(ge, nco, nco) * &se;
+                for b in 0..nq {
+                    for rb in 0..nco {
+                        cm[b * nq + ci(rb, e)] = ce[(rb, b)];
+                    }
                 }
-                let col = &mut cm[b * nq..(b + 1) * nq];
-                apply_g(&g, &scol, col);
-                col[b] += 1.0;
             }
-            let c = SmallLu::new(nq, cm);
+            for b in 0..nq {
+                cm[b * nq + b] += 1.0;
+            }
+            let c = if nq >= FAER_MIN {
+                SmallLu::blocked(faer::MatRef::from_column_major_slice(&cm, nq, nq))
+            } else {
+                SmallLu::new(nq, cm)
+            };
             if !pivots_ok(&c, 1e-13) {
                 return None;
             }
@@ -714,9 +753,26 @@ impl ReducedModel {
                 c,
             })
         };
-        let Some(fac) = [0.0, -1e-3 * omega, 1e-3 * omega]
+        // The shift. A reduced basis holds modes up to 2 (H+1) w whose copies never enter the strip, so the
+        // converged radius decides when Arnoldi stops; there s = 0.4 w on the positive real axis: a disc
+        // around it that reaches the strip's corners on the imaginary axis (|Im| = 0.55 w) covers the right
+        // half of the strip up to Re = 0.8 w (1.08 w on the real axis), but of the lightly damped exponents
+        // just left of the axis only the copy in the strip (a disc around 0 reaching as far right also
+        // holds lambda +- i w), so fewer Ritz values must converge (the 1000-DOF chain: 90 Krylov vectors
+        // instead of 135). Q(s) is regular there for a stable linear part, also at a fold, where J is
+        // singular. A full basis (a small model) usually finds all 2r exponents, by count, before any
+        // radius is reached, and they converge fastest around s = 0 (the NLvib example: 24 vectors at
+        // every point, against 24-28 around 0.4 w); there the shift moves off 0 only at an exact fold.
+        let centre = if self.basis.is_some() {
+            STRIP_SHIFT
+        } else {
+            0.0
+        };
+        // (nudged by 1e-3 of the centre, or of w around 0, where Q(s) is singular)
+        let nudge = if centre > 0.0 { centre } else { 1.0 };
+        let Some(fac) = [0.0, -1e-3, 1e-3]
             .into_iter()
-            .find_map(factor)
+            .find_map(|d| factor((centre + d * nudge) * omega))
         else {
             return Err(HbmError::Linear(
                 "Hill matrix: J + s Ct + s^2 Mt singular for every trial shift".into(),
@@ -724,66 +780,40 @@ impl ReducedModel {
         };
         let shift = fac.shift;
         let dim = 2 * nr;
-        // y = Ct v (linear blocks plus the contact velocity terms) and Mt v
-        // (column by column: contiguous in the column-major blocks)
-        let apply_blocks = |blks: &[Mat<f64>], v: &[f64], out: &mut [f64]| {
-            for k in 0..=h {
-                let (o, sk) = (off(k), size(k));
-                let out = &mut out[o..o + sk];
-                out.fill(0.0);
-                for c in 0..sk {
-                    let vc = v[o + c];
-                    for (x, b) in out.iter_mut().zip(blks[k].col_as_slice(c)) {
-                        *x += b * vc;
-                    }
-                }
-            }
-        };
-        // Mt v: Mt is blockdiag(M_k) per harmonic block (cosine and sine rows alike), so the r x r blocks
-        // are applied alone instead of the zero-padded 2r x 2r ones
-        let apply_mass = |v: &[f64], out: &mut [f64]| {
-            for k in 0..=h {
-                let o = off(k);
-                for b in 0..size(k) / r {
-                    let (vb, ob) = (
-                        &v[o + b * r..o + (b + 1) * r],
-                        &mut out[o + b * r..o + (b + 1) * r],
-                    );
-                    ob.fill(0.0);
-                    for (c, &vc) in vb.iter().enumerate() {
-                        for (x, mm) in ob.iter_mut().zip(mk[k].col_as_slice(c)) {
-                            *x += mm * vc;
-                        }
-                    }
-                }
-            }
-        };
+        // A constant linear part has the same M_k, D_k in every harmonic: the products with them then take
+        // all harmonic blocks at once (r x r times r x (2H+1)).
+        let uniform = (1..=h).all(|k| mk[k] == mk[0] && dk[k] == dk[0]);
+        let block0 = |k: usize| if k == 0 { 0 } else { 2 * k - 1 };
         // work vectors of the operator, allocated once per point
-        let scratch = std::cell::RefCell::new((
-            vec![0.0; nr],
-            vec![0.0; nr],
-            vec![0.0; nr],
-            vec![0.0; nr],
-            vec![0.0; nq],
-            vec![0.0; nq],
-        ));
+        let scratch =
+            std::cell::RefCell::new((vec![0.0; nr], vec![0.0; nr], vec![0.0; nq], vec![0.0; nq]));
         let op = |v: &[f64], out: &mut [f64]| {
             let (v1, v2) = v.split_at(nr);
             let sc = &mut *scratch.borrow_mut();
-            let (cv, mv1, mv2, zs, t, y) = (
-                &mut sc.0[..],
-                &mut sc.1[..],
-                &mut sc.2[..],
-                &mut sc.3[..],
-                &mut sc.4[..],
-                &mut sc.5[..],
-            );
-            apply_blocks(&cblk, v1, cv);
-            // Mt v1 is needed only with a shift (s = 0 unless J is singular)
-            if shift != 0.0 {
-                apply_mass(v1, mv1);
+            let (a, zs, t, y) = (&mut sc.0[..], &mut sc.1[..], &mut sc.2[..], &mut sc.3[..]);
+            // rhs = -Mt v2 - (Ct + s Mt) v1 with Ct = blockdiag(D_k) + 2 Nabla (x) M_k: per harmonic
+            // -(M_k a + D_k v1) with a = v2 + s v1 + 2 k w (v1_s, -v1_c) in the (cosine, sine) rows
+            for ((x, p), q) in a.iter_mut().zip(v2).zip(v1) {
+                *x = p + shift * q;
             }
-            apply_mass(v2, mv2);
+            for k in 1..=h {
+                let (o, kw2) = (off(k), 2.0 * k as f64 * omega);
+                for i in 0..r {
+                    a[o + i] += kw2 * v1[o + r + i];
+                    a[o + r + i] -= kw2 * v1[o + i];
+                }
+            }
+            if uniform {
+                gemm(zs, false, &mk[0], a, nco, -1.0);
+                gemm(zs, true, &dk[0], v1, nco, -1.0);
+            } else {
+                for k in 0..=h {
+                    let (o, sk) = (off(k), size(k));
+                    let nb = sk / r;
+                    gemm(&mut zs[o..o + sk], false, &mk[k], &a[o..o + sk], nb, -1.0);
+                    gemm(&mut zs[o..o + sk], true, &dk[k], &v1[o..o + sk], nb, -1.0);
+                }
+            }
             if velocity.iter().any(|&x| x) {
                 wt(v1, t);
                 for (e, a) in afts.iter().enumerate() {
@@ -795,15 +825,12 @@ impl ReducedModel {
                             .map(|cb| a.jac_velocity[rb * nco + cb] * t[ci(cb, e)])
                             .sum();
                         for i in 0..r {
-                            cv[rb * r + i] += self.w_r[(i, e)] * f;
+                            zs[rb * r + i] -= self.w_r[(i, e)] * f;
                         }
                     }
                 }
             }
-            // rhs = -Mt v2 - (Ct + s Mt) v1; x1 = Q(s)^-1 rhs (Woodbury)
-            for a in 0..nr {
-                zs[a] = -mv2[a] - cv[a] - shift * mv1[a];
-            }
+            // x1 = Q(s)^-1 rhs (Woodbury): L^-1 rhs - (L^-1 W~) C^-1 G W~^T L^-1 rhs
             for k in 0..=h {
                 let (o, sk) = (off(k), size(k));
                 fac.l[k].solve_in_place(&mut zs[o..o + sk]);
@@ -811,34 +838,56 @@ impl ReducedModel {
             wt(zs, t);
             apply_g(&fac.g, t, y);
             fac.c.solve_in_place(y);
+            out[..nr].copy_from_slice(zs);
             for k in 0..=h {
                 let (o, sk) = (off(k), size(k));
-                let b0 = if k == 0 { 0 } else { 2 * k - 1 };
-                let nb = sk / r;
-                for a in 0..sk {
-                    let mut s = 0.0;
-                    for bc in 0..nb {
-                        for e in 0..ne {
-                            s += fac.lw[k][(a, bc * ne + e)] * y[ci(b0 + bc, e)];
-                        }
-                    }
-                    out[o + a] = zs[o + a] - s;
-                }
+                let (b0, nb) = (block0(k), sk / r);
+                gemm(
+                    &mut out[o..o + sk],
+                    true,
+                    &fac.lw[k],
+                    &y[b0 * ne..(b0 + nb) * ne],
+                    1,
+                    -1.0,
+                );
             }
-            for a in 0..nr {
-                out[nr + a] = v1[a] + shift * out[a];
+            let (x1, x2) = out.split_at_mut(nr);
+            for ((o, p), q) in x2.iter_mut().zip(v1).zip(x1.iter()) {
+                *o = p + shift * q;
             }
         };
-        // R >= w: every exponent of the strip |Im| <= w/2 with Re up to 0.87 w is found (multipliers up to
-        // e^(0.87 2 pi) ~ 235); beyond that an exponent could be missed (module docs).
-        let target = omega;
+        // At most 2r exponents (one per family); an exponent is missed only beyond the converged radius
+        // (module docs).
         let wanted = 2 * r;
         let mut arnoldi = Arnoldi::new(dim);
-        let mut m = dim.min(wanted + 20);
+        // A small model wants few exponents: 2r + 20 vectors find them. The previous point's size is used
+        // only for long Krylov vectors, where each Ritz check (an eigen-solve of the Hessenberg matrix)
+        // costs milliseconds; small pencils restart from the default, which a size carried along a branch
+        // would only ever raise.
+        let default_first = (wanted + 20).min(KRYLOV_START);
+        let first = if dim >= FAER_MIN_GS {
+            krylov_start.max(default_first)
+        } else {
+            default_first
+        };
+        let mut m = dim.min(first);
         loop {
             arnoldi.extend_to(m, &op);
             let (sel, radius, in_strip) = arnoldi.exponents(shift, omega)?;
-            let done = in_strip >= wanted || radius >= target || arnoldi.len() >= dim;
+            // Converged: every exponent of the strip with Re >= min(Re_c, 0) lies within the radius, Re_c
+            // the largest real part found in the strip: the verdict and the critical exponent are those
+            // of the whole strip.
+            let re_c = sel
+                .iter()
+                .filter(|l| l.1.abs() <= STRIP_HALF_WIDTH * omega)
+                .map(|l| l.0)
+                .reduce(f64::max)
+                .map_or(0.0, |re| re.min(0.0));
+            // ... and the right half of the strip is covered up to Re = RE_COVERED w at its edges
+            let needed = (shift - re_c)
+                .hypot(STRIP_HALF_WIDTH * omega)
+                .max((RE_COVERED * omega - shift).hypot(STRIP_HALF_WIDTH * omega));
+            let done = in_strip >= wanted || radius >= needed || arnoldi.len() >= dim;
             if done || arnoldi.exhausted() {
                 let mut sel = sel;
                 if sel.is_empty() && dim <= DENSE_FALLBACK {
@@ -855,14 +904,18 @@ impl ReducedModel {
                     .max_by(|a, b| a.0.total_cmp(&b.0))
                     .unwrap_or((f64::NEG_INFINITY, 0.0));
                 let tol = 1e-7 * omega.max(1e-12);
-                return Ok(Stability {
-                    stable: critical.0 < tol,
-                    exponents: sel,
-                    critical,
-                    search_radius: Some(radius),
-                });
+                let size = arnoldi.len();
+                return Ok((
+                    Stability {
+                        stable: critical.0 < tol,
+                        exponents: sel,
+                        critical,
+                        search_radius: Some(radius),
+                    },
+                    size,
+                ));
             }
-            m = dim.min(m + m / 2);
+            m = dim.min(m + (m / KRYLOV_GROWTH).max(4));
         }
     }
 }
@@ -883,6 +936,65 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
+
+/// From this order on dense products and LUs go to faer's blocked SIMD kernels; below it their dispatch
+/// costs more than the arithmetic (the 2-DOF examples: blocks of 2 and 4).
+const FAER_MIN: usize = 64;
+
+/// out = alpha A B, or out += alpha A B with `accumulate`, for A dense (nrows x k) and B column-major
+/// (k x `ncols`, a slice).
+fn gemm(out: &mut [f64], accumulate: bool, a: &Mat<f64>, b: &[f64], ncols: usize, alpha: f64) {
+    let (n, k) = (a.nrows(), a.ncols());
+    if n >= FAER_MIN {
+        faer::linalg::matmul::matmul(
+            faer::MatMut::from_column_major_slice_mut(&mut out[..n * ncols], n, ncols),
+            if accumulate {
+                faer::Accum::Add
+            } else {
+                faer::Accum::Replace
+            },
+            a,
+            faer::MatRef::from_column_major_slice(&b[..k * ncols], k, ncols),
+            alpha,
+            faer::Par::Seq,
+        );
+        return;
+    }
+    for c in 0..ncols {
+        let oc = &mut out[c * n..(c + 1) * n];
+        if !accumulate {
+            oc.fill(0.0);
+        }
+        for (j, &bj) in b[c * k..(c + 1) * k].iter().enumerate() {
+            let f = alpha * bj;
+            for (x, &aij) in oc.iter_mut().zip(a.col_as_slice(j)) {
+                *x += aij * f;
+            }
+        }
+    }
+}
+
+/// From this Krylov vector length on the Gram-Schmidt products go to faer's matrix-vector kernels.
+const FAER_MIN_GS: usize = 1024;
+
+/// Largest first size of the Krylov space (2r + 20 below it); it grows by 1/[`KRYLOV_GROWTH`] (at least 4
+/// vectors) until the
+/// convergence test of [`ReducedModel::stability`] holds. Each test is a dense eigen-solve of the Hessenberg
+/// matrix (O(m^3)); a continuation starts from the previous point's size, so small steps cost little.
+const KRYLOV_START: usize = 40;
+const KRYLOV_GROWTH: usize = 16;
+
+/// Shift of the Arnoldi spectral transformation for a reduced basis, in units of omega (see
+/// [`ReducedModel::stability`]).
+const STRIP_SHIFT: f64 = 0.4;
+
+/// Real part, in units of omega, up to which unstable exponents at the strip's edges |Im| = 0.55 w lie
+/// within the converged radius (multipliers up to exp(0.8 2 pi) ~ 150).
+const RE_COVERED: f64 = 0.8;
+
+/// Half width of the fundamental strip in units of omega as the exponents are counted: 0.55, not 0.5, as
+/// the truncated Hill matrix puts the pair of a period-doubling multiplier slightly outside |Im| = w/2.
+const STRIP_HALF_WIDTH: f64 = 0.55;
 
 /// Largest first-order size 2 r (2H+1) of the reduced Hill pencil solved densely when Arnoldi finds no
 /// exponent within its radius.
@@ -972,10 +1084,13 @@ fn dense_exponents(
 /// Selected exponents (Re, Im), the converged radius, and how many lie in the strip.
 type RitzSelection = (Vec<(f64, f64)>, f64, usize);
 
-/// Arnoldi factorisation A V_m = V_{m+1} H_m, Gram-Schmidt with a second pass when the DGKS criterion asks.
+/// Arnoldi factorisation A V_m = V_{m+1} H_m, classical Gram-Schmidt with a second pass when the DGKS
+/// criterion asks (CGS2, as ARPACK's dnaitr): both passes are matrix-vector products with the whole basis,
+/// which stream it once each instead of one latency-bound dot product and update per basis vector.
 struct Arnoldi {
     dim: usize,
-    v: Vec<Vec<f64>>,
+    /// Krylov basis, column-major, `dim` x (number of vectors)
+    v: Vec<f64>,
     /// columns of the Hessenberg matrix, h[j] has j + 2 entries
     h: Vec<Vec<f64>>,
     exhausted: bool,
@@ -993,11 +1108,11 @@ impl Arnoldi {
                 ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
             })
             .collect();
-        let n = v0.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let n = dot(&v0, &v0).sqrt();
         v0.iter_mut().for_each(|x| *x /= n);
         Self {
             dim,
-            v: vec![v0],
+            v: v0,
             h: Vec::new(),
             exhausted: false,
         }
@@ -1009,25 +1124,52 @@ impl Arnoldi {
         self.exhausted
     }
     fn extend_to(&mut self, m: usize, op: &dyn Fn(&[f64], &mut [f64])) {
-        let mut w = vec![0.0; self.dim];
+        use faer::linalg::matmul::matmul;
+        use faer::{Accum, MatMut, MatRef, Par};
+        let dim = self.dim;
+        let mut w = vec![0.0; dim];
+        let mut c = vec![0.0; m + 1];
         while self.h.len() < m && !self.exhausted {
             let jj = self.h.len();
-            op(&self.v[jj], &mut w);
+            let k = jj + 1;
+            op(&self.v[jj * dim..k * dim], &mut w);
             let wn0 = dot(&w, &w).sqrt();
             let mut hc = vec![0.0; jj + 2];
-            // Gram-Schmidt, repeated only when the first pass cancelled more than 1 - 1/sqrt(2) of the norm
-            // (the DGKS criterion of Daniel, Gragg, Kaufman & Stewart 1976, as in ARPACK): each pass streams
-            // the whole Krylov basis from memory (the chain: 124 vectors of 3224), which bounded the cost
-            // of a point.
+            let basis = MatRef::from_column_major_slice(&self.v[..k * dim], dim, k);
+            // The second pass only when the first cancelled more than 1 - 1/sqrt(2) of the norm (the DGKS
+            // criterion of Daniel, Gragg, Kaufman & Stewart 1976).
             let mut before = wn0;
             let mut wn = wn0;
             for _ in 0..2 {
-                for (i, vi) in self.v.iter().enumerate() {
-                    let d = dot(vi, &w);
-                    hc[i] += d;
-                    for (x, a) in w.iter_mut().zip(vi.iter()) {
-                        *x -= d * a;
+                if dim >= FAER_MIN_GS {
+                    matmul(
+                        MatMut::from_column_major_slice_mut(&mut c[..k], k, 1),
+                        Accum::Replace,
+                        basis.transpose(),
+                        MatRef::from_column_major_slice(&w, dim, 1),
+                        1.0,
+                        Par::Seq,
+                    );
+                    matmul(
+                        MatMut::from_column_major_slice_mut(&mut w, dim, 1),
+                        Accum::Add,
+                        basis,
+                        MatRef::from_column_major_slice(&c[..k], k, 1),
+                        -1.0,
+                        Par::Seq,
+                    );
+                } else {
+                    for (i, ci) in c[..k].iter_mut().enumerate() {
+                        *ci = dot(&self.v[i * dim..(i + 1) * dim], &w);
                     }
+                    for (i, &ci) in c[..k].iter().enumerate() {
+                        for (x, &vi) in w.iter_mut().zip(&self.v[i * dim..(i + 1) * dim]) {
+                            *x -= ci * vi;
+                        }
+                    }
+                }
+                for (hi, ci) in hc.iter_mut().zip(&c[..k]) {
+                    *hi += ci;
                 }
                 wn = dot(&w, &w).sqrt();
                 if wn > std::f64::consts::FRAC_1_SQRT_2 * before {
@@ -1037,13 +1179,13 @@ impl Arnoldi {
             }
             hc[jj + 1] = wn;
             self.h.push(hc);
-            if wn <= 1e-13 * wn0.max(1e-300) || self.v.len() == self.dim {
+            if wn <= 1e-13 * wn0.max(1e-300) || k == dim {
                 // invariant subspace: the Ritz values are exact
                 self.exhausted = true;
                 self.h.last_mut().expect("pushed")[jj + 1] = 0.0;
                 break;
             }
-            self.v.push(w.iter().map(|x| x / wn).collect());
+            self.v.extend(w.iter().map(|x| x / wn));
         }
     }
     /// Converged Ritz values within the converged radius R mapped back (lambda = s + 1/theta) sorted by |Im|
@@ -1087,7 +1229,10 @@ impl Arnoldi {
             .map(|l| (l.re, l.im))
             .collect();
         sel.sort_by(|a, b| a.1.abs().total_cmp(&b.1.abs()).then(b.0.total_cmp(&a.0)));
-        let in_strip = sel.iter().filter(|l| l.1.abs() <= 0.55 * omega).count();
+        let in_strip = sel
+            .iter()
+            .filter(|l| l.1.abs() <= STRIP_HALF_WIDTH * omega)
+            .count();
         Ok((sel, radius, in_strip))
     }
 }
