@@ -64,6 +64,7 @@ fn restore_default_sigpipe() {
 
 fn main() -> ExitCode {
     restore_default_sigpipe();
+    shipcargo_hbm::sequential_dense_kernels();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {

@@ -35,6 +35,16 @@ pub use elements::{Law, NonlinearElement, Regularization};
 pub use error::{HbmError, NewtonFailure};
 /// Re-exported so that users build sparse matrices with the same faer version.
 pub use faer;
+
+/// Run faer's dense kernels on the calling thread. Unless told otherwise faer runs its LUs, products and
+/// eigen-solves on its thread pool; the fast Hill stability calls them on matrices of order 16 to a few
+/// hundred at every continuation point, where waking the pool's threads costs more than it saves (the
+/// NLvib 2-DOF sweep: ~2 200 futex calls per run), and the studies parallelise over cases instead.
+/// Programs call this once at start (the CLI and the Python module do; the benchmarks and examples set
+/// the same).
+pub fn sequential_dense_kernels() {
+    faer::set_global_parallelism(faer::Par::Seq);
+}
 pub use fourier::FourierBasis;
 pub use linear::{ConstantMdk, LinearPart};
 pub use newton::{NewtonReport, NewtonSettings};

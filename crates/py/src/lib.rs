@@ -17,6 +17,7 @@ use pyo3::prelude::*;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    shipcargo_hbm::sequential_dense_kernels();
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_function(wrap_pyfunction!(hbm::hbm_validate, m)?)?;
     m.add_function(wrap_pyfunction!(hbm::hbm_solve, m)?)?;
