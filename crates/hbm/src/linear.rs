@@ -212,6 +212,16 @@ struct BandPlan {
     ku: usize,
 }
 
+impl BandPlan {
+    /// Column `c` of the `m` row-interleaved right-hand sides of a banded solve (band ordering), back in
+    /// the original ordering.
+    fn scatter(&self, rows: &[C64], m: usize, c: usize, col: &mut [C64]) {
+        for (new, &old) in self.perm.iter().enumerate() {
+            col[old] = rows[new * m + c];
+        }
+    }
+}
+
 /// How Z^cc is factorised (chosen once per problem in [`LinearSolver::new`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Strategy {
@@ -427,9 +437,14 @@ impl<T: Scalar> SmallLu<T> {
     }
 }
 
+/// From this order on dense products, matrix-vector products and LUs go to faer's blocked SIMD kernels;
+/// below it their dispatch costs more than the arithmetic (the 2-DOF examples: blocks of 2 and 4).
+pub(crate) const FAER_MIN: usize = 64;
+
 impl SmallLu<f64> {
-    /// Factor `a` by faer's blocked LU (for blocks of order ~100 and up, where the unblocked elimination
-    /// streams the matrix once per column), kept in this type's layout for its single-column solves.
+    /// Factor `a` by faer's blocked LU (for blocks of order [`FAER_MIN`] and up, where the unblocked
+    /// elimination streams the matrix once per column), kept in this type's layout for its single-column
+    /// solves.
     pub(crate) fn blocked(a: faer::MatRef<'_, f64>) -> Self {
         Self::from_faer(&a.partial_piv_lu())
     }
@@ -798,14 +813,9 @@ impl LinearSolver {
             }
             lu.solve_rows(&mut rows[..n * m], m);
             for e in 0..ne {
-                let col = y.col_as_slice_mut(e);
-                for (new, &old) in plan.perm.iter().enumerate() {
-                    col[old] = rows[new * m + e];
-                }
+                plan.scatter(rows, m, e, y.col_as_slice_mut(e));
             }
-            for (new, &old) in plan.perm.iter().enumerate() {
-                q[old] = rows[new * m + ne];
-            }
+            plan.scatter(rows, m, ne, q);
             rows[..n * m]
                 .iter()
                 .all(|v| v.re.is_finite() && v.im.is_finite())
@@ -857,10 +867,7 @@ impl LinearSolver {
                     }
                     lu.solve_rows(&mut rows[..n * m], m);
                     for c in 0..m {
-                        let col = rhs.col_as_slice_mut(first + c);
-                        for (new, &old) in plan.perm.iter().enumerate() {
-                            col[old] = rows[new * m + c];
-                        }
+                        plan.scatter(rows, m, c, rhs.col_as_slice_mut(first + c));
                     }
                 });
             }

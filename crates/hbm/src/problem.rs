@@ -981,12 +981,12 @@ impl HbmProblem {
                 if fac.symmetric() {
                     // dH F = -Y^T Z' (Y F) (complex symmetric Z; see ensure_derivatives)
                     // (matrix-vector products by faer's SIMD complex kernels for large models, where
-                    // the plain loops summed each dot product serially; below 64 DOFs its dispatch costs
-                    // more than the loops)
+                    // the plain loops summed each dot product serially; below FAER_MIN DOFs its
+                    // dispatch costs more than the loops)
                     use faer::linalg::matmul::matmul;
                     use faer::{Accum, MatMut, MatRef, Par};
                     let yk = &fd.y[k];
-                    if nc >= 64 {
+                    if nc >= crate::linear::FAER_MIN {
                         matmul(
                             MatMut::from_column_major_slice_mut(&mut u, nc, 1),
                             Accum::Replace,
@@ -1005,7 +1005,7 @@ impl HbmProblem {
                     }
                     v.fill(czero());
                     self.solver.apply_cc(fac, true, &u, &mut v);
-                    if nc >= 64 {
+                    if nc >= crate::linear::FAER_MIN {
                         matmul(
                             MatMut::from_column_major_slice_mut(&mut dhf, ne, 1),
                             Accum::Replace,

@@ -43,7 +43,7 @@
 //! exponents are those of the dense Hill matrix.
 
 use crate::error::HbmError;
-use crate::linear::{LinearSolver, SmallLu};
+use crate::linear::{LinearSolver, SmallLu, FAER_MIN};
 use crate::newton::is_well_conditioned;
 use crate::problem::HbmProblem;
 use crate::stability::Stability;
@@ -559,7 +559,9 @@ impl ReducedModel {
             .collect();
         // Per harmonic k the rows [off_k, off_k + s_k) (s_0 = r, s_k = 2r): blocks of Mt, Ct (linear part)
         // and the real form of Z_k; the contact terms are W~ G W~^T with W~ = I (x) W_r.
-        let off = |k: usize| if k == 0 { 0 } else { (2 * k - 1) * r };
+        // (block0: index of harmonic k's first block of r coefficients)
+        let block0 = |k: usize| if k == 0 { 0 } else { 2 * k - 1 };
+        let off = |k: usize| block0(k) * r;
         let size = |k: usize| if k == 0 { r } else { 2 * r };
         let mut mblk = Vec::with_capacity(h + 1);
         let mut cblk = Vec::with_capacity(h + 1);
@@ -707,7 +709,7 @@ impl ReducedModel {
             // S: within harmonic k, S[(b, e), (b', e')] = W_r[:, e] . (L_k^-1 W_k)[rows of b, col (b', e')]
             let mut sm = Mat::<f64>::zeros(nq, nq);
             for k in 0..=h {
-                let b0 = if k == 0 { 0 } else { 2 * k - 1 };
+                let b0 = block0(k);
                 let nb = size(k) / r;
                 for bl in 0..nb {
                     for e in 0..ne {
@@ -783,7 +785,6 @@ impl ReducedModel {
         // A constant linear part has the same M_k, D_k in every harmonic: the products with them then take
         // all harmonic blocks at once (r x r times r x (2H+1)).
         let uniform = (1..=h).all(|k| mk[k] == mk[0] && dk[k] == dk[0]);
-        let block0 = |k: usize| if k == 0 { 0 } else { 2 * k - 1 };
         // work vectors of the operator, allocated once per point
         let scratch =
             std::cell::RefCell::new((vec![0.0; nr], vec![0.0; nr], vec![0.0; nq], vec![0.0; nq]));
@@ -936,10 +937,6 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
     (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
-
-/// From this order on dense products and LUs go to faer's blocked SIMD kernels; below it their dispatch
-/// costs more than the arithmetic (the 2-DOF examples: blocks of 2 and 4).
-const FAER_MIN: usize = 64;
 
 /// out = alpha A B, or out += alpha A B with `accumulate`, for A dense (nrows x k) and B column-major
 /// (k x `ncols`, a slice).
