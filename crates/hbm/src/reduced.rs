@@ -19,10 +19,12 @@
 //! diagonal per harmonic, the contacts of rank n_e (2H+1)) is factorised by Woodbury: an LU of every
 //! harmonic block of L and one of I + G W~^T L^-1 W~, size n_e (2H+1). The selection by smallest |Im| is
 //! the dense method's (not Lazarus & Thomas' eigenvector weights), so that the fast and the dense verdicts
-//! can be compared one to one.
+//! can be compared one to one. Elements whose force is constant along the orbit (contacts open over the
+//! whole period) contribute nothing to Q and are left out of the Woodbury factor.
 //!
-//! Arnoldi (classical Gram-Schmidt, re-orthogonalised by the DGKS criterion) converges to the eigenvalues
-//! nearest the shift first. For a reduced basis the shift is s = 0.4 w on the positive real axis (regular
+//! Arnoldi (as the two-level orthogonal TOAR, which stores the Krylov vectors of the first-order pencil
+//! through one basis of their halves; classical Gram-Schmidt, re-orthogonalised by the DGKS criterion)
+//! converges to the eigenvalues nearest the shift first. For a reduced basis the shift is s = 0.4 w on the positive real axis (regular
 //! for a stable linear part, also at a fold where J is singular); a full basis (a small model, whose 2r
 //! exponents are usually all found by count) keeps s = 0. With Re_c the largest real part found in the
 //! fundamental strip |Im| <= 0.55 w (0.55, as the truncation puts a period-doubling pair slightly outside
@@ -549,14 +551,22 @@ impl ReducedModel {
             }
         }
         let coords = problem.element_coordinates(omega, x, lambda)?;
-        let afts: Vec<_> = (0..ne)
-            .map(|e| problem.element_aft(e, &coords[e], omega, true))
-            .collect();
-        let velocity: Vec<bool> = problem
-            .elements()
-            .iter()
-            .map(|el| el.law.velocity_dependent())
-            .collect();
+        // An element whose force is constant along the orbit (a contact open over the whole period, as the
+        // AFT samples it: dF/dG = 0) adds nothing to Q(lambda); the contact terms and the Woodbury factor
+        // below run over the other elements only (the benchmark chain: 4 of 12 contacts close).
+        let mut afts = Vec::with_capacity(ne);
+        let mut velocity = Vec::with_capacity(ne);
+        let mut active = Vec::with_capacity(ne);
+        for (e, el) in problem.elements().iter().enumerate() {
+            let a = problem.element_aft(e, &coords[e], omega, true);
+            if a.jac.iter().chain(&a.jac_velocity).any(|&g| g != 0.0) {
+                afts.push(a);
+                velocity.push(el.law.velocity_dependent());
+                active.push(e);
+            }
+        }
+        let ne = active.len();
+        let w_r = Mat::<f64>::from_fn(r, ne, |i, c| self.w_r[(i, active[c])]);
         // Per harmonic k the rows [off_k, off_k + s_k) (s_0 = r, s_k = 2r): blocks of Mt, Ct (linear part)
         // and the real form of Z_k; the contact terms are W~ G W~^T with W~ = I (x) W_r.
         // (block0: index of harmonic k's first block of r coefficients)
@@ -608,7 +618,7 @@ impl ReducedModel {
                 faer::linalg::matmul::matmul(
                     faer::MatMut::from_column_major_slice_mut(out, ne, nco),
                     faer::Accum::Replace,
-                    self.w_r.transpose(),
+                    w_r.transpose(),
                     faer::MatRef::from_column_major_slice(v, r, nco),
                     1.0,
                     faer::Par::Seq,
@@ -616,7 +626,7 @@ impl ReducedModel {
             } else {
                 for b in 0..nco {
                     for e in 0..ne {
-                        out[ci(b, e)] = dot(self.w_r.col_as_slice(e), &v[b * r..(b + 1) * r]);
+                        out[ci(b, e)] = dot(w_r.col_as_slice(e), &v[b * r..(b + 1) * r]);
                     }
                 }
             }
@@ -690,7 +700,7 @@ impl ReducedModel {
                 for blk in 0..nb {
                     for e in 0..ne {
                         for i in 0..r {
-                            w[(blk * r + i, blk * ne + e)] = self.w_r[(i, e)];
+                            w[(blk * r + i, blk * ne + e)] = w_r[(i, e)];
                         }
                     }
                 }
@@ -716,7 +726,7 @@ impl ReducedModel {
                         for bc in 0..nb {
                             for e2 in 0..ne {
                                 let v: f64 = (0..r)
-                                    .map(|i| self.w_r[(i, e)] * lw[k][(bl * r + i, bc * ne + e2)])
+                                    .map(|i| w_r[(i, e)] * lw[k][(bl * r + i, bc * ne + e2)])
                                     .sum();
                                 sm[(ci(b0 + bl, e), ci(b0 + bc, e2))] = v;
                             }
@@ -788,8 +798,7 @@ impl ReducedModel {
         // work vectors of the operator, allocated once per point
         let scratch =
             std::cell::RefCell::new((vec![0.0; nr], vec![0.0; nr], vec![0.0; nq], vec![0.0; nq]));
-        let op = |v: &[f64], out: &mut [f64]| {
-            let (v1, v2) = v.split_at(nr);
+        let op = |v1: &[f64], v2: &[f64], x1: &mut [f64]| {
             let sc = &mut *scratch.borrow_mut();
             let (a, zs, t, y) = (&mut sc.0[..], &mut sc.1[..], &mut sc.2[..], &mut sc.3[..]);
             // rhs = -Mt v2 - (Ct + s Mt) v1 with Ct = blockdiag(D_k) + 2 Nabla (x) M_k: per harmonic
@@ -826,7 +835,7 @@ impl ReducedModel {
                             .map(|cb| a.jac_velocity[rb * nco + cb] * t[ci(cb, e)])
                             .sum();
                         for i in 0..r {
-                            zs[rb * r + i] -= self.w_r[(i, e)] * f;
+                            zs[rb * r + i] -= w_r[(i, e)] * f;
                         }
                     }
                 }
@@ -839,12 +848,12 @@ impl ReducedModel {
             wt(zs, t);
             apply_g(&fac.g, t, y);
             fac.c.solve_in_place(y);
-            out[..nr].copy_from_slice(zs);
+            x1.copy_from_slice(zs);
             for k in 0..=h {
                 let (o, sk) = (off(k), size(k));
                 let (b0, nb) = (block0(k), sk / r);
                 gemm(
-                    &mut out[o..o + sk],
+                    &mut x1[o..o + sk],
                     true,
                     &fac.lw[k],
                     &y[b0 * ne..(b0 + nb) * ne],
@@ -852,21 +861,17 @@ impl ReducedModel {
                     -1.0,
                 );
             }
-            let (x1, x2) = out.split_at_mut(nr);
-            for ((o, p), q) in x2.iter_mut().zip(v1).zip(x1.iter()) {
-                *o = p + shift * q;
-            }
         };
         // At most 2r exponents (one per family); an exponent is missed only beyond the converged radius
         // (module docs).
         let wanted = 2 * r;
-        let mut arnoldi = Arnoldi::new(dim);
+        let mut arnoldi = Toar::new(nr, shift);
         // A small model wants few exponents: 2r + 20 vectors find them. The previous point's size is used
         // only for long Krylov vectors, where each Ritz check (an eigen-solve of the Hessenberg matrix)
         // costs milliseconds; small pencils restart from the default, which a size carried along a branch
         // would only ever raise.
         let default_first = (wanted + 20).min(KRYLOV_START);
-        let first = if dim >= FAER_MIN_GS {
+        let first = if nr >= FAER_MIN_GS {
             krylov_start.max(default_first)
         } else {
             default_first
@@ -896,7 +901,7 @@ impl ReducedModel {
                     // highest harmonic (a quasi-statically driven structure, e.g. a one-way cargo on its
                     // saddles), so no copy of an exponent falls into the strip. The reduced pencil is small
                     // then: all its eigenvalues densely, selected by the dense method's rule.
-                    sel = dense_exponents(&mblk, &cblk, &zblk, &afts, &velocity, &self.w_r, h, r)?;
+                    sel = dense_exponents(&mblk, &cblk, &zblk, &afts, &velocity, &w_r, h, r)?;
                 }
                 sel.truncate(wanted);
                 let critical = sel
@@ -942,7 +947,9 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 /// (k x `ncols`, a slice).
 fn gemm(out: &mut [f64], accumulate: bool, a: &Mat<f64>, b: &[f64], ncols: usize, alpha: f64) {
     let (n, k) = (a.nrows(), a.ncols());
-    if n >= FAER_MIN {
+    // faer for the larger products: blocks of order FAER_MIN and up, or many columns at once (the constant
+    // linear part's r x r blocks times all 2H+1 harmonics)
+    if n >= FAER_MIN || (n >= FAER_MIN / 4 && n * k * ncols >= FAER_MIN * FAER_MIN * 4) {
         faer::linalg::matmul::matmul(
             faer::MatMut::from_column_major_slice_mut(&mut out[..n * ncols], n, ncols),
             if accumulate {
@@ -971,8 +978,9 @@ fn gemm(out: &mut [f64], accumulate: bool, a: &Mat<f64>, b: &[f64], ncols: usize
     }
 }
 
-/// From this Krylov vector length on the Gram-Schmidt products go to faer's matrix-vector kernels.
-const FAER_MIN_GS: usize = 1024;
+/// From this length of the halves of a Krylov vector on, the Gram-Schmidt products go to faer's
+/// matrix-vector kernels.
+const FAER_MIN_GS: usize = 512;
 
 /// Largest first size of the Krylov space (2r + 20 below it); it grows by 1/[`KRYLOV_GROWTH`] (at least 4
 /// vectors) until the
@@ -1081,23 +1089,95 @@ fn dense_exponents(
 /// Selected exponents (Re, Im), the converged radius, and how many lie in the strip.
 type RitzSelection = (Vec<(f64, f64)>, f64, usize);
 
-/// Arnoldi factorisation A V_m = V_{m+1} H_m, classical Gram-Schmidt with a second pass when the DGKS
-/// criterion asks (CGS2, as ARPACK's dnaitr): both passes are matrix-vector products with the whole basis,
-/// which stream it once each instead of one latency-bound dot product and update per basis vector.
-struct Arnoldi {
-    dim: usize,
-    /// Krylov basis, column-major, `dim` x (number of vectors)
-    v: Vec<f64>,
+/// Arnoldi factorisation A V_m = V_{m+1} H_m of the shift-invert A = (H - s)^-1 of the first-order pencil,
+/// as the two-level orthogonal Arnoldi (TOAR; Kressner & Roman 2014, Lu, Su & Bai 2016). A applied to
+/// [v1; v2] is [x1; v1 + s x1], so it adds at most one direction x1 to the span of the halves: every Krylov
+/// vector is [Q u1; Q u2] with one orthonormal Q (nr x k, k <= m + 2) and orthonormal coefficient vectors
+/// u = [u1; u2] (length 2k). Each step orthogonalises x1 against Q (vectors of length nr, half the Krylov
+/// vector) and the coefficients against the earlier ones (length 2k): half the basis of the plain Arnoldi
+/// is stored and streamed, and the Hessenberg matrix is the same. Both Gram-Schmidt processes are classical
+/// with a second pass when the DGKS criterion asks (CGS2, as ARPACK's dnaitr); the products with Q are
+/// matrix-vector products with the whole of it, which stream it once each instead of one latency-bound dot
+/// product and update per column.
+/// `op(v1, v2, x1)`: the first half x1 of (H - s)^-1 [v1; v2].
+type FirstHalfOp<'a> = dyn Fn(&[f64], &[f64], &mut [f64]) + 'a;
+
+struct Toar {
+    /// length nr of the halves
+    n: usize,
+    shift: f64,
+    /// orthonormal basis Q of the halves, column-major, `n` x (number of columns)
+    q: Vec<f64>,
+    /// coefficients [u1; u2] of each Krylov vector in the columns of Q that existed when it was made
+    u: Vec<Vec<f64>>,
     /// columns of the Hessenberg matrix, h[j] has j + 2 entries
     h: Vec<Vec<f64>>,
+    /// the halves Q u1, Q u2 of the newest Krylov vector (the operator's input)
+    last: (Vec<f64>, Vec<f64>),
     exhausted: bool,
 }
 
-impl Arnoldi {
-    fn new(dim: usize) -> Self {
-        // deterministic start vector
+/// Orthogonalises `x` against the columns of the column-major `n` x k basis `q` by CGS2 with the DGKS
+/// criterion (the second pass only when the first cancelled more than 1 - 1/sqrt(2) of the norm: Daniel,
+/// Gragg, Kaufman & Stewart 1976); `coef` receives Q^T x of the input (length k). Returns the norms of x
+/// before and after.
+fn cgs2(q: &[f64], n: usize, x: &mut [f64], coef: &mut [f64]) -> (f64, f64) {
+    use faer::linalg::matmul::matmul;
+    use faer::{Accum, MatMut, MatRef, Par};
+    let k = coef.len();
+    coef.fill(0.0);
+    let x0 = dot(x, x).sqrt();
+    if k == 0 {
+        return (x0, x0);
+    }
+    let mut c = vec![0.0; k];
+    let (mut before, mut now) = (x0, x0);
+    for _ in 0..2 {
+        if n >= FAER_MIN_GS {
+            let basis = MatRef::from_column_major_slice(&q[..n * k], n, k);
+            matmul(
+                MatMut::from_column_major_slice_mut(&mut c, k, 1),
+                Accum::Replace,
+                basis.transpose(),
+                MatRef::from_column_major_slice(x, n, 1),
+                1.0,
+                Par::Seq,
+            );
+            matmul(
+                MatMut::from_column_major_slice_mut(x, n, 1),
+                Accum::Add,
+                basis,
+                MatRef::from_column_major_slice(&c, k, 1),
+                -1.0,
+                Par::Seq,
+            );
+        } else {
+            for (i, ci) in c.iter_mut().enumerate() {
+                *ci = dot(&q[i * n..(i + 1) * n], x);
+            }
+            for (i, &ci) in c.iter().enumerate() {
+                for (xv, &qv) in x.iter_mut().zip(&q[i * n..(i + 1) * n]) {
+                    *xv -= ci * qv;
+                }
+            }
+        }
+        for (a, b) in coef.iter_mut().zip(&c) {
+            *a += b;
+        }
+        now = dot(x, x).sqrt();
+        if now > std::f64::consts::FRAC_1_SQRT_2 * before {
+            break;
+        }
+        before = now;
+    }
+    (x0, now)
+}
+
+impl Toar {
+    fn new(n: usize, shift: f64) -> Self {
+        // deterministic start vector [r1; r2] (the same sequence for every model size)
         let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut v0: Vec<f64> = (0..dim)
+        let mut v0: Vec<f64> = (0..2 * n)
             .map(|_| {
                 seed = seed
                     .wrapping_mul(6364136223846793005)
@@ -1105,12 +1185,29 @@ impl Arnoldi {
                 ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
             })
             .collect();
-        let n = dot(&v0, &v0).sqrt();
-        v0.iter_mut().for_each(|x| *x /= n);
+        let norm = dot(&v0, &v0).sqrt();
+        v0.iter_mut().for_each(|x| *x /= norm);
+        let (r1, r2) = v0.split_at(n);
+        // Q = orth(r1, r2), u0 = Q^T [r1; r2]
+        let n1 = dot(r1, r1).sqrt();
+        let mut q: Vec<f64> = r1.iter().map(|x| x / n1).collect();
+        let mut x = r2.to_vec();
+        let mut c = [0.0];
+        let (_, n2) = cgs2(&q, n, &mut x, &mut c);
+        // (r2 parallel to r1 only for halves of length 1)
+        let u0 = if n2 > 1e-13 {
+            q.extend(x.iter().map(|v| v / n2));
+            vec![n1, 0.0, c[0], n2]
+        } else {
+            vec![n1, c[0]]
+        };
         Self {
-            dim,
-            v: v0,
+            n,
+            shift,
+            q,
+            u: vec![u0],
             h: Vec::new(),
+            last: (r1.to_vec(), r2.to_vec()),
             exhausted: false,
         }
     }
@@ -1120,52 +1217,56 @@ impl Arnoldi {
     fn exhausted(&self) -> bool {
         self.exhausted
     }
-    fn extend_to(&mut self, m: usize, op: &dyn Fn(&[f64], &mut [f64])) {
-        use faer::linalg::matmul::matmul;
-        use faer::{Accum, MatMut, MatRef, Par};
-        let dim = self.dim;
-        let mut w = vec![0.0; dim];
-        let mut c = vec![0.0; m + 1];
+    fn columns(&self) -> usize {
+        self.q.len() / self.n
+    }
+    /// Extends the factorisation to `m` vectors; `op(v1, v2, x1)` writes the first half x1 of A [v1; v2].
+    fn extend_to(&mut self, m: usize, op: &FirstHalfOp) {
+        let n = self.n;
+        let dim = 2 * n;
+        let mut x = vec![0.0; n];
         while self.h.len() < m && !self.exhausted {
             let jj = self.h.len();
-            let k = jj + 1;
-            op(&self.v[jj * dim..k * dim], &mut w);
+            op(&self.last.0, &self.last.1, &mut x);
+            // x1 = Q a + alpha q_new
+            let k = self.columns();
+            let mut a = vec![0.0; k];
+            let (x0, alpha) = cgs2(&self.q, n, &mut x, &mut a);
+            let grows = alpha > 1e-13 * x0.max(1e-300);
+            let kn = if grows { k + 1 } else { k };
+            // coefficients of A v_j = [x1; v1 + s x1] in Q_kn
+            let uj = &self.u[jj];
+            let kj = uj.len() / 2;
+            let mut w = vec![0.0; 2 * kn];
+            w[..k].copy_from_slice(&a);
+            for i in 0..k {
+                w[kn + i] = self.shift * a[i] + if i < kj { uj[i] } else { 0.0 };
+            }
+            if grows {
+                w[k] = alpha;
+                w[kn + k] = self.shift * alpha;
+            }
+            // Gram-Schmidt of the coefficients against the earlier Krylov vectors (zero-padded to kn)
             let wn0 = dot(&w, &w).sqrt();
             let mut hc = vec![0.0; jj + 2];
-            let basis = MatRef::from_column_major_slice(&self.v[..k * dim], dim, k);
-            // The second pass only when the first cancelled more than 1 - 1/sqrt(2) of the norm (the DGKS
-            // criterion of Daniel, Gragg, Kaufman & Stewart 1976).
-            let mut before = wn0;
-            let mut wn = wn0;
+            let (mut before, mut wn) = (wn0, wn0);
             for _ in 0..2 {
-                if dim >= FAER_MIN_GS {
-                    matmul(
-                        MatMut::from_column_major_slice_mut(&mut c[..k], k, 1),
-                        Accum::Replace,
-                        basis.transpose(),
-                        MatRef::from_column_major_slice(&w, dim, 1),
-                        1.0,
-                        Par::Seq,
-                    );
-                    matmul(
-                        MatMut::from_column_major_slice_mut(&mut w, dim, 1),
-                        Accum::Add,
-                        basis,
-                        MatRef::from_column_major_slice(&c[..k], k, 1),
-                        -1.0,
-                        Par::Seq,
-                    );
-                } else {
-                    for (i, ci) in c[..k].iter_mut().enumerate() {
-                        *ci = dot(&self.v[i * dim..(i + 1) * dim], &w);
-                    }
-                    for (i, &ci) in c[..k].iter().enumerate() {
-                        for (x, &vi) in w.iter_mut().zip(&self.v[i * dim..(i + 1) * dim]) {
-                            *x -= ci * vi;
-                        }
+                let c: Vec<f64> = self
+                    .u
+                    .iter()
+                    .map(|ui| {
+                        let ki = ui.len() / 2;
+                        dot(&ui[..ki], &w[..ki]) + dot(&ui[ki..], &w[kn..kn + ki])
+                    })
+                    .collect();
+                for (ui, &ci) in self.u.iter().zip(&c) {
+                    let ki = ui.len() / 2;
+                    for i in 0..ki {
+                        w[i] -= ci * ui[i];
+                        w[kn + i] -= ci * ui[ki + i];
                     }
                 }
-                for (hi, ci) in hc.iter_mut().zip(&c[..k]) {
+                for (hi, ci) in hc.iter_mut().zip(&c) {
                     *hi += ci;
                 }
                 wn = dot(&w, &w).sqrt();
@@ -1176,14 +1277,44 @@ impl Arnoldi {
             }
             hc[jj + 1] = wn;
             self.h.push(hc);
-            if wn <= 1e-13 * wn0.max(1e-300) || k == dim {
+            if wn <= 1e-13 * wn0.max(1e-300) || jj + 1 == dim {
                 // invariant subspace: the Ritz values are exact
                 self.exhausted = true;
                 self.h.last_mut().expect("pushed")[jj + 1] = 0.0;
                 break;
             }
-            self.v.extend(w.iter().map(|x| x / wn));
+            if grows {
+                self.q.extend(x.iter().map(|v| v / alpha));
+            }
+            w.iter_mut().for_each(|v| *v /= wn);
+            self.last = self.halves(&w);
+            self.u.push(w);
         }
+    }
+    /// Q u1 and Q u2 for the coefficients [u1; u2] (length 2 k, k the columns of Q).
+    fn halves(&self, u: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let (n, k) = (self.n, u.len() / 2);
+        let mut out = vec![0.0; 2 * n];
+        if n >= FAER_MIN_GS {
+            faer::linalg::matmul::matmul(
+                faer::MatMut::from_column_major_slice_mut(&mut out, n, 2),
+                faer::Accum::Replace,
+                faer::MatRef::from_column_major_slice(&self.q[..n * k], n, k),
+                faer::MatRef::from_column_major_slice(u, k, 2),
+                1.0,
+                faer::Par::Seq,
+            );
+        } else {
+            for (half, uh) in out.chunks_exact_mut(n).zip(u.chunks_exact(k)) {
+                for (i, &c) in uh.iter().enumerate() {
+                    for (o, &qv) in half.iter_mut().zip(&self.q[i * n..(i + 1) * n]) {
+                        *o += c * qv;
+                    }
+                }
+            }
+        }
+        let v2 = out.split_off(n);
+        (out, v2)
     }
     /// Converged Ritz values within the converged radius R mapped back (lambda = s + 1/theta) sorted by |Im|
     /// (then Re, descending), R, and how many lie in the strip |Im| <= 0.55 omega.
@@ -1231,5 +1362,74 @@ impl Arnoldi {
             .filter(|l| l.1.abs() <= STRIP_HALF_WIDTH * omega)
             .count();
         Ok((sel, radius, in_strip))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::band::tests::lcg;
+
+    /// TOAR's compact basis is that of an Arnoldi factorisation of the first-order operator
+    /// A [v1; v2] = [x1; v1 + s x1] with x1 = A1 v1 + A2 v2: the Krylov vectors [Q u1; Q u2] are
+    /// orthonormal and A V_m = V_{m+1} H_m.
+    #[test]
+    fn toar_is_an_arnoldi_factorisation() {
+        for n in [40, 700] {
+            let mut seed = 3u64;
+            let a1 = Mat::<f64>::from_fn(n, n, |_, _| lcg(&mut seed));
+            let a2 = Mat::<f64>::from_fn(n, n, |_, _| lcg(&mut seed));
+            let x1_of = |v1: &[f64], v2: &[f64], x1: &mut [f64]| {
+                for (i, x) in x1.iter_mut().enumerate() {
+                    *x = (0..n)
+                        .map(|k| a1[(i, k)] * v1[k] + a2[(i, k)] * v2[k])
+                        .sum();
+                }
+            };
+            let shift = 0.3;
+            let mut toar = Toar::new(n, shift);
+            let m = 30;
+            toar.extend_to(m, &x1_of);
+            assert_eq!(toar.len(), m);
+            assert!(toar.columns() <= m + 2);
+            let krylov: Vec<Vec<f64>> = toar
+                .u
+                .iter()
+                .map(|u| {
+                    let (v1, v2) = toar.halves(u);
+                    [v1, v2].concat()
+                })
+                .collect();
+            assert_eq!(krylov.len(), m + 1);
+            for (i, vi) in krylov.iter().enumerate() {
+                for (j, vj) in krylov.iter().enumerate() {
+                    let want = if i == j { 1.0 } else { 0.0 };
+                    let got = dot(vi, vj);
+                    assert!((got - want).abs() < 1e-12, "n {n}: <v{i}, v{j}> = {got}");
+                }
+            }
+            let mut x1 = vec![0.0; n];
+            for j in 0..m {
+                let (v1, v2) = krylov[j].split_at(n);
+                x1_of(v1, v2, &mut x1);
+                let av: Vec<f64> = x1
+                    .iter()
+                    .copied()
+                    .chain(v1.iter().zip(&x1).map(|(p, q)| p + shift * q))
+                    .collect();
+                let scale = dot(&av, &av).sqrt();
+                let err = (0..2 * n)
+                    .map(|i| {
+                        let vh: f64 = toar.h[j]
+                            .iter()
+                            .enumerate()
+                            .map(|(l, hl)| hl * krylov[l][i])
+                            .sum();
+                        (av[i] - vh).abs()
+                    })
+                    .fold(0.0, f64::max);
+                assert!(err < 1e-12 * scale, "n {n}, column {j}: {err:e}");
+            }
+        }
     }
 }
