@@ -83,6 +83,85 @@ const SMALL_DENSE: usize = 96;
 pub(crate) fn dense_solve(a: &Mat<f64>, b: &[f64]) -> Option<Vec<f64>> {
     let _t = crate::profile::Timer::start(crate::profile::Part::LinearSolve);
     let n = b.len();
+    if n > SMALL_DENSE {
+        let decoupled = decoupled_unknowns(a);
+        if decoupled.len() >= n / 8 {
+            return solve_with_decoupled(a, b, &decoupled);
+        }
+    }
+    equilibrated_solve(a, b, false)
+}
+
+/// Unknowns j (not the last) whose column of `a` is zero outside row j and the last row, with
+/// |a_jj| >= |a_last,j| > 0. In the condensed balance J = I + H blockdiag(dF_e/dG_e) these are the
+/// coordinates of the elements whose force does not change along the orbit (a contact open over the
+/// whole period: dF_e/dG_e = 0), whose columns are the identity's; the last row is the continuation's
+/// border (arclength or tangent condition).
+fn decoupled_unknowns(a: &Mat<f64>) -> Vec<usize> {
+    let n = a.nrows();
+    if n < 2 || a.ncols() != n {
+        return Vec::new();
+    }
+    let last = n - 1;
+    (0..last)
+        .filter(|&j| {
+            let col = a.col(j);
+            let d = col[j].abs();
+            d > 0.0
+                && d >= col[last].abs()
+                && col
+                    .iter()
+                    .enumerate()
+                    .all(|(i, v)| *v == 0.0 || i == j || i == last)
+        })
+        .collect()
+}
+
+/// Solve with the `decoupled` unknowns eliminated first: a decoupled x_j enters only row j and the last
+/// row, so x_j = (b_j - sum_k a_jk x_k) / a_jj for the others' x_k, and those solve the remaining rows
+/// with the last row reduced by sum_j a_last,j / a_jj (row j). This is the LU with partial pivoting with
+/// the decoupled columns ordered first (their pivot |a_jj| >= |a_last,j| is the one partial pivoting
+/// takes), exact, and costs the LU of the coupled unknowns only (the 1000-DOF benchmark chain with 8 of
+/// 12 contacts open: 125 instead of 373).
+fn solve_with_decoupled(a: &Mat<f64>, b: &[f64], decoupled: &[usize]) -> Option<Vec<f64>> {
+    let n = b.len();
+    let last = n - 1;
+    let mut is_dec = vec![false; n];
+    for &j in decoupled {
+        is_dec[j] = true;
+    }
+    let coupled: Vec<usize> = (0..n).filter(|&i| !is_dec[i]).collect();
+    let nr = coupled.len();
+    let mut ar = Mat::<f64>::from_fn(nr, nr, |p, q| a[(coupled[p], coupled[q])]);
+    let mut br: Vec<f64> = coupled.iter().map(|&i| b[i]).collect();
+    // the last row is the last coupled one
+    for &j in decoupled {
+        let f = a[(last, j)] / a[(j, j)];
+        if f == 0.0 {
+            continue;
+        }
+        for (q, &c) in coupled.iter().enumerate() {
+            ar[(nr - 1, q)] -= f * a[(j, c)];
+        }
+        br[nr - 1] -= f * b[j];
+    }
+    let xr = equilibrated_solve(&ar, &br, true)?;
+    let mut x = vec![0.0; n];
+    for (&i, &v) in coupled.iter().zip(&xr) {
+        x[i] = v;
+    }
+    for &j in decoupled {
+        let s: f64 = coupled.iter().zip(&xr).map(|(&c, v)| a[(j, c)] * v).sum();
+        x[j] = (b[j] - s) / a[(j, j)];
+    }
+    x.iter().all(|v| v.is_finite()).then_some(x)
+}
+
+/// LU solve with column equilibration; None if a pivot is below 1e-15 of the largest (with
+/// `unit_pivots`, the largest is at least 1: the equilibrated pivots of eliminated decoupled columns).
+fn equilibrated_solve(a: &Mat<f64>, b: &[f64], unit_pivots: bool) -> Option<Vec<f64>> {
+    let n = b.len();
+    let floor = if unit_pivots { 1.0 } else { 0.0 };
     // Column equilibration keeps the pivot test meaningful when unknowns have different units.
     let mut cs = vec![1.0; n];
     for (j, c) in cs.iter_mut().enumerate() {
@@ -100,7 +179,7 @@ pub(crate) fn dense_solve(a: &Mat<f64>, b: &[f64]) -> Option<Vec<f64>> {
         }
         let lu = crate::linear::SmallLu::new(n, a2);
         let (mind, maxd) = lu.pivot_range();
-        if n > 0 && !is_well_conditioned(mind, 1e-15 * maxd) {
+        if n > 0 && !is_well_conditioned(mind, 1e-15 * maxd.max(floor)) {
             return None;
         }
         let mut x = b.to_vec();
@@ -118,7 +197,7 @@ pub(crate) fn dense_solve(a: &Mat<f64>, b: &[f64]) -> Option<Vec<f64>> {
     let a2 = Mat::<f64>::from_fn(n, n, |i, j| a[(i, j)] * cs[j]);
     let lu = a2.partial_piv_lu();
     let u = lu.U();
-    let maxd = (0..n).map(|i| u[(i, i)].abs()).fold(0.0, f64::max);
+    let maxd = (0..n).map(|i| u[(i, i)].abs()).fold(floor, f64::max);
     let mind = (0..n)
         .map(|i| u[(i, i)].abs())
         .fold(f64::INFINITY, f64::min);
@@ -264,4 +343,72 @@ pub fn solve(
             reason: "max iterations".into(),
         },
     )))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::band::tests::lcg;
+
+    /// A bordered system whose first `decoupled` columns are the identity's except for the border row,
+    /// as the condensed balance with open contacts: the elimination of those unknowns agrees with the LU of
+    /// the whole matrix.
+    #[test]
+    fn decoupled_unknowns_solve_as_the_whole_lu() {
+        let n = 200;
+        let mut seed = 7u64;
+        let mut a = Mat::<f64>::from_fn(n, n, |_, _| lcg(&mut seed));
+        for i in 0..n {
+            a[(i, i)] += 20.0;
+        }
+        // columns 3, 6, 9, ... (below the border row) are decoupled; column 30 has a border entry larger
+        // than its diagonal, which partial pivoting would not take as the pivot
+        let chosen: Vec<usize> = (3..n - 1).step_by(3).collect();
+        for &j in &chosen {
+            for i in 0..n - 1 {
+                if i != j {
+                    a[(i, j)] = 0.0;
+                }
+            }
+            a[(j, j)] = 1.0 + 0.5 * lcg(&mut seed).abs();
+            a[(n - 1, j)] = 0.9 * lcg(&mut seed);
+        }
+        a[(n - 1, 30)] = 3.0 * a[(30, 30)];
+        let found = decoupled_unknowns(&a);
+        let expected: Vec<usize> = chosen.iter().copied().filter(|&j| j != 30).collect();
+        assert_eq!(found, expected);
+        let b: Vec<f64> = (0..n).map(|_| lcg(&mut seed)).collect();
+        let x = dense_solve(&a, &b).expect("regular");
+        let mut reference = Mat::<f64>::from_fn(n, 1, |i, _| b[i]);
+        a.partial_piv_lu().solve_in_place(reference.as_mut());
+        let err = (0..n)
+            .map(|i| (x[i] - reference[(i, 0)]).abs())
+            .fold(0.0, f64::max);
+        let scale = (0..n).map(|i| reference[(i, 0)].abs()).fold(0.0, f64::max);
+        assert!(err <= 1e-12 * scale, "error {err:e} of {scale:e}");
+        // and the residual of the equations themselves
+        let res = (0..n)
+            .map(|i| ((0..n).map(|k| a[(i, k)] * x[k]).sum::<f64>() - b[i]).abs())
+            .fold(0.0, f64::max);
+        assert!(res <= 1e-12, "residual {res:e}");
+    }
+
+    /// A singular coupled block is reported as singular, also when unknowns were eliminated first.
+    #[test]
+    fn singular_coupled_block_is_detected() {
+        let n = 120;
+        let mut seed = 11u64;
+        let mut a = Mat::<f64>::from_fn(n, n, |_, _| lcg(&mut seed));
+        for j in (0..n - 1).step_by(2) {
+            for i in 0..n {
+                a[(i, j)] = if i == j { 1.0 } else { 0.0 };
+            }
+        }
+        // two equal coupled columns
+        for i in 0..n {
+            a[(i, 3)] = a[(i, 1)];
+        }
+        assert!(decoupled_unknowns(&a).len() >= n / 8);
+        assert!(dense_solve(&a, &vec![1.0; n]).is_none());
+    }
 }
