@@ -164,6 +164,8 @@ impl<T: Scalar> BandLu<T> {
         let ipiv = &mut self.ipiv;
         ipiv.clear();
         ipiv.resize(n, 0);
+        let inv_diag = &mut self.inv_diag;
+        inv_diag.clear();
         let kv = kl + ku;
         // last column touched so far by row interchanges
         let mut ju = 0usize;
@@ -180,6 +182,7 @@ impl<T: Scalar> BandLu<T> {
             ipiv[j] = j + p;
             if best == 0.0 {
                 // singular column: leave it, the pivot check of the caller reports it
+                inv_diag.push(T::one() / ab[Self::at(kl, ku, j, j)]);
                 continue;
             }
             ju = ju.max((j + ku + p).min(n - 1));
@@ -188,7 +191,10 @@ impl<T: Scalar> BandLu<T> {
                     ab.swap(Self::at(kl, ku, j, c), Self::at(kl, ku, j + p, c));
                 }
             }
+            // 1 / U_jj: the multipliers' scale and the solves' diagonal (U_jj is final once its row
+            // interchange is done)
             let rpiv = T::one() / ab[Self::at(kl, ku, j, j)];
+            inv_diag.push(rpiv);
             for i in 1..=km {
                 let q = Self::at(kl, ku, j + i, j);
                 ab[q] = ab[q] * rpiv;
@@ -208,17 +214,15 @@ impl<T: Scalar> BandLu<T> {
                 }
             }
         }
-        self.inv_diag.clear();
-        self.inv_diag
-            .extend((0..n).map(|j| T::one() / ab[Self::at(kl, ku, j, j)]));
     }
 
-    /// Smallest and largest |U_jj|.
+    /// Smallest and largest |U_jj| (compared squared: one square root per bound, not per pivot).
     pub(crate) fn pivot_range(&self) -> (f64, f64) {
-        (0..self.n).fold((f64::INFINITY, 0.0f64), |(lo, hi), j| {
-            let v = self.ab[Self::at(self.kl, self.ku, j, j)].modulus();
+        let (lo, hi) = (0..self.n).fold((f64::INFINITY, 0.0f64), |(lo, hi), j| {
+            let v = self.ab[Self::at(self.kl, self.ku, j, j)].modulus_sqr();
             (lo.min(v), hi.max(v))
-        })
+        });
+        (lo.sqrt(), hi.sqrt())
     }
 
     /// B <- A^-1 B (LAPACK zgbtrs, no transpose) for `m` right-hand sides stored row by row

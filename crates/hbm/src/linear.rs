@@ -412,6 +412,25 @@ impl<T: Scalar> SmallLu<T> {
     }
     /// x <- A^-1 x for one column, in place (row interchanges applied in order, then L and U).
     pub(crate) fn solve_in_place(&self, x: &mut [T]) {
+        #[cfg(target_arch = "x86_64")]
+        if self.n >= SIMD_MIN && has_avx2_fma() {
+            // SAFETY: the CPU has the features the function is compiled for.
+            unsafe { self.solve_in_place_avx2(x) };
+            return;
+        }
+        self.solve_kernel(x);
+    }
+
+    /// The solve compiled for AVX2 and FMA (four f64 per instruction instead of SSE2's two), chosen at run
+    /// time so that the binary runs on any x86-64.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn solve_in_place_avx2(&self, x: &mut [T]) {
+        self.solve_kernel(x);
+    }
+
+    #[inline(always)]
+    fn solve_kernel(&self, x: &mut [T]) {
         let n = self.n;
         for (k, &p) in self.ipiv.iter().enumerate() {
             if p != k {
@@ -436,6 +455,17 @@ impl<T: Scalar> SmallLu<T> {
         }
     }
 }
+
+/// True if the CPU has AVX2 and FMA, for the kernels compiled for them (std caches the detection).
+#[cfg(target_arch = "x86_64")]
+#[inline]
+fn has_avx2_fma() -> bool {
+    std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
+}
+
+/// From this order on the single-column solves of [`SmallLu`] run the AVX2 kernel (where the CPU has it);
+/// below it the columns are too short to fill the vectors.
+const SIMD_MIN: usize = 16;
 
 /// From this order on dense products, matrix-vector products and LUs go to faer's blocked SIMD kernels;
 /// below it their dispatch costs more than the arithmetic (the 2-DOF examples: blocks of 2 and 4).
