@@ -1086,6 +1086,104 @@ fn dense_exponents(
     Ok(sel)
 }
 
+/// Eigenvalues theta of the Hessenberg matrix `hm` with |e_m^T y| / |y| of their eigenvectors y (the Ritz
+/// residual per unit of the Arnoldi residual norm). Real Schur form `H = Z T Z^T` by nalgebra's Francis
+/// double-shift QR, the eigenvectors of the quasi-triangular T by back-substitution (as LAPACK's dtrevc,
+/// in complex arithmetic, with the divisors kept at least eps |T|), and `e_m^T Z y` from the last row of Z
+/// (|Z y| = |y|). faer's general eigen-solve reduces the matrix to Hessenberg form again and forms every
+/// eigenvector of H: ~140 us against ~40 us for the 24 x 24 matrices of the NLvib example. None if the QR
+/// iteration does not converge.
+fn ritz_pairs(hm: &Mat<f64>) -> Option<Vec<(C64, f64)>> {
+    let m = hm.nrows();
+    let a = nalgebra::DMatrix::<f64>::from_fn(m, m, |i, j| hm[(i, j)]);
+    let (z, t) = nalgebra::linalg::Schur::try_new(a, f64::EPSILON, 100 * m.max(10))?.unpack();
+    let tnorm = t.iter().fold(0.0f64, |x, v| x.max(v.abs()));
+    let smin = (f64::EPSILON * tnorm).max(f64::MIN_POSITIVE);
+    // diagonal blocks: (first row, size 1 or 2)
+    let mut blocks = Vec::with_capacity(m);
+    let mut i = 0;
+    while i < m {
+        let size = if i + 1 < m && t[(i + 1, i)] != 0.0 {
+            2
+        } else {
+            1
+        };
+        blocks.push((i, size));
+        i += size;
+    }
+    let tc = |i: usize, j: usize| C64::new(t[(i, j)], 0.0);
+    let guard = |d: C64, floor: f64| {
+        if d.norm() < floor {
+            C64::new(floor, 0.0)
+        } else {
+            d
+        }
+    };
+    let mut out = Vec::with_capacity(m);
+    let mut y = vec![C64::new(0.0, 0.0); m];
+    for (bi, &(p, size)) in blocks.iter().enumerate() {
+        let lambdas: Vec<C64> = if size == 1 {
+            vec![tc(p, p)]
+        } else {
+            let (a, b, c, d) = (t[(p, p)], t[(p, p + 1)], t[(p + 1, p)], t[(p + 1, p + 1)]);
+            let half = 0.5 * (a - d);
+            let disc = half * half + b * c;
+            let mid = 0.5 * (a + d);
+            if disc >= 0.0 {
+                vec![
+                    C64::new(mid + disc.sqrt(), 0.0),
+                    C64::new(mid - disc.sqrt(), 0.0),
+                ]
+            } else {
+                vec![
+                    C64::new(mid, (-disc).sqrt()),
+                    C64::new(mid, -(-disc).sqrt()),
+                ]
+            }
+        };
+        for lam in lambdas {
+            y.iter_mut().for_each(|v| *v = C64::new(0.0, 0.0));
+            let end = p + size;
+            if size == 1 {
+                y[p] = C64::new(1.0, 0.0);
+            } else {
+                // null vector of the block minus lambda, from the row giving the larger entries
+                let r0 = (tc(p, p + 1), lam - tc(p, p));
+                let r1 = (lam - tc(p + 1, p + 1), tc(p + 1, p));
+                let pick = if r0.0.norm() + r0.1.norm() >= r1.0.norm() + r1.1.norm() {
+                    r0
+                } else {
+                    r1
+                };
+                y[p] = pick.0;
+                y[p + 1] = pick.1;
+            }
+            for &(q, qs) in blocks[..bi].iter().rev() {
+                let rhs = |row: usize| -> C64 { (q + qs..end).map(|j| tc(row, j) * y[j]).sum() };
+                if qs == 1 {
+                    y[q] = -rhs(q) / guard(tc(q, q) - lam, smin);
+                } else {
+                    let (r0, r1) = (rhs(q), rhs(q + 1));
+                    let (a11, a12) = (tc(q, q) - lam, tc(q, q + 1));
+                    let (a21, a22) = (tc(q + 1, q), tc(q + 1, q + 1) - lam);
+                    let det = guard(a11 * a22 - a12 * a21, smin * tnorm.max(smin));
+                    y[q] = -(r0 * a22 - a12 * r1) / det;
+                    y[q + 1] = -(a11 * r1 - a21 * r0) / det;
+                }
+                // keep the growing components representable
+                let big = y[q..q + qs].iter().fold(0.0f64, |x, v| x.max(v.norm()));
+                if big > 1e150 {
+                    y[..end].iter_mut().for_each(|v| *v *= 1e-150);
+                }
+            }
+            let ynorm = y[..end].iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+            let last: C64 = (0..end).map(|j| y[j] * z[(m - 1, j)]).sum();
+            out.push((lam, last.norm() / ynorm.max(1e-300)));
+        }
+    }
+    Some(out)
+}
+
 /// Selected exponents (Re, Im), the converged radius, and how many lie in the strip.
 type RitzSelection = (Vec<(f64, f64)>, f64, usize);
 
@@ -1328,16 +1426,25 @@ impl Toar {
             }
         });
         let beta = self.h[m - 1][m];
-        let e = hm
-            .eigen()
-            .map_err(|e| HbmError::Linear(format!("Arnoldi Ritz values: {e:?}")))?;
-        let (s, u) = (e.S(), e.U());
+        let pairs = match ritz_pairs(&hm) {
+            Some(p) => p,
+            None => {
+                let e = hm
+                    .eigen()
+                    .map_err(|e| HbmError::Linear(format!("Arnoldi Ritz values: {e:?}")))?;
+                let (s, u) = (e.S(), e.U());
+                (0..m)
+                    .map(|i| {
+                        let ynorm = (0..m).map(|k| u[(k, i)].norm_sqr()).sum::<f64>().sqrt();
+                        (s[i], u[(m - 1, i)].norm() / ynorm.max(1e-300))
+                    })
+                    .collect()
+            }
+        };
         let mut conv = Vec::new();
         let mut radius = f64::INFINITY;
-        for i in 0..m {
-            let theta = s[i];
-            let ynorm = (0..m).map(|k| u[(k, i)].norm_sqr()).sum::<f64>().sqrt();
-            let res = beta * u[(m - 1, i)].norm() / ynorm.max(1e-300);
+        for (theta, last) in pairs {
+            let res = beta * last;
             let lam = if theta.norm() > 0.0 {
                 C64::new(shift, 0.0) + theta.inv()
             } else {
@@ -1369,6 +1476,51 @@ impl Toar {
 mod tests {
     use super::*;
     use crate::band::tests::lcg;
+
+    /// The Ritz pairs from the Schur form agree with faer's eigen-solve of the Hessenberg matrix:
+    /// eigenvalues and |e_m^T y| / |y| of every eigenvector.
+    #[test]
+    fn ritz_pairs_match_the_general_eigen_solve() {
+        let mut seed = 5u64;
+        for m in [1, 2, 3, 7, 24, 91] {
+            for case in 0..3 {
+                let hm = Mat::<f64>::from_fn(m, m, |i, j| {
+                    if i > j + 1 {
+                        0.0
+                    } else if case == 2 && i == j + 1 {
+                        // a nearly reduced Hessenberg matrix, as when Ritz values converge
+                        1e-9 * lcg(&mut seed)
+                    } else {
+                        lcg(&mut seed)
+                    }
+                });
+                let pairs = ritz_pairs(&hm).expect("converges");
+                assert_eq!(pairs.len(), m);
+                let e = hm.eigen().expect("eigen");
+                let (s, u) = (e.S(), e.U());
+                for i in 0..m {
+                    let ynorm = (0..m).map(|k| u[(k, i)].norm_sqr()).sum::<f64>().sqrt();
+                    let want = u[(m - 1, i)].norm() / ynorm;
+                    // the nearest of our eigenvalues
+                    let (theta, last) = pairs
+                        .iter()
+                        .min_by(|a, b| (a.0 - s[i]).norm().total_cmp(&(b.0 - s[i]).norm()))
+                        .copied()
+                        .expect("m > 0");
+                    assert!(
+                        (theta - s[i]).norm() < 1e-10,
+                        "m {m} case {case}: {theta} vs {}",
+                        s[i]
+                    );
+                    assert!(
+                        (last - want).abs() < 1e-7 * want.max(1e-12) + 1e-13,
+                        "m {m} case {case} eigenvalue {}: {last:e} vs {want:e}",
+                        s[i]
+                    );
+                }
+            }
+        }
+    }
 
     /// TOAR's compact basis is that of an Arnoldi factorisation of the first-order operator
     /// A [v1; v2] = [x1; v1 + s x1] with x1 = A1 v1 + A2 v2: the Krylov vectors [Q u1; Q u2] are
