@@ -350,9 +350,9 @@ mod tests {
     use super::*;
     use crate::band::tests::lcg;
 
-    /// A bordered system whose first `decoupled` columns are the identity's except for the border row,
-    /// as the condensed balance with open contacts: the elimination of those unknowns agrees with the LU of
-    /// the whole matrix.
+    /// A bordered system in which every third column is the identity's apart from the border row, as in
+    /// the condensed balance with open contacts: eliminating those unknowns first gives the solution of
+    /// the LU of the whole matrix.
     #[test]
     fn decoupled_unknowns_solve_as_the_whole_lu() {
         let n = 200;

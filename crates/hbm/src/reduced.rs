@@ -24,8 +24,9 @@
 //!
 //! Arnoldi (as the two-level orthogonal TOAR, which stores the Krylov vectors of the first-order pencil
 //! through one basis of their halves; classical Gram-Schmidt, re-orthogonalised by the DGKS criterion)
-//! converges to the eigenvalues nearest the shift first. For a reduced basis the shift is s = 0.4 w on the positive real axis (regular
-//! for a stable linear part, also at a fold where J is singular); a full basis (a small model, whose 2r
+//! converges to the eigenvalues nearest the shift first. For a reduced basis the shift is s = 0.4 w on
+//! the positive real axis (regular for a stable linear part, also at a fold where J is singular); a full
+//! basis (a small model, whose 2r
 //! exponents are usually all found by count) keeps s = 0. With Re_c the largest real part found in the
 //! fundamental strip |Im| <= 0.55 w (0.55, as the truncation puts a period-doubling pair slightly outside
 //! w/2), the Krylov space grows until 2r exponents are found or the converged radius R around s reaches
