@@ -1112,6 +1112,13 @@ fn ritz_pairs(hm: &Mat<f64>) -> Option<Vec<(C64, f64)>> {
         blocks.push((i, size));
         i += size;
     }
+    // a quasi-triangular T has no two neighbouring nonzero subdiagonal entries
+    if blocks
+        .iter()
+        .any(|&(p, size)| size == 2 && p + 2 < m && t[(p + 2, p + 1)] != 0.0)
+    {
+        return None;
+    }
     let tc = |i: usize, j: usize| C64::new(t[(i, j)], 0.0);
     let guard = |d: C64, floor: f64| {
         if d.norm() < floor {
