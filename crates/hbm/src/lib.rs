@@ -38,10 +38,9 @@ pub use faer;
 
 /// Run faer's dense kernels on the calling thread. Unless told otherwise faer runs its LUs, products and
 /// eigen-solves on its thread pool; the fast Hill stability calls them at every continuation point on small
-/// matrices (the Hessenberg eigen-solve of order 24-100, LUs and products of order 64 to a few hundred),
-/// where waking the pool's threads costs more than it saves (the
-/// NLvib 2-DOF sweep: ~2 400 futex and ~5 100 sched_yield calls, 0.12-0.14 s against 0.11-0.12 s), and
-/// the studies parallelise over cases instead.
+/// matrices (LUs and products of order 64 to a few hundred), where waking the pool's threads costs more
+/// than it saves (the NLvib 2-DOF sweep: ~2 400 futex and ~5 100 sched_yield calls, 0.12-0.14 s against
+/// 0.11-0.12 s), and the studies parallelise over cases instead.
 /// Programs call this once at start (the CLI and the Python module do; the benchmarks and examples set
 /// the same).
 pub fn sequential_dense_kernels() {

@@ -213,6 +213,13 @@ struct BandPlan {
 }
 
 impl BandPlan {
+    /// Column `col` (original ordering) into column `c` of `m` row-interleaved right-hand sides of a banded
+    /// solve (band ordering).
+    fn gather(&self, col: &[C64], rows: &mut [C64], m: usize, c: usize) {
+        for (new, &old) in self.perm.iter().enumerate() {
+            rows[new * m + c] = col[old];
+        }
+    }
     /// Column `c` of the `m` row-interleaved right-hand sides of a banded solve (band ordering), back in
     /// the original ordering.
     fn scatter(&self, rows: &[C64], m: usize, c: usize, col: &mut [C64]) {
@@ -404,11 +411,6 @@ impl<T: Scalar> SmallLu<T> {
             let v = self.lu[i * n + i].modulus();
             (lo.min(v), hi.max(v))
         })
-    }
-    /// x <- A^-1 x for one column (`work` unused; kept for the callers that pass one).
-    pub(crate) fn solve_column(&self, x: &mut [T], work: &mut [T]) {
-        let _ = work;
-        self.solve_in_place(x);
     }
     /// x <- A^-1 x for one column, in place (row interchanges applied in order, then L and U).
     pub(crate) fn solve_in_place(&self, x: &mut [T]) {
@@ -838,9 +840,7 @@ impl LinearSolver {
                     rows[plan.iperm[i] * m + e] += C64::new(v, 0.0);
                 }
             }
-            for (new, &old) in plan.perm.iter().enumerate() {
-                rows[new * m + ne] = b[old];
-            }
+            plan.gather(b, rows, m, ne);
             lu.solve_rows(&mut rows[..n * m], m);
             for e in 0..ne {
                 plan.scatter(rows, m, e, y.col_as_slice_mut(e));
@@ -890,10 +890,7 @@ impl LinearSolver {
                 BAND_ROWS.with_borrow_mut(|rows| {
                     rows.resize(n * m, C64::new(0.0, 0.0));
                     for c in 0..m {
-                        let col = rhs.col_as_slice(first + c);
-                        for (new, &old) in plan.perm.iter().enumerate() {
-                            rows[new * m + c] = col[old];
-                        }
+                        plan.gather(rhs.col_as_slice(first + c), rows, m, c);
                     }
                     lu.solve_rows(&mut rows[..n * m], m);
                     for c in 0..m {
@@ -1021,17 +1018,15 @@ pub fn sparse_from_triplets(
 
 #[cfg(test)]
 mod tests {
+    use super::*;
+    use crate::band::tests::lcg;
+
     #[test]
     fn blocked_lu_solves_as_the_unblocked_one() {
-        use super::SmallLu;
         let n = 37;
         let mut seed = 7u64;
-        let mut next = || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
-        };
-        let a = faer::Mat::<f64>::from_fn(n, n, |_, _| next());
-        let b: Vec<f64> = (0..n).map(|_| next()).collect();
+        let a = faer::Mat::<f64>::from_fn(n, n, |_, _| lcg(&mut seed));
+        let b: Vec<f64> = (0..n).map(|_| lcg(&mut seed)).collect();
         let unblocked = SmallLu::new(n, (0..n * n).map(|p| a[(p % n, p / n)]).collect());
         let blocked = SmallLu::blocked(a.as_ref());
         let (mut x1, mut x2) = (b.clone(), b.clone());
@@ -1044,9 +1039,6 @@ mod tests {
             assert!((x1[i] - x2[i]).abs() < 1e-10 * x1[i].abs().max(1.0));
         }
     }
-
-    use super::*;
-    use crate::band::tests::lcg;
 
     /// A beam-like model (two DOFs per node, 4x4 element blocks) of `nodes` nodes, numbered in a
     /// scrambled order so that the band comes from the reordering.

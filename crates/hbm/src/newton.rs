@@ -183,8 +183,7 @@ fn equilibrated_solve(a: &Mat<f64>, b: &[f64], unit_pivots: bool) -> Option<Vec<
             return None;
         }
         let mut x = b.to_vec();
-        let mut work = vec![0.0; n];
-        lu.solve_column(&mut x, &mut work);
+        lu.solve_in_place(&mut x);
         for (xi, c) in x.iter_mut().zip(cs.iter()) {
             *xi *= c;
         }

@@ -26,8 +26,8 @@
 //! through one basis of their halves; classical Gram-Schmidt, re-orthogonalised by the DGKS criterion)
 //! converges to the eigenvalues nearest the shift first. For a reduced basis the shift is s = 0.4 w on
 //! the positive real axis (regular for a stable linear part, also at a fold where J is singular); a full
-//! basis (a small model, whose 2r
-//! exponents are usually all found by count) keeps s = 0. With Re_c the largest real part found in the
+//! basis (a small model, whose 2r exponents are usually all found by count) keeps s = 0. With Re_c the
+//! largest real part found in the
 //! fundamental strip |Im| <= 0.55 w (0.55, as the truncation puts a period-doubling pair slightly outside
 //! w/2), the Krylov space grows until 2r exponents are found or the converged radius R around s reaches
 //! both |s - min(Re_c, 0) + 0.55 i w| and |0.8 w - s + 0.55 i w|: then every exponent of the strip with
@@ -984,9 +984,9 @@ fn gemm(out: &mut [f64], accumulate: bool, a: &Mat<f64>, b: &[f64], ncols: usize
 const FAER_MIN_GS: usize = 512;
 
 /// Largest first size of the Krylov space (2r + 20 below it); it grows by 1/[`KRYLOV_GROWTH`] (at least 4
-/// vectors) until the
-/// convergence test of [`ReducedModel::stability`] holds. Each test is a dense eigen-solve of the Hessenberg
-/// matrix (O(m^3)); a continuation starts from the previous point's size, so small steps cost little.
+/// vectors) until the convergence test of [`ReducedModel::stability`] holds. Each test is a dense
+/// eigen-solve of the Hessenberg matrix (O(m^3)); a continuation starts from the previous point's size, so
+/// small steps cost little.
 const KRYLOV_START: usize = 40;
 const KRYLOV_GROWTH: usize = 16;
 
@@ -1092,8 +1092,8 @@ fn dense_exponents(
 /// double-shift QR, the eigenvectors of the quasi-triangular T by back-substitution (as LAPACK's dtrevc,
 /// in complex arithmetic, with the divisors kept at least eps |T|), and `e_m^T Z y` from the last row of Z
 /// (|Z y| = |y|). faer's general eigen-solve reduces the matrix to Hessenberg form again and forms every
-/// eigenvector of H: ~140 us against ~40 us for the 24 x 24 matrices of the NLvib example. None if the QR
-/// iteration does not converge.
+/// eigenvector of H: ~140 us against ~70 us for the 24 x 24 matrices of the NLvib example. None if the QR
+/// iteration does not converge or T is not quasi-triangular.
 fn ritz_pairs(hm: &Mat<f64>) -> Option<Vec<(C64, f64)>> {
     let m = hm.nrows();
     let a = nalgebra::DMatrix::<f64>::from_fn(m, m, |i, j| hm[(i, j)]);
@@ -1195,6 +1195,9 @@ fn ritz_pairs(hm: &Mat<f64>) -> Option<Vec<(C64, f64)>> {
 /// Selected exponents (Re, Im), the converged radius, and how many lie in the strip.
 type RitzSelection = (Vec<(f64, f64)>, f64, usize);
 
+/// `op(v1, v2, x1)`: the first half x1 of (H - s)^-1 [v1; v2].
+type FirstHalfOp<'a> = dyn Fn(&[f64], &[f64], &mut [f64]) + 'a;
+
 /// Arnoldi factorisation A V_m = V_{m+1} H_m of the shift-invert A = (H - s)^-1 of the first-order pencil,
 /// as the two-level orthogonal Arnoldi (TOAR; Kressner & Roman 2014, Lu, Su & Bai 2016). A applied to
 /// [v1; v2] is [x1; v1 + s x1], so it adds at most one direction x1 to the span of the halves: every Krylov
@@ -1205,9 +1208,6 @@ type RitzSelection = (Vec<(f64, f64)>, f64, usize);
 /// with a second pass when the DGKS criterion asks (CGS2, as ARPACK's dnaitr); the products with Q are
 /// matrix-vector products with the whole of it, which stream it once each instead of one latency-bound dot
 /// product and update per column.
-/// `op(v1, v2, x1)`: the first half x1 of (H - s)^-1 [v1; v2].
-type FirstHalfOp<'a> = dyn Fn(&[f64], &[f64], &mut [f64]) + 'a;
-
 struct Toar {
     /// length nr of the halves
     n: usize,
@@ -1223,50 +1223,24 @@ struct Toar {
     exhausted: bool,
 }
 
-/// Orthogonalises `x` against the columns of the column-major `n` x k basis `q` by CGS2 with the DGKS
-/// criterion (the second pass only when the first cancelled more than 1 - 1/sqrt(2) of the norm: Daniel,
-/// Gragg, Kaufman & Stewart 1976); `coef` receives Q^T x of the input (length k). Returns the norms of x
-/// before and after.
-fn cgs2(q: &[f64], n: usize, x: &mut [f64], coef: &mut [f64]) -> (f64, f64) {
-    use faer::linalg::matmul::matmul;
-    use faer::{Accum, MatMut, MatRef, Par};
-    let k = coef.len();
+/// Classical Gram-Schmidt with a second pass when the DGKS criterion asks (CGS2, as ARPACK's dnaitr: the
+/// second pass only when the first cancelled more than 1 - 1/sqrt(2) of the norm; Daniel, Gragg, Kaufman &
+/// Stewart 1976). `pass(x, c)` is one pass against the basis: c = V^T x, then x -= V c. `coef` receives
+/// V^T x of the input. Returns the norms of x before and after.
+fn dgks(
+    x: &mut [f64],
+    coef: &mut [f64],
+    mut pass: impl FnMut(&mut [f64], &mut [f64]),
+) -> (f64, f64) {
     coef.fill(0.0);
     let x0 = dot(x, x).sqrt();
-    if k == 0 {
+    if coef.is_empty() {
         return (x0, x0);
     }
-    let mut c = vec![0.0; k];
+    let mut c = vec![0.0; coef.len()];
     let (mut before, mut now) = (x0, x0);
     for _ in 0..2 {
-        if n >= FAER_MIN_GS {
-            let basis = MatRef::from_column_major_slice(&q[..n * k], n, k);
-            matmul(
-                MatMut::from_column_major_slice_mut(&mut c, k, 1),
-                Accum::Replace,
-                basis.transpose(),
-                MatRef::from_column_major_slice(x, n, 1),
-                1.0,
-                Par::Seq,
-            );
-            matmul(
-                MatMut::from_column_major_slice_mut(x, n, 1),
-                Accum::Add,
-                basis,
-                MatRef::from_column_major_slice(&c, k, 1),
-                -1.0,
-                Par::Seq,
-            );
-        } else {
-            for (i, ci) in c.iter_mut().enumerate() {
-                *ci = dot(&q[i * n..(i + 1) * n], x);
-            }
-            for (i, &ci) in c.iter().enumerate() {
-                for (xv, &qv) in x.iter_mut().zip(&q[i * n..(i + 1) * n]) {
-                    *xv -= ci * qv;
-                }
-            }
-        }
+        pass(x, &mut c);
         for (a, b) in coef.iter_mut().zip(&c) {
             *a += b;
         }
@@ -1277,6 +1251,69 @@ fn cgs2(q: &[f64], n: usize, x: &mut [f64], coef: &mut [f64]) -> (f64, f64) {
         before = now;
     }
     (x0, now)
+}
+
+/// out += alpha Q C (or out = Q C without `accumulate`) for the first k columns of the column-major `n` x k
+/// basis `q` and the column-major k x `ncols` coefficients `c` (k = c.len() / ncols).
+fn q_product(
+    q: &[f64],
+    n: usize,
+    c: &[f64],
+    ncols: usize,
+    out: &mut [f64],
+    accumulate: bool,
+    alpha: f64,
+) {
+    let k = c.len() / ncols;
+    if n >= FAER_MIN_GS {
+        faer::linalg::matmul::matmul(
+            faer::MatMut::from_column_major_slice_mut(out, n, ncols),
+            if accumulate {
+                faer::Accum::Add
+            } else {
+                faer::Accum::Replace
+            },
+            faer::MatRef::from_column_major_slice(&q[..n * k], n, k),
+            faer::MatRef::from_column_major_slice(c, k, ncols),
+            alpha,
+            faer::Par::Seq,
+        );
+        return;
+    }
+    for (col, ch) in out.chunks_exact_mut(n).zip(c.chunks_exact(k)) {
+        if !accumulate {
+            col.fill(0.0);
+        }
+        for (i, &ci) in ch.iter().enumerate() {
+            let f = alpha * ci;
+            for (o, &qv) in col.iter_mut().zip(&q[i * n..(i + 1) * n]) {
+                *o += f * qv;
+            }
+        }
+    }
+}
+
+/// Orthogonalises `x` against the columns of the column-major `n` x k basis `q` by [`dgks`]; `coef`
+/// receives Q^T x of the input (length k). Returns the norms of x before and after.
+fn cgs2(q: &[f64], n: usize, x: &mut [f64], coef: &mut [f64]) -> (f64, f64) {
+    let k = coef.len();
+    dgks(x, coef, |x, c| {
+        if n >= FAER_MIN_GS {
+            faer::linalg::matmul::matmul(
+                faer::MatMut::from_column_major_slice_mut(c, k, 1),
+                faer::Accum::Replace,
+                faer::MatRef::from_column_major_slice(&q[..n * k], n, k).transpose(),
+                faer::MatRef::from_column_major_slice(x, n, 1),
+                1.0,
+                faer::Par::Seq,
+            );
+        } else {
+            for (i, ci) in c.iter_mut().enumerate() {
+                *ci = dot(&q[i * n..(i + 1) * n], x);
+            }
+        }
+        q_product(q, n, c, 1, x, true, -1.0);
+    })
 }
 
 impl Toar {
@@ -1353,34 +1390,21 @@ impl Toar {
                 w[kn + k] = self.shift * alpha;
             }
             // Gram-Schmidt of the coefficients against the earlier Krylov vectors (zero-padded to kn)
-            let wn0 = dot(&w, &w).sqrt();
             let mut hc = vec![0.0; jj + 2];
-            let (mut before, mut wn) = (wn0, wn0);
-            for _ in 0..2 {
-                let c: Vec<f64> = self
-                    .u
-                    .iter()
-                    .map(|ui| {
-                        let ki = ui.len() / 2;
-                        dot(&ui[..ki], &w[..ki]) + dot(&ui[ki..], &w[kn..kn + ki])
-                    })
-                    .collect();
-                for (ui, &ci) in self.u.iter().zip(&c) {
+            let u = &self.u;
+            let (wn0, wn) = dgks(&mut w, &mut hc[..jj + 1], |w, c| {
+                for (ci, ui) in c.iter_mut().zip(u) {
+                    let ki = ui.len() / 2;
+                    *ci = dot(&ui[..ki], &w[..ki]) + dot(&ui[ki..], &w[kn..kn + ki]);
+                }
+                for (ui, &ci) in u.iter().zip(c.iter()) {
                     let ki = ui.len() / 2;
                     for i in 0..ki {
                         w[i] -= ci * ui[i];
                         w[kn + i] -= ci * ui[ki + i];
                     }
                 }
-                for (hi, ci) in hc.iter_mut().zip(&c) {
-                    *hi += ci;
-                }
-                wn = dot(&w, &w).sqrt();
-                if wn > std::f64::consts::FRAC_1_SQRT_2 * before {
-                    break;
-                }
-                before = wn;
-            }
+            });
             hc[jj + 1] = wn;
             self.h.push(hc);
             if wn <= 1e-13 * wn0.max(1e-300) || jj + 1 == dim {
@@ -1399,26 +1423,9 @@ impl Toar {
     }
     /// Q u1 and Q u2 for the coefficients [u1; u2] (length 2 k, k the columns of Q).
     fn halves(&self, u: &[f64]) -> (Vec<f64>, Vec<f64>) {
-        let (n, k) = (self.n, u.len() / 2);
+        let n = self.n;
         let mut out = vec![0.0; 2 * n];
-        if n >= FAER_MIN_GS {
-            faer::linalg::matmul::matmul(
-                faer::MatMut::from_column_major_slice_mut(&mut out, n, 2),
-                faer::Accum::Replace,
-                faer::MatRef::from_column_major_slice(&self.q[..n * k], n, k),
-                faer::MatRef::from_column_major_slice(u, k, 2),
-                1.0,
-                faer::Par::Seq,
-            );
-        } else {
-            for (half, uh) in out.chunks_exact_mut(n).zip(u.chunks_exact(k)) {
-                for (i, &c) in uh.iter().enumerate() {
-                    for (o, &qv) in half.iter_mut().zip(&self.q[i * n..(i + 1) * n]) {
-                        *o += c * qv;
-                    }
-                }
-            }
-        }
+        q_product(&self.q, n, u, 2, &mut out, false, 1.0);
         let v2 = out.split_off(n);
         (out, v2)
     }
