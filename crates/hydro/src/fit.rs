@@ -32,7 +32,7 @@
 //!    lambda = 0 (the moment conditions alone leave a two-parameter family of solutions; the thesis notes the
 //!    non-uniqueness too);
 //! 2. exactness: the exponential tilt (c0, c1, c2) is solved by damped Newton so that the three moments are met
-//!    to `tolerance` (default 1e-13 relative; the brief asks 1e-6). This is the minimum-relative-entropy
+//!    to `tolerance` (default 1e-13 relative). This is the minimum-relative-entropy
 //!    projection of the shape onto the moment constraints, so it changes the shape as little as possible.
 //!
 //! # Representation
