@@ -50,7 +50,7 @@ use crate::krylov::{dot, gemm, Toar, FAER_MIN_GS};
 use crate::linear::{LinearSolver, SmallLu, FAER_MIN};
 use crate::newton::is_well_conditioned;
 use crate::problem::HbmProblem;
-use crate::stability::Stability;
+use crate::stability::{sort_as_hill, Stability};
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Lu as SparseLu, SymbolicLu};
 use faer::sparse::SparseColMatRef;
@@ -906,22 +906,8 @@ impl ReducedModel {
                     sel = dense_exponents(&mblk, &cblk, &zblk, &afts, &velocity, &w_r, h, r)?;
                 }
                 sel.truncate(wanted);
-                let critical = sel
-                    .iter()
-                    .copied()
-                    .max_by(|a, b| a.0.total_cmp(&b.0))
-                    .unwrap_or((f64::NEG_INFINITY, 0.0));
-                let tol = 1e-7 * omega.max(1e-12);
                 let size = arnoldi.len();
-                return Ok((
-                    Stability {
-                        stable: critical.0 < tol,
-                        exponents: sel,
-                        critical,
-                        search_radius: Some(radius),
-                    },
-                    size,
-                ));
+                return Ok((Stability::from_exponents(sel, omega, Some(radius)), size));
             }
             m = dim.min(m + (m / KRYLOV_GROWTH).max(4));
         }
@@ -1028,7 +1014,7 @@ fn dense_exponents(
         .filter(|z| z.re.is_finite() && z.im.is_finite())
         .map(|z| (z.re, z.im))
         .collect();
-    sel.sort_by(|x, y| x.1.abs().total_cmp(&y.1.abs()).then(y.0.total_cmp(&x.0)));
+    sort_as_hill(&mut sel);
     Ok(sel)
 }
 
@@ -1041,7 +1027,7 @@ type RitzSelection = (Vec<(f64, f64)>, f64, usize);
 /// |Im| <= 0.55 omega.
 fn strip_selection((within, radius): (Vec<C64>, f64), omega: f64) -> RitzSelection {
     let mut sel: Vec<(f64, f64)> = within.iter().map(|l| (l.re, l.im)).collect();
-    sel.sort_by(|a, b| a.1.abs().total_cmp(&b.1.abs()).then(b.0.total_cmp(&a.0)));
+    sort_as_hill(&mut sel);
     let in_strip = sel
         .iter()
         .filter(|l| l.1.abs() <= STRIP_HALF_WIDTH * omega)
