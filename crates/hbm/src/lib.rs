@@ -16,6 +16,7 @@ pub mod continuation;
 pub mod elements;
 pub mod error;
 pub mod fourier;
+mod hill;
 mod krylov;
 pub mod linear;
 pub mod newmark;

@@ -46,11 +46,10 @@
 //! exponents are those of the dense Hill matrix.
 
 use crate::error::HbmError;
-use crate::krylov::{dot, gemm, Toar, FAER_MIN_GS};
-use crate::linear::{LinearSolver, SmallLu, FAER_MIN};
-use crate::newton::is_well_conditioned;
+use crate::hill::{Contacts, HarmonicMatrices, HillPencil, ShiftInvert};
+use crate::linear::LinearSolver;
 use crate::problem::HbmProblem;
-use crate::stability::{sort_as_hill, Stability};
+use crate::stability::Stability;
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Lu as SparseLu, SymbolicLu};
 use faer::sparse::SparseColMatRef;
@@ -503,14 +502,40 @@ impl ReducedModel {
         lambda: f64,
         krylov_start: usize,
     ) -> Result<(Stability, usize), HbmError> {
+        // The Hill pencil on the basis: the linear part per harmonic and the contact terms of the elements
+        // whose force varies along the orbit.
+        let linear = self.harmonic_matrices(problem, omega)?;
+        let contacts = Contacts::along_orbit(problem, &self.w_r, omega, x, lambda)?;
+        let pencil = HillPencil::new(linear, contacts, omega);
+        // The exponents of the fundamental strip by shift-invert TOAR on the Woodbury factor of Q(s); at
+        // most 2r exponents (one per family), an exponent is missed only beyond the converged radius.
+        let wanted = 2 * pencil.basis_size();
+        let found = ShiftInvert::new(&pencil, self.basis.is_some())?
+            .strip_exponents(wanted, krylov_start)?;
+        let mut exponents = found.exponents;
+        if exponents.is_empty() && 2 * pencil.n_rows() <= DENSE_FALLBACK {
+            // Every exponent lies beyond the converged radius: the basis' modes are far above the highest
+            // harmonic (a quasi-statically driven structure, e.g. a one-way cargo on its saddles), so no
+            // copy of an exponent falls into the strip. The reduced pencil is small then: all its
+            // eigenvalues densely, selected by the dense method's rule.
+            exponents = pencil.dense_exponents()?;
+        }
+        exponents.truncate(wanted);
+        let stability = Stability::from_exponents(exponents, omega, Some(found.radius));
+        Ok((stability, found.krylov_size))
+    }
+
+    /// The linear part on the basis per harmonic k = 0..=H at `omega`: Z_k, and M_k, D_k of
+    /// `mass_damping_at(k, omega)` (re-projected only when they change with k).
+    fn harmonic_matrices(
+        &self,
+        problem: &HbmProblem,
+        omega: f64,
+    ) -> Result<HarmonicMatrices, HbmError> {
         let lin = problem.linear();
         let solver = problem.linear_solver();
         let h = problem.harmonics();
-        let nco = 2 * h + 1;
         let r = self.k_r.nrows();
-        let ne = problem.n_elements();
-        let nr = r * nco;
-        // per-harmonic reduced Z_k, M_k, D_k (re-projected only when they change with k)
         let nnz = lin.pattern().row_idx().len();
         let mut zbuf = vec![C64::new(0.0, 0.0); nnz];
         let mut zk = Vec::with_capacity(h + 1);
@@ -552,485 +577,14 @@ impl ReducedModel {
                 last = Some(md);
             }
         }
-        let coords = problem.element_coordinates(omega, x, lambda)?;
-        // An element whose force is constant along the orbit (a contact open over the whole period, as the
-        // AFT samples it: dF/dG = 0) adds nothing to Q(lambda); the contact terms and the Woodbury factor
-        // below run over the other elements only (the benchmark chain: 4 of 12 contacts close).
-        let mut afts = Vec::with_capacity(ne);
-        let mut velocity = Vec::with_capacity(ne);
-        let mut active = Vec::with_capacity(ne);
-        for (e, el) in problem.elements().iter().enumerate() {
-            let a = problem.element_aft(e, &coords[e], omega, true);
-            if a.jac.iter().chain(&a.jac_velocity).any(|&g| g != 0.0) {
-                afts.push(a);
-                velocity.push(el.law.velocity_dependent());
-                active.push(e);
-            }
-        }
-        let ne = active.len();
-        let w_r = Mat::<f64>::from_fn(r, ne, |i, c| self.w_r[(i, active[c])]);
-        // Per harmonic k the rows [off_k, off_k + s_k) (s_0 = r, s_k = 2r): blocks of Mt, Ct (linear part)
-        // and the real form of Z_k; the contact terms are W~ G W~^T with W~ = I (x) W_r.
-        // (block0: index of harmonic k's first block of r coefficients)
-        let block0 = |k: usize| if k == 0 { 0 } else { 2 * k - 1 };
-        let off = |k: usize| block0(k) * r;
-        let size = |k: usize| if k == 0 { r } else { 2 * r };
-        let mut mblk = Vec::with_capacity(h + 1);
-        let mut cblk = Vec::with_capacity(h + 1);
-        let mut zblk = Vec::with_capacity(h + 1);
-        for k in 0..=h {
-            let (zr, zi) = &zk[k];
-            let (m, d) = (&mk[k], &dk[k]);
-            let kw = k as f64 * omega;
-            let sk = size(k);
-            let mut mb = Mat::<f64>::zeros(sk, sk);
-            let mut cb = Mat::<f64>::zeros(sk, sk);
-            let mut zb = Mat::<f64>::zeros(sk, sk);
-            for blk in 0..sk / r {
-                for i in 0..r {
-                    for c in 0..r {
-                        mb[(blk * r + i, blk * r + c)] = m[(i, c)];
-                        cb[(blk * r + i, blk * r + c)] = d[(i, c)];
-                        zb[(blk * r + i, blk * r + c)] = zr[(i, c)];
-                    }
-                }
-            }
-            if k > 0 {
-                for i in 0..r {
-                    for c in 0..r {
-                        // [Re; -Im] rows of Z (c - i s): [[Zr, Zi], [-Zi, Zr]]
-                        zb[(i, r + c)] = zi[(i, c)];
-                        zb[(r + i, c)] = -zi[(i, c)];
-                        // 2 Nabla M: Nabla (c, s) -> k w (s, -c)
-                        cb[(i, r + c)] += 2.0 * kw * m[(i, c)];
-                        cb[(r + i, c)] -= 2.0 * kw * m[(i, c)];
-                    }
-                }
-            }
-            mblk.push(mb);
-            cblk.push(cb);
-            zblk.push(zb);
-        }
-        let nq = ne * nco;
-        // index of the contact unknown (block b, element e)
-        let ci = |b: usize, e: usize| b * ne + e;
-        // W~^T v and W~ y
-        let wt = |v: &[f64], out: &mut [f64]| {
-            if r >= FAER_MIN {
-                faer::linalg::matmul::matmul(
-                    faer::MatMut::from_column_major_slice_mut(out, ne, nco),
-                    faer::Accum::Replace,
-                    w_r.transpose(),
-                    faer::MatRef::from_column_major_slice(v, r, nco),
-                    1.0,
-                    faer::Par::Seq,
-                );
-            } else {
-                for b in 0..nco {
-                    for e in 0..ne {
-                        out[ci(b, e)] = dot(w_r.col_as_slice(e), &v[b * r..(b + 1) * r]);
-                    }
-                }
-            }
-        };
-        // G(s) = blockdiag_e(dF_e/dG + s dF_e/dG'): one dense (2H+1)^2 block per element (row-major); in the
-        // contact-index layout it couples only (b, e) with (b', e), so products with it cost n_e (2H+1)^2
-        // per vector instead of (n_e (2H+1))^2.
-        let gmat = |s: f64| -> Vec<Vec<f64>> {
-            afts.iter()
-                .enumerate()
-                .map(|(e, a)| {
-                    if velocity[e] {
-                        a.jac
-                            .iter()
-                            .zip(&a.jac_velocity)
-                            .map(|(g, gv)| g + s * gv)
-                            .collect()
-                    } else {
-                        a.jac.clone()
-                    }
-                })
-                .collect()
-        };
-        // y = G t in the contact-index layout
-        let apply_g = |g: &[Vec<f64>], t: &[f64], y: &mut [f64]| {
-            let mut te = vec![0.0; nco];
-            for (e, ge) in g.iter().enumerate() {
-                for (cb, x) in te.iter_mut().enumerate() {
-                    *x = t[ci(cb, e)];
-                }
-                for (rb, row) in ge.chunks_exact(nco).enumerate() {
-                    y[ci(rb, e)] = dot(row, &te);
-                }
-            }
-        };
-        // Factor Q(s) = L(s) + W~ G(s) W~^T by Woodbury: LU of every L_k(s) and of C = I + G S,
-        // S = W~^T L^-1 W~ (block diagonal per harmonic); s = 0 unless singular (an exact fold).
-        struct Factored {
-            shift: f64,
-            l: Vec<SmallLu<f64>>,
-            /// L_k^-1 W_k (s_k x ne nb_k) per harmonic
-            lw: Vec<Mat<f64>>,
-            g: Vec<Vec<f64>>,
-            c: SmallLu<f64>,
-        }
-        let pivots_ok = |lu: &SmallLu<f64>, tol: f64| {
-            let (mind, maxd) = lu.pivot_range();
-            maxd == 0.0 || is_well_conditioned(mind, tol * maxd)
-        };
-        let factor = |s: f64| -> Option<Factored> {
-            let mut l = Vec::with_capacity(h + 1);
-            let mut lw = Vec::with_capacity(h + 1);
-            for k in 0..=h {
-                let sk = size(k);
-                let q = Mat::<f64>::from_fn(sk, sk, |a, b| {
-                    zblk[k][(a, b)] + s * cblk[k][(a, b)] + s * s * mblk[k][(a, b)]
-                });
-                // blocked LU and triangular solves for L_k^-1 W_k (faer) from order FAER_MIN on
-                let blocked = (sk >= FAER_MIN).then(|| q.partial_piv_lu());
-                let f = match &blocked {
-                    Some(lu) => SmallLu::from_faer(lu),
-                    None => {
-                        SmallLu::new(sk, q.col_iter().flat_map(|c| c.iter().copied()).collect())
-                    }
-                };
-                if !pivots_ok(&f, 1e-13) {
-                    return None;
-                }
-                let nb = sk / r;
-                let mut w = Mat::<f64>::zeros(sk, ne * nb);
-                for blk in 0..nb {
-                    for e in 0..ne {
-                        for i in 0..r {
-                            w[(blk * r + i, blk * ne + e)] = w_r[(i, e)];
-                        }
-                    }
-                }
-                match &blocked {
-                    Some(lu) => lu.solve_in_place(w.as_mut()),
-                    None => {
-                        for c in 0..w.ncols() {
-                            f.solve_in_place(w.col_as_slice_mut(c));
-                        }
-                    }
-                }
-                l.push(f);
-                lw.push(w);
-            }
-            let g = gmat(s);
-            // S: within harmonic k, S[(b, e), (b', e')] = W_r[:, e] . (L_k^-1 W_k)[rows of b, col (b', e')]
-            let mut sm = Mat::<f64>::zeros(nq, nq);
-            for k in 0..=h {
-                let b0 = block0(k);
-                let nb = size(k) / r;
-                for bl in 0..nb {
-                    for e in 0..ne {
-                        for bc in 0..nb {
-                            for e2 in 0..ne {
-                                let v: f64 = (0..r)
-                                    .map(|i| w_r[(i, e)] * lw[k][(bl * r + i, bc * ne + e2)])
-                                    .sum();
-                                sm[(ci(b0 + bl, e), ci(b0 + bc, e2))] = v;
-                            }
-                        }
-                    }
-                }
-            }
-            // C = I + G S (column-major for the LU): per element e, the rows (., e) of C are G_e times the
-            // same rows of S, one (2H+1) x (2H+1) by (2H+1) x n_q product each
-            let mut cm = vec![0.0; nq * nq];
-            for (e, ge) in g.iter().enumerate() {
-                let se = Mat::<f64>::from_fn(nco, nq, |cb, b| sm[(ci(cb, e), b)]);
-                let ce = faer::MatRef::from_row_major_slice(ge, nco, nco) * &se;
-                for b in 0..nq {
-                    for rb in 0..nco {
-                        cm[b * nq + ci(rb, e)] = ce[(rb, b)];
-                    }
-                }
-            }
-            for b in 0..nq {
-                cm[b * nq + b] += 1.0;
-            }
-            let c = if nq >= FAER_MIN {
-                SmallLu::blocked(faer::MatRef::from_column_major_slice(&cm, nq, nq))
-            } else {
-                SmallLu::new(nq, cm)
-            };
-            if !pivots_ok(&c, 1e-13) {
-                return None;
-            }
-            Some(Factored {
-                shift: s,
-                l,
-                lw,
-                g,
-                c,
-            })
-        };
-        // The shift. A reduced basis holds modes up to 2 (H+1) w whose copies never enter the strip, so the
-        // converged radius decides when Arnoldi stops; there s = 0.4 w on the positive real axis: a disc
-        // around it that reaches the strip's corners on the imaginary axis (|Im| = 0.55 w) covers the right
-        // half of the strip up to Re = 0.8 w (1.08 w on the real axis), but of the lightly damped exponents
-        // just left of the axis only the copy in the strip (a disc around 0 reaching as far right also
-        // holds lambda +- i w), so fewer Ritz values must converge (the 1000-DOF chain: 90 Krylov vectors
-        // instead of 135). Q(s) is regular there for a stable linear part, also at a fold, where J is
-        // singular. A full basis (a small model) usually finds all 2r exponents, by count, before any
-        // radius is reached, and they converge fastest around s = 0 (the NLvib example: 24 vectors at
-        // every point, against 24-28 around 0.4 w); there the shift moves off 0 only at an exact fold.
-        let centre = if self.basis.is_some() {
-            STRIP_SHIFT
-        } else {
-            0.0
-        };
-        // (nudged by 1e-3 of the centre, or of w around 0, where Q(s) is singular)
-        let nudge = if centre > 0.0 { centre } else { 1.0 };
-        let Some(fac) = [0.0, -1e-3, 1e-3]
-            .into_iter()
-            .find_map(|d| factor((centre + d * nudge) * omega))
-        else {
-            return Err(HbmError::Linear(
-                "Hill matrix: J + s Ct + s^2 Mt singular for every trial shift".into(),
-            ));
-        };
-        let shift = fac.shift;
-        let dim = 2 * nr;
-        // A constant linear part has the same M_k, D_k in every harmonic: the products with them then take
-        // all harmonic blocks at once (r x r times r x (2H+1)).
-        let uniform = (1..=h).all(|k| mk[k] == mk[0] && dk[k] == dk[0]);
-        // work vectors of the operator, allocated once per point
-        let scratch =
-            std::cell::RefCell::new((vec![0.0; nr], vec![0.0; nr], vec![0.0; nq], vec![0.0; nq]));
-        let op = |v1: &[f64], v2: &[f64], x1: &mut [f64]| {
-            let sc = &mut *scratch.borrow_mut();
-            let (a, zs, t, y) = (&mut sc.0[..], &mut sc.1[..], &mut sc.2[..], &mut sc.3[..]);
-            // rhs = -Mt v2 - (Ct + s Mt) v1 with Ct = blockdiag(D_k) + 2 Nabla (x) M_k: per harmonic
-            // -(M_k a + D_k v1) with a = v2 + s v1 + 2 k w (v1_s, -v1_c) in the (cosine, sine) rows
-            for ((x, p), q) in a.iter_mut().zip(v2).zip(v1) {
-                *x = p + shift * q;
-            }
-            for k in 1..=h {
-                let (o, kw2) = (off(k), 2.0 * k as f64 * omega);
-                for i in 0..r {
-                    a[o + i] += kw2 * v1[o + r + i];
-                    a[o + r + i] -= kw2 * v1[o + i];
-                }
-            }
-            if uniform {
-                gemm(zs, false, &mk[0], a, nco, -1.0);
-                gemm(zs, true, &dk[0], v1, nco, -1.0);
-            } else {
-                for k in 0..=h {
-                    let (o, sk) = (off(k), size(k));
-                    let nb = sk / r;
-                    gemm(&mut zs[o..o + sk], false, &mk[k], &a[o..o + sk], nb, -1.0);
-                    gemm(&mut zs[o..o + sk], true, &dk[k], &v1[o..o + sk], nb, -1.0);
-                }
-            }
-            if velocity.iter().any(|&x| x) {
-                wt(v1, t);
-                for (e, a) in afts.iter().enumerate() {
-                    if !velocity[e] {
-                        continue;
-                    }
-                    for rb in 0..nco {
-                        let f: f64 = (0..nco)
-                            .map(|cb| a.jac_velocity[rb * nco + cb] * t[ci(cb, e)])
-                            .sum();
-                        for i in 0..r {
-                            zs[rb * r + i] -= w_r[(i, e)] * f;
-                        }
-                    }
-                }
-            }
-            // x1 = Q(s)^-1 rhs (Woodbury): L^-1 rhs - (L^-1 W~) C^-1 G W~^T L^-1 rhs
-            for k in 0..=h {
-                let (o, sk) = (off(k), size(k));
-                fac.l[k].solve_in_place(&mut zs[o..o + sk]);
-            }
-            wt(zs, t);
-            apply_g(&fac.g, t, y);
-            fac.c.solve_in_place(y);
-            x1.copy_from_slice(zs);
-            for k in 0..=h {
-                let (o, sk) = (off(k), size(k));
-                let (b0, nb) = (block0(k), sk / r);
-                gemm(
-                    &mut x1[o..o + sk],
-                    true,
-                    &fac.lw[k],
-                    &y[b0 * ne..(b0 + nb) * ne],
-                    1,
-                    -1.0,
-                );
-            }
-        };
-        // At most 2r exponents (one per family); an exponent is missed only beyond the converged radius
-        // (module docs).
-        let wanted = 2 * r;
-        let mut arnoldi = Toar::new(nr, shift);
-        // A small model wants few exponents: 2r + 20 vectors find them. The previous point's size is used
-        // only for long Krylov vectors, where each Ritz check (an eigen-solve of the Hessenberg matrix)
-        // costs milliseconds; small pencils restart from the default, which a size carried along a branch
-        // would only ever raise.
-        let default_first = (wanted + 20).min(KRYLOV_START);
-        let first = if nr >= FAER_MIN_GS {
-            krylov_start.max(default_first)
-        } else {
-            default_first
-        };
-        let mut m = dim.min(first);
-        loop {
-            arnoldi.extend_to(m, &op);
-            let (sel, radius, in_strip) = strip_selection(arnoldi.converged()?, omega);
-            // Converged: every exponent of the strip with Re >= min(Re_c, 0) lies within the radius, Re_c
-            // the largest real part found in the strip: the verdict and the critical exponent are those
-            // of the whole strip.
-            let re_c = sel
-                .iter()
-                .filter(|l| l.1.abs() <= STRIP_HALF_WIDTH * omega)
-                .map(|l| l.0)
-                .reduce(f64::max)
-                .map_or(0.0, |re| re.min(0.0));
-            // ... and the right half of the strip is covered up to Re = RE_COVERED w at its edges
-            let needed = (shift - re_c)
-                .hypot(STRIP_HALF_WIDTH * omega)
-                .max((RE_COVERED * omega - shift).hypot(STRIP_HALF_WIDTH * omega));
-            let done = in_strip >= wanted || radius >= needed || arnoldi.len() >= dim;
-            if done || arnoldi.exhausted() {
-                let mut sel = sel;
-                if sel.is_empty() && dim <= DENSE_FALLBACK {
-                    // Every exponent lies beyond the converged radius: the basis' modes are far above the
-                    // highest harmonic (a quasi-statically driven structure, e.g. a one-way cargo on its
-                    // saddles), so no copy of an exponent falls into the strip. The reduced pencil is small
-                    // then: all its eigenvalues densely, selected by the dense method's rule.
-                    sel = dense_exponents(&mblk, &cblk, &zblk, &afts, &velocity, &w_r, h, r)?;
-                }
-                sel.truncate(wanted);
-                let size = arnoldi.len();
-                return Ok((Stability::from_exponents(sel, omega, Some(radius)), size));
-            }
-            m = dim.min(m + (m / KRYLOV_GROWTH).max(4));
-        }
+        Ok(HarmonicMatrices {
+            z: zk,
+            m: mk,
+            d: dk,
+        })
     }
 }
-
-/// Largest first size of the Krylov space (2r + 20 below it); it grows by 1/[`KRYLOV_GROWTH`] (at least 4
-/// vectors) until the convergence test of [`ReducedModel::stability`] holds. Each test is a dense
-/// eigen-solve of the Hessenberg matrix (O(m^3)); a continuation starts from the previous point's size, so
-/// small steps cost little.
-const KRYLOV_START: usize = 40;
-const KRYLOV_GROWTH: usize = 16;
-
-/// Shift of the Arnoldi spectral transformation for a reduced basis, in units of omega (see
-/// [`ReducedModel::stability`]).
-const STRIP_SHIFT: f64 = 0.4;
-
-/// Real part, in units of omega, up to which unstable exponents at the strip's edges |Im| = 0.55 w lie
-/// within the converged radius (multipliers up to exp(0.8 2 pi) ~ 150).
-const RE_COVERED: f64 = 0.8;
-
-/// Half width of the fundamental strip in units of omega as the exponents are counted: 0.55, not 0.5, as
-/// the truncated Hill matrix puts the pair of a period-doubling multiplier slightly outside |Im| = w/2.
-const STRIP_HALF_WIDTH: f64 = 0.55;
 
 /// Largest first-order size 2 r (2H+1) of the reduced Hill pencil solved densely when Arnoldi finds no
 /// exponent within its radius.
 const DENSE_FALLBACK: usize = 2000;
-
-/// All eigenvalues of the reduced Hill pencil lambda^2 Mt + lambda Ct + J (J = blockdiag Z_k + W~ G W~^T,
-/// Ct with the contact velocity terms), linearised as [[0, I], [-Mt^-1 J, -Mt^-1 Ct]], sorted as the dense
-/// method sorts them (smallest |Im| first, then largest Re).
-#[allow(clippy::too_many_arguments)]
-fn dense_exponents(
-    mblk: &[Mat<f64>],
-    cblk: &[Mat<f64>],
-    zblk: &[Mat<f64>],
-    afts: &[crate::problem::ElementAft],
-    velocity: &[bool],
-    w_r: &Mat<f64>,
-    h: usize,
-    r: usize,
-) -> Result<Vec<(f64, f64)>, HbmError> {
-    let nco = 2 * h + 1;
-    let nr = r * nco;
-    let off = |k: usize| if k == 0 { 0 } else { (2 * k - 1) * r };
-    let (mut j, mut ct) = (Mat::<f64>::zeros(nr, nr), Mat::<f64>::zeros(nr, nr));
-    for k in 0..=h {
-        let o = off(k);
-        let sk = zblk[k].nrows();
-        for a in 0..sk {
-            for c in 0..sk {
-                j[(o + a, o + c)] = zblk[k][(a, c)];
-                ct[(o + a, o + c)] = cblk[k][(a, c)];
-            }
-        }
-    }
-    // contact terms: rows of harmonic block b are b r .. b r + r
-    for (e, a) in afts.iter().enumerate() {
-        for rb in 0..nco {
-            for cb in 0..nco {
-                let g = a.jac[rb * nco + cb];
-                let gv = if velocity[e] {
-                    a.jac_velocity[rb * nco + cb]
-                } else {
-                    0.0
-                };
-                if g == 0.0 && gv == 0.0 {
-                    continue;
-                }
-                for i in 0..r {
-                    for i2 in 0..r {
-                        let w = w_r[(i, e)] * w_r[(i2, e)];
-                        j[(rb * r + i, cb * r + i2)] += w * g;
-                        ct[(rb * r + i, cb * r + i2)] += w * gv;
-                    }
-                }
-            }
-        }
-    }
-    let mut a = Mat::<f64>::zeros(2 * nr, 2 * nr);
-    for k in 0..=h {
-        let (o, sk) = (off(k), mblk[k].nrows());
-        let lu = mblk[k].partial_piv_lu();
-        let mut rhs_j = j.subrows(o, sk).to_owned();
-        let mut rhs_c = ct.subrows(o, sk).to_owned();
-        lu.solve_in_place(rhs_j.as_mut());
-        lu.solve_in_place(rhs_c.as_mut());
-        for x in 0..sk {
-            for c in 0..nr {
-                a[(nr + o + x, c)] = -rhs_j[(x, c)];
-                a[(nr + o + x, nr + c)] = -rhs_c[(x, c)];
-            }
-        }
-    }
-    for i in 0..nr {
-        a[(i, nr + i)] = 1.0;
-    }
-    let eig: Vec<C64> = a
-        .eigenvalues()
-        .map_err(|e| HbmError::Linear(format!("reduced Hill eigenvalues: {e:?}")))?;
-    let mut sel: Vec<(f64, f64)> = eig
-        .iter()
-        .filter(|z| z.re.is_finite() && z.im.is_finite())
-        .map(|z| (z.re, z.im))
-        .collect();
-    sort_as_hill(&mut sel);
-    Ok(sel)
-}
-
-/// Selected exponents (Re, Im), the converged radius, and how many lie in the strip.
-type RitzSelection = (Vec<(f64, f64)>, f64, usize);
-
-/// The converged exponents within the radius as the dense method selects them: smallest |Im| first (the
-/// truncated Hill matrix puts the pair of a period-doubling multiplier slightly outside |Im| = w/2, so the
-/// strip is not cut sharply), then largest Re; with the radius and how many lie in the strip
-/// |Im| <= 0.55 omega.
-fn strip_selection((within, radius): (Vec<C64>, f64), omega: f64) -> RitzSelection {
-    let mut sel: Vec<(f64, f64)> = within.iter().map(|l| (l.re, l.im)).collect();
-    sort_as_hill(&mut sel);
-    let in_strip = sel
-        .iter()
-        .filter(|l| l.1.abs() <= STRIP_HALF_WIDTH * omega)
-        .count();
-    (sel, radius, in_strip)
-}
