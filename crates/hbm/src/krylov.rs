@@ -3,7 +3,7 @@
 //! shift-invert operator, classical Gram-Schmidt re-orthogonalised by the Daniel-Gragg-Kaufman-Stewart
 //! criterion (CGS2), the Ritz check from the real Schur form of the Hessenberg matrix, and the dot and
 //! small matrix products they stream with. What the operator is (the Hill pencil of a periodic orbit) and
-//! which eigenvalues are kept is the caller's business (`crate::shift_invert`).
+//! which eigenvalues are kept is the caller's (`crate::hill`).
 
 use crate::error::HbmError;
 use crate::linear::FAER_MIN;

@@ -11,31 +11,11 @@
 //! compared points, while Hill (H = 21) agrees with shooting at 18 of 21 sampled points (docs/hbm.md,
 //! "Stability").
 //!
-//! Hill pencil: `Q(lambda) = lambda^2 Mt + lambda Ct + J` on the harmonic-major coefficients (r per block)
-//! with `Mt = blockdiag(M_k)`, `Ct = 2 Nabla (x) M_k + blockdiag(D_k) + W A_v W^T` and J the harmonic
-//! balance Jacobian (block k uses `Z_k(w)` and `mass_damping_at(k, w)`). Its first-order form H has the
-//! shift-invert `(H - s)^-1 [v1; v2] = [x1; v1 + s x1]` with `Q(s) x1 = -Mt v2 - (Ct + s Mt) v1`, so one
-//! factorisation of the real matrix Q(s) serves all Arnoldi steps. Q(s) = L(s) + W~ G W~^T (L block
-//! diagonal per harmonic, the contacts of rank n_e (2H+1)) is factorised by Woodbury: an LU of every
-//! harmonic block of L and one of I + G W~^T L^-1 W~, size n_e (2H+1). The selection by smallest |Im| is
-//! the dense method's (not Lazarus & Thomas' eigenvector weights), so that the fast and the dense verdicts
-//! can be compared one to one. Elements whose force is constant along the orbit (contacts open over the
-//! whole period) contribute nothing to Q and are left out of the Woodbury factor.
-//!
-//! Arnoldi (as the two-level orthogonal TOAR, which stores the Krylov vectors of the first-order pencil
-//! through one basis of their halves; classical Gram-Schmidt, re-orthogonalised by the DGKS criterion)
-//! converges to the eigenvalues nearest the shift first. For a reduced basis the shift is s = 0.4 w on
-//! the positive real axis (regular for a stable linear part, also at a fold where J is singular); a full
-//! basis (a small model, whose 2r exponents are usually all found by count) keeps s = 0. With Re_c the
-//! largest real part found in the
-//! fundamental strip |Im| <= 0.55 w (0.55, as the truncation puts a period-doubling pair slightly outside
-//! w/2), the Krylov space grows until 2r exponents are found or the converged radius R around s reaches
-//! both |s - min(Re_c, 0) + 0.55 i w| and |0.8 w - s + 0.55 i w|: then every exponent of the strip with
-//! Re >= min(Re_c, 0) lies inside, so the verdict and the critical exponent are those of the whole strip,
-//! and unstable exponents are found up to Re = 0.8 w at the strip's edges (multipliers up to ~150; with
-//! s = 0.4 w up to 1.08 w on the real axis). R is reported as `Stability::search_radius` (measured from
-//! s). Unlike a disc around 0, the one around 0.4 w holds only the strip's copy of the lightly damped
-//! exponents near the axis, so fewer Ritz values must converge.
+//! The stability of one orbit ([`ReducedModel::stability`]) is an orchestration of the parts in
+//! `crate::hill`, whose module documentation gives the method: the Hill pencil on the basis in block form
+//! (`HillPencil`, with the contact terms of the elements that take part, `Contacts`), the Woodbury factor
+//! of Q(s) at a real shift (`WoodburyFactor`) and the shift-invert operator (`ShiftInvert`), whose TOAR
+//! search (`crate::krylov`) grows until the converged radius covers the fundamental strip.
 //!
 //! Reduced basis (only when the free DOFs exceed [`FULL_BASIS_LIMIT`]): the lowest modes of (K, M) plus the
 //! static modes `(K + sigma M)^-1 W` of the contact coordinates (residual flexibility, MacNeal/Rubin; the
