@@ -424,3 +424,145 @@ impl HillPencil {
         Ok(sel)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::band::tests::lcg;
+    use crate::hill::ShiftInvert;
+
+    /// A pencil with random blocks (M_k near the identity) and `velocity.len()` random contact elements,
+    /// the `velocity` ones with a velocity part.
+    fn random_pencil(r: usize, h: usize, velocity: &[bool], uniform: bool) -> HillPencil {
+        let mut seed = 11u64;
+        let nco = 2 * h + 1;
+        let mut rnd = |n: usize, m: usize, diag: f64| {
+            Mat::<f64>::from_fn(n, m, |i, j| {
+                0.3 * lcg(&mut seed) + if i == j { diag } else { 0.0 }
+            })
+        };
+        let m0 = rnd(r, r, 1.0);
+        let d0 = rnd(r, r, 0.2);
+        let mut linear = HarmonicMatrices {
+            z: Vec::new(),
+            m: Vec::new(),
+            d: Vec::new(),
+        };
+        for _ in 0..=h {
+            linear.z.push((rnd(r, r, 2.0), rnd(r, r, 0.0)));
+            if uniform {
+                linear.m.push(m0.clone());
+                linear.d.push(d0.clone());
+            } else {
+                linear.m.push(rnd(r, r, 1.0));
+                linear.d.push(rnd(r, r, 0.2));
+            }
+        }
+        let ne = velocity.len();
+        let w_r = rnd(r, ne, 0.0);
+        let afts = velocity
+            .iter()
+            .map(|&v| ElementAft {
+                force: Vec::new(),
+                jac: rnd(nco * nco, 1, 0.0).col_as_slice(0).to_vec(),
+                jac_velocity: if v {
+                    rnd(nco * nco, 1, 0.0).col_as_slice(0).to_vec()
+                } else {
+                    Vec::new()
+                },
+                domega: Vec::new(),
+            })
+            .collect();
+        let contacts = Contacts {
+            afts,
+            velocity: velocity.to_vec(),
+            w_r,
+        };
+        HillPencil::new(linear, contacts, 0.9)
+    }
+
+    /// Dense Mt, Ct and J of the pencil, assembled entry by entry from its blocks and contact terms.
+    fn dense(p: &HillPencil) -> (Mat<f64>, Mat<f64>, Mat<f64>) {
+        let (r, nco, nr) = (p.r, p.n_coef(), p.n_rows());
+        let (mut mt, mut ct, mut j) = (
+            Mat::<f64>::zeros(nr, nr),
+            Mat::<f64>::zeros(nr, nr),
+            Mat::<f64>::zeros(nr, nr),
+        );
+        for k in 0..=p.h {
+            let (o, sk) = (p.offset(k), p.size(k));
+            for a in 0..sk {
+                for b in 0..sk {
+                    mt[(o + a, o + b)] = p.mblk[k][(a, b)];
+                    ct[(o + a, o + b)] = p.cblk[k][(a, b)];
+                    j[(o + a, o + b)] = p.zblk[k][(a, b)];
+                }
+            }
+        }
+        let c = &p.contacts;
+        for (e, a) in c.afts.iter().enumerate() {
+            for rb in 0..nco {
+                for cb in 0..nco {
+                    for i in 0..r {
+                        for i2 in 0..r {
+                            let w = c.w_r[(i, e)] * c.w_r[(i2, e)];
+                            j[(rb * r + i, cb * r + i2)] += w * a.jac[rb * nco + cb];
+                            if c.velocity[e] {
+                                ct[(rb * r + i, cb * r + i2)] += w * a.jac_velocity[rb * nco + cb];
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        (mt, ct, j)
+    }
+
+    /// The shift-invert operator on the Woodbury factor is the first half of (H - s)^-1 for the
+    /// first-order form H of the pencil: Q(s) x1 = -Mt v2 - (Ct + s Mt) v1 with the dense
+    /// Q(s) = J + s Ct + s^2 Mt, for constant and harmonic-dependent M_k, D_k and contacts with and
+    /// without a velocity part.
+    #[test]
+    fn shift_invert_inverts_the_dense_pencil() {
+        for (r, h, velocity, uniform) in [
+            (3, 2, vec![true, false], true),
+            (4, 3, vec![false, true, true], false),
+            (2, 1, vec![], false),
+            // blocked LUs and faer products from order FAER_MIN on
+            (70, 1, vec![true, false, true], false),
+            (70, 1, vec![false], true),
+            (8, 1, vec![true; 22], true),
+        ] {
+            let p = random_pencil(r, h, &velocity, uniform);
+            let (mt, ct, j) = dense(&p);
+            let nr = p.n_rows();
+            let op = ShiftInvert::new(&p, true).expect("regular at the shift");
+            let s = op.shift();
+            assert!((s - 0.4 * 0.9).abs() < 1e-15, "shift {s}");
+            let mut seed = 5u64;
+            let v1 = Mat::<f64>::from_fn(nr, 1, |_, _| lcg(&mut seed));
+            let v2 = Mat::<f64>::from_fn(nr, 1, |_, _| lcg(&mut seed));
+            let mut x1 = vec![0.0; nr];
+            op.apply(v1.col_as_slice(0), v2.col_as_slice(0), &mut x1);
+            let x1 = Mat::<f64>::from_fn(nr, 1, |i, _| x1[i]);
+            let q = Mat::<f64>::from_fn(nr, nr, |a, b| {
+                j[(a, b)] + s * ct[(a, b)] + s * s * mt[(a, b)]
+            });
+            let lhs = &q * &x1;
+            let (mv2, cv1, mv1) = (&mt * &v2, &ct * &v1, &mt * &v1);
+            let rhs =
+                Mat::<f64>::from_fn(nr, 1, |i, _| -mv2[(i, 0)] - (cv1[(i, 0)] + s * mv1[(i, 0)]));
+            let err = (0..nr)
+                .map(|i| (lhs[(i, 0)] - rhs[(i, 0)]).abs())
+                .fold(0.0, f64::max);
+            // backward error: a residual of round-off size against |Q| |x1| + |rhs|
+            let inf = |a: &Mat<f64>| {
+                (0..a.nrows())
+                    .map(|i| (0..a.ncols()).map(|c| a[(i, c)].abs()).sum::<f64>())
+                    .fold(0.0, f64::max)
+            };
+            let scale = inf(&q) * inf(&x1) + inf(&rhs);
+            assert!(err < 1e-12 * scale, "r {r} h {h}: {err:e} of {scale:e}");
+        }
+    }
+}
