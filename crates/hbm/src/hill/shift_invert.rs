@@ -1,16 +1,16 @@
 //! The Floquet exponents of the fundamental strip by shift-invert Arnoldi on the Hill pencil.
 //!
 //! The first-order form H of the pencil has the shift-invert `(H - s)^-1 [v1; v2] = [x1; v1 + s x1]` with
-//! `Q(s) x1 = -Mt v2 - (Ct + s Mt) v1`, so one factorisation of Q(s) ([`WoodburyFactor`]) serves all
-//! Arnoldi steps. Arnoldi (as the two-level orthogonal TOAR of Bai & Su, [`crate::krylov::Toar`]: it stores
-//! the Krylov vectors of the first-order pencil through one basis of their halves; classical Gram-Schmidt,
-//! re-orthogonalised by the Daniel-Gragg-Kaufman-Stewart criterion) converges to the eigenvalues nearest
-//! the shift first. For a reduced basis the shift is s = 0.4 w on the positive real axis (regular for a
-//! stable linear part, also at a fold where J is singular); a full basis (a small model, whose 2r
-//! exponents are usually all found by count) keeps s = 0. With Re_c the largest real part found in the
-//! fundamental strip |Im| <= 0.55 w (0.55, as the truncation puts a period-doubling pair slightly outside
-//! w/2), the Krylov space grows until 2r exponents are found or the converged radius R around s reaches
-//! both |s - min(Re_c, 0) + 0.55 i w| and |0.8 w - s + 0.55 i w|: then every exponent of the strip with
+//! `Q(s) x1 = -Mt v2 - (Ct + s Mt) v1`, so one factorisation of Q(s) ([`WoodburyFactor`]) serves all Arnoldi
+//! steps. Arnoldi (as the two-level orthogonal TOAR of Lu, Su & Bai, [`crate::krylov::Toar`]: it stores the
+//! Krylov vectors of the first-order pencil through one basis of their halves; classical Gram-Schmidt,
+//! re-orthogonalised by the Daniel-Gragg-Kaufman-Stewart criterion) converges to the eigenvalues nearest the
+//! shift first. For a reduced basis the shift is s = 0.4 w on the positive real axis (regular for a stable
+//! linear part, also at a fold where J is singular); a full basis (a small model, whose 2r exponents are
+//! usually all found by count) keeps s = 0. With Re_c the largest real part found in the fundamental strip
+//! |Im| <= 0.55 w (0.55, as the truncation puts a period-doubling pair slightly outside w/2), the Krylov
+//! space grows until 2r exponents are found or the converged radius R around s reaches both
+//! |s - min(Re_c, 0) + 0.55 i w| and |0.8 w - s + 0.55 i w|: then every exponent of the strip with
 //! Re >= min(Re_c, 0) lies inside, so the verdict and the critical exponent are those of the whole strip,
 //! and unstable exponents are found up to Re = 0.8 w at the strip's edges (multipliers up to ~150; with
 //! s = 0.4 w up to 1.08 w on the real axis). R is reported as `Stability::search_radius` (measured from
