@@ -12,7 +12,9 @@
 #![allow(clippy::needless_range_loop)]
 
 mod band;
+pub mod branch;
 pub mod continuation;
+pub mod driver;
 pub mod elements;
 pub mod error;
 pub mod fourier;
@@ -26,11 +28,12 @@ pub mod spec;
 pub mod stability;
 pub mod time;
 
-pub use continuation::{
-    continue_branch, continue_branch_from, refine_maximum, Branch, BranchPoint,
-    ContinuationSettings, Corrector, Fold, Parameter, Progress, RefinedPeak, StabilityChange,
-    Termination,
+pub use branch::{
+    amplitudes_and_peaks, Branch, BranchPoint, ContinuationSettings, Fold, Parameter, Progress,
+    RefinedPeak, StabilityChange,
 };
+pub use continuation::{Corrector, ExtendedResidual, Termination};
+pub use driver::{continue_branch, continue_branch_from, refine_maximum, HbmCurve};
 pub use elements::{Law, NonlinearElement, Regularization};
 pub use error::{HbmError, NewtonFailure};
 /// Re-exported so that users build sparse matrices with the same faer version.

@@ -1531,44 +1531,6 @@ impl HbmProblem {
         out
     }
 
-    /// Solve at fixed `omega` and amplitude scale `lambda` from `initial` (or the linear response).
-    /// Without `initial`, a failed Newton from the linear response falls back to a continuation in the
-    /// excitation amplitude from lambda/1000 to lambda at fixed omega (a homotopy from the nearly linear
-    /// response), which passes contact closure where a plain Newton step cannot.
-    pub fn solve(
-        &self,
-        omega: f64,
-        lambda: f64,
-        initial: Option<&[f64]>,
-    ) -> Result<Solution, HbmError> {
-        let mut fd = self.frequency_data(omega)?;
-        match self.solve_with(&mut fd, lambda, initial) {
-            // (bounded recursion: the homotopy start solves at lambda/1000 and gives up below 1e-10)
-            Err(HbmError::NotConverged { failure, .. })
-                if initial.is_none() && lambda.abs() > 1e-10 =>
-            {
-                let settings = crate::continuation::ContinuationSettings {
-                    parameter: crate::continuation::Parameter::Amplitude,
-                    from: lambda * 1e-3,
-                    to: lambda,
-                    step: lambda.abs() / 50.0,
-                    omega: Some(omega),
-                    stability: false,
-                    ..Default::default()
-                };
-                let branch = crate::continuation::continue_branch(self, &settings, &mut |_| true)?;
-                match (branch.complete(), branch.points.last()) {
-                    (true, Some(p)) => {
-                        let x0 = self.unknowns_from_coefficients(&p.coefficients);
-                        self.solve_with(&mut fd, lambda, Some(&x0))
-                    }
-                    _ => Err(HbmError::NotConverged { omega, failure }),
-                }
-            }
-            other => other,
-        }
-    }
-
     /// As [`Self::solve`] with precomputed frequency data.
     pub fn solve_with(
         &self,

@@ -23,7 +23,8 @@
 //! step = 0.0085
 //! ```
 
-use crate::continuation::{continue_branch, Branch, ContinuationSettings, Progress};
+use crate::branch::{Branch, ContinuationSettings, Progress};
+use crate::driver::continue_branch;
 use crate::elements::{Law, NonlinearElement, Regularization};
 use crate::error::HbmError;
 use crate::fourier::default_samples;
