@@ -289,7 +289,6 @@ pub fn amplitudes_and_peaks(problem: &HbmProblem, coefficients: &[f64]) -> (Vec<
     (amp, peak)
 }
 
-
 /// Keeps the turning points where the branch really goes back. With `fold_resolution` = 0 every sign
 /// change of the tangent's parameter component stays a fold. Otherwise the folds are the turning points of
 /// the converged points' parameter sequence under a hysteresis of `fold_resolution` (a zig-zag filter: a

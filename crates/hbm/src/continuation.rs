@@ -116,7 +116,6 @@ pub enum Corrector {
     Plane,
 }
 
-
 /// Why a branch ended.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
@@ -385,14 +384,7 @@ pub fn trace<R: ExtendedResidual + ?Sized>(
         Ok(go_on)
     };
 
-    if !record(
-        &mut c,
-        &y,
-        first.iterations,
-        first.residual_norm,
-        0.0,
-        t[n],
-    )? {
+    if !record(&mut c, &y, first.iterations, first.residual_norm, 0.0, t[n])? {
         trace.termination = Termination::Cancelled;
         return Ok(trace);
     }
@@ -484,14 +476,7 @@ pub fn trace<R: ExtendedResidual + ?Sized>(
                         .map(|v| v / c.xs)
                         .chain(std::iter::once(settings.to / c.ps))
                         .collect();
-                    record(
-                        &mut c,
-                        &ye,
-                        sol.iterations,
-                        sol.residual_norm,
-                        ds,
-                        t_new[n],
-                    )?
+                    record(&mut c, &ye, sol.iterations, sol.residual_norm, ds, t_new[n])?
                 }
                 Err(_) => record(&mut c, &y_new, iters, res, ds, t_new[n])?,
             };

@@ -163,8 +163,7 @@ impl ExtendedResidual for HbmCurve<'_> {
             .fd
             .as_ref()
             .filter(|f| f.omega.is_finite() && f.omega != omega)?;
-        self.problem
-            .residual_near(fd, x, lambda, omega - fd.omega)
+        self.problem.residual_near(fd, x, lambda, omega - fd.omega)
     }
 
     /// No exact-penalty element with time samples on both sides of its kink.
@@ -202,7 +201,9 @@ fn solve_from(
     let omega = fd.omega;
     match problem.solve_with(fd, lambda, initial) {
         // (bounded recursion: the homotopy start solves at lambda/1000 and gives up below 1e-10)
-        Err(HbmError::NotConverged { failure, .. }) if initial.is_none() && lambda.abs() > 1e-10 => {
+        Err(HbmError::NotConverged { failure, .. })
+            if initial.is_none() && lambda.abs() > 1e-10 =>
+        {
             let settings = ContinuationSettings {
                 parameter: Parameter::Amplitude,
                 from: lambda * 1e-3,
@@ -261,12 +262,9 @@ pub fn continue_branch_from(
     let mut recorder = BranchRecorder::new(problem, settings);
     // First point: fixed-parameter Newton from the linear response (with the amplitude homotopy of
     // HbmProblem::solve if that fails).
-    let trace = continuation::trace(
-        &mut curve,
-        &settings.arc(),
-        initial,
-        &mut |curve, point| recorder.record(curve, point, progress),
-    )?;
+    let trace = continuation::trace(&mut curve, &settings.arc(), initial, &mut |curve, point| {
+        recorder.record(curve, point, progress)
+    })?;
     let mut branch = recorder.branch;
     branch.termination = trace.termination;
     branch.fixed_parameter_steps = trace.fixed_parameter_steps;
@@ -455,7 +453,9 @@ impl<'a> BranchRecorder<'a> {
         let idx = branch.points.len();
         if let Some(prev) = branch.points.last() {
             if let Some(w) = point.fold {
-                branch.folds.push(interpolated_fold(idx, w, prev, &point_out));
+                branch
+                    .folds
+                    .push(interpolated_fold(idx, w, prev, &point_out));
             }
             if let Some(change) = stability_change(idx, prev, &point_out, stab.as_ref()) {
                 branch.stability_changes.push(change);

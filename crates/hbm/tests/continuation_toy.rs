@@ -50,7 +50,10 @@ impl ExtendedResidual for Cubic {
             }
             x -= r / (3.0 * x * x - 3.0);
         }
-        Err(HbmError::input("lambda", format!("no root found at {lambda}")))
+        Err(HbmError::input(
+            "lambda",
+            format!("no root found at {lambda}"),
+        ))
     }
     fn scales(&mut self, _lambda: f64) -> Result<(f64, f64), HbmError> {
         Ok((1.0, 1.0))
@@ -79,19 +82,14 @@ fn cubic_folds_at_closed_form_parameter() {
     // (x, lambda) of every point, and the points around each fold with its interpolated parameter
     let mut points: Vec<(f64, f64)> = Vec::new();
     let mut folds: Vec<(f64, (f64, f64), (f64, f64))> = Vec::new();
-    let out = trace(
-        &mut Cubic,
-        &settings,
-        None,
-        &mut |_, p: &ArcPoint| {
-            if let (Some(w), Some(&prev)) = (p.fold, points.last()) {
-                let lambda = prev.1 + w * (p.lambda - prev.1);
-                folds.push((lambda, prev, (p.x[0], p.lambda)));
-            }
-            points.push((p.x[0], p.lambda));
-            Ok(true)
-        },
-    )
+    let out = trace(&mut Cubic, &settings, None, &mut |_, p: &ArcPoint| {
+        if let (Some(w), Some(&prev)) = (p.fold, points.last()) {
+            let lambda = prev.1 + w * (p.lambda - prev.1);
+            folds.push((lambda, prev, (p.x[0], p.lambda)));
+        }
+        points.push((p.x[0], p.lambda));
+        Ok(true)
+    })
     .unwrap();
     assert_eq!(out.termination, Termination::ReachedEnd);
     let (x_end, lambda_end) = *points.last().unwrap();
@@ -99,7 +97,8 @@ fn cubic_folds_at_closed_form_parameter() {
     assert!((x_end - cardano(4.0)).abs() < 1e-10, "end x = {x_end}");
     assert!((points[0].0 - cardano(-4.0)).abs() < 1e-10);
     assert_eq!(folds.len(), 2, "folds {folds:?}");
-    for (&(lambda, (xa, _), (xb, _)), (x_f, lambda_f)) in folds.iter().zip([(-1.0, 2.0), (1.0, -2.0)])
+    for (&(lambda, (xa, _), (xb, _)), (x_f, lambda_f)) in
+        folds.iter().zip([(-1.0, 2.0), (1.0, -2.0)])
     {
         assert!(
             (xa - x_f) * (xb - x_f) <= 0.0,

@@ -133,8 +133,7 @@ pub fn hbm_solve(
     let result = py.detach(|| -> Result<_, shipcargo_hbm::HbmError> {
         let problem = spec.build()?;
         let sol = problem.solve(omega, lambda, None)?;
-        let (amp, peak) =
-            shipcargo_hbm::amplitudes_and_peaks(&problem, &sol.coefficients);
+        let (amp, peak) = shipcargo_hbm::amplitudes_and_peaks(&problem, &sol.coefficients);
         let hill = if stability {
             let full = problem.with_formulation(Formulation::Full)?;
             let mut fd = problem.frequency_data(omega)?;
