@@ -232,16 +232,6 @@ impl BandPlan {
     }
 }
 
-/// How Z^cc is factorised (chosen once per problem in [`LinearSolver::new`]).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum Strategy {
-    /// Dense below [`DENSE_LIMIT`], else banded if the band is cheap, else sparse.
-    Auto,
-    /// Force the general sparse LU (above [`DENSE_LIMIT`]); for cross-checks.
-    #[cfg_attr(not(test), allow(dead_code))]
-    Sparse,
-}
-
 /// The banded LU is chosen when its factor work n kl (kl + ku + 1) is at most this many times the
 /// number of entries of Z^cc (a chain: 1, the benchmark beam with two DOFs per node: 3.5). A general sparse
 /// LU costs a few times the entries of its factors plus its symbolic bookkeeping per factorisation; a band
@@ -526,13 +516,16 @@ impl HarmonicFactor {
 impl LinearSolver {
     /// `imposed`: DOF indices with prescribed motion (sorted, unique, < n).
     pub fn new(linear: &dyn LinearPart, imposed: &[usize]) -> Result<Self, HbmError> {
-        Self::with_strategy(linear, imposed, Strategy::Auto)
+        Self::with_band_work(linear, imposed, BAND_WORK_PER_ENTRY)
     }
 
-    pub(crate) fn with_strategy(
+    /// As [`Self::new`], with the banded LU of Z^cc above [`DENSE_LIMIT`] DOFs chosen when its factor work
+    /// is at most `band_work_per_entry` times the entries of Z^cc (else the general sparse LU; 0 takes it
+    /// for every non-diagonal pattern).
+    pub(crate) fn with_band_work(
         linear: &dyn LinearPart,
         imposed: &[usize],
-        strategy: Strategy,
+        band_work_per_entry: usize,
     ) -> Result<Self, HbmError> {
         let n = linear.n_dof();
         let pattern = linear.pattern();
@@ -607,8 +600,8 @@ impl LinearSolver {
             }
             ok.then_some(tr)
         };
-        let band = if nc > DENSE_LIMIT && strategy == Strategy::Auto {
-            band_plan(&cc_pattern)
+        let band = if nc > DENSE_LIMIT {
+            band_plan(&cc_pattern, band_work_per_entry)
         } else {
             None
         };
@@ -982,8 +975,11 @@ impl LinearSolver {
 
 /// The banded plan of Z^cc if the band is cheap: the natural ordering or reverse Cuthill-McKee,
 /// whichever has the smaller factor work n kl (kl + ku + 1), if that is at most
-/// [`BAND_WORK_PER_ENTRY`] times the entries of the pattern.
-fn band_plan(pattern: &SymbolicSparseColMat<usize>) -> Option<BandPlan> {
+/// `band_work_per_entry` (in the product [`BAND_WORK_PER_ENTRY`]) times the entries of the pattern.
+fn band_plan(
+    pattern: &SymbolicSparseColMat<usize>,
+    band_work_per_entry: usize,
+) -> Option<BandPlan> {
     let n = pattern.ncols();
     let work = |(kl, ku): (usize, usize)| n * kl * (kl + ku + 1);
     let natural: Vec<usize> = (0..n).collect();
@@ -999,7 +995,7 @@ fn band_plan(pattern: &SymbolicSparseColMat<usize>) -> Option<BandPlan> {
     } else {
         (natural.clone(), natural, bw_natural)
     };
-    (work((kl, ku)) <= BAND_WORK_PER_ENTRY * pattern.row_idx().len()).then_some(BandPlan {
+    (work((kl, ku)) <= band_work_per_entry * pattern.row_idx().len()).then_some(BandPlan {
         perm,
         iperm,
         kl,
@@ -1083,7 +1079,7 @@ mod tests {
         for (nodes, imposed) in [(60usize, vec![]), (101, vec![0usize, 57])] {
             let lin = beam_like(nodes, 3 + nodes as u64);
             let band = LinearSolver::new(&lin, &imposed).unwrap();
-            let sparse = LinearSolver::with_strategy(&lin, &imposed, Strategy::Sparse).unwrap();
+            let sparse = LinearSolver::with_band_work(&lin, &imposed, 0).unwrap();
             assert!(
                 band.factorisation().starts_with("band"),
                 "{}",
