@@ -2,7 +2,7 @@
 //! user-defined system (schema in docs/hbm.md; the library type is `shipcargo_hbm::SystemSpec`).
 use crate::CliError;
 use clap::Args;
-use shipcargo_hbm::{Branch, HbmError, SystemSpec};
+use shipcargo_hbm::{Branch, Harmonics, HbmError, SystemSpec};
 use std::fmt::Write as _;
 
 #[derive(Args, Debug)]
@@ -54,8 +54,8 @@ pub fn branch_csv(branch: &Branch) -> String {
                 let _ = write!(
                     s,
                     ",{:.17e},{:.17e}",
-                    p.coefficients[(2 * k - 1) * n + i],
-                    p.coefficients[2 * k * n + i]
+                    p.coefficients[Harmonics::cos(k) * n + i],
+                    p.coefficients[Harmonics::sin(k) * n + i]
                 );
             }
         }

@@ -6,6 +6,7 @@
 //! i.e. the complex harmonic X_k = c_k - i s_k = (2/N) sum x_j e^{-i k tau_j} (hbm-notes, "AFT").
 
 use crate::error::HbmError;
+use crate::harmonics::Harmonics;
 use num_complex::Complex64 as C64;
 use rustfft::{Fft, FftPlanner};
 use std::cell::RefCell;
@@ -129,7 +130,7 @@ impl FourierBasis {
                 };
                 add(0, C64::new(coef[0], 0.0));
                 for k in 1..=self.harmonics {
-                    let half = C64::new(coef[2 * k - 1], -coef[2 * k]) * 0.5;
+                    let half = C64::new(coef[Harmonics::cos(k)], -coef[Harmonics::sin(k)]) * 0.5;
                     add(k, half);
                     add(n - k, half.conj());
                 }
@@ -146,7 +147,7 @@ impl FourierBasis {
             buf[0] = C64::new(coef[0], 0.0);
             for k in 1..=self.harmonics {
                 // x = Re sum X_k e^{ik tau} = sum (X_k e^{ik tau} + conj) / 2 with X_k = c - i s.
-                let half = C64::new(coef[2 * k - 1], -coef[2 * k]) * 0.5;
+                let half = C64::new(coef[Harmonics::cos(k)], -coef[Harmonics::sin(k)]) * 0.5;
                 buf[k] += half;
                 buf[n - k] += half.conj();
             }
@@ -230,8 +231,8 @@ impl FourierBasis {
         out[0] = 0.0;
         for k in 1..=self.harmonics {
             let kw = k as f64 * omega;
-            out[2 * k - 1] = kw * coef[2 * k];
-            out[2 * k] = -kw * coef[2 * k - 1];
+            out[Harmonics::cos(k)] = kw * coef[Harmonics::sin(k)];
+            out[Harmonics::sin(k)] = -kw * coef[Harmonics::cos(k)];
         }
     }
 
@@ -267,8 +268,8 @@ impl FourierBasis {
     pub fn analyze_from_spectrum(&self, s: &[C64], out: &mut [f64]) {
         out[0] = s[0].re;
         for k in 1..=self.harmonics {
-            out[2 * k - 1] = 2.0 * s[k].re;
-            out[2 * k] = -2.0 * s[k].im;
+            out[Harmonics::cos(k)] = 2.0 * s[k].re;
+            out[Harmonics::sin(k)] = -2.0 * s[k].im;
         }
     }
 
@@ -290,8 +291,8 @@ impl FourierBasis {
         }
         for k in 1..=h {
             let ki = k as isize;
-            let rc = (2 * k - 1) * nc;
-            let rs = (2 * k) * nc;
+            let rc = Harmonics::cos(k) * nc;
+            let rs = Harmonics::sin(k) * nc;
             out[rc] = 2.0 * a(ki);
             out[rs] = 2.0 * b(ki);
             for l in 1..=h {
@@ -342,8 +343,8 @@ impl FourierBasis {
             out[2 * l] = b(z + l);
         }
         for k in 1..=h {
-            let rc = (2 * k - 1) * nc;
-            let rs = (2 * k) * nc;
+            let rc = Harmonics::cos(k) * nc;
+            let rs = Harmonics::sin(k) * nc;
             out[rc] = 2.0 * a(z + k);
             out[rs] = 2.0 * b(z + k);
             let (rowc, rows) = {
@@ -367,8 +368,8 @@ impl FourierBasis {
         let mut m = vec![0.0; nc * nc];
         for k in 1..=self.harmonics {
             let kw = k as f64 * omega;
-            m[(2 * k - 1) * nc + 2 * k] = kw;
-            m[(2 * k) * nc + 2 * k - 1] = -kw;
+            m[Harmonics::cos(k) * nc + Harmonics::sin(k)] = kw;
+            m[Harmonics::sin(k) * nc + Harmonics::cos(k)] = -kw;
         }
         m
     }
@@ -388,8 +389,8 @@ mod tests {
             let t = b.tau(j);
             let mut direct = coef[0];
             for k in 1..=4 {
-                direct +=
-                    coef[2 * k - 1] * (k as f64 * t).cos() + coef[2 * k] * (k as f64 * t).sin();
+                direct += coef[Harmonics::cos(k)] * (k as f64 * t).cos()
+                    + coef[Harmonics::sin(k)] * (k as f64 * t).sin();
             }
             assert!((xj - direct).abs() < 1e-13);
         }
@@ -415,8 +416,8 @@ mod tests {
                 let t = b.tau(j);
                 let mut direct = coef[0];
                 for k in 1..=h {
-                    direct +=
-                        coef[2 * k - 1] * (k as f64 * t).cos() + coef[2 * k] * (k as f64 * t).sin();
+                    direct += coef[Harmonics::cos(k)] * (k as f64 * t).cos()
+                        + coef[Harmonics::sin(k)] * (k as f64 * t).sin();
                 }
                 assert!((xj - direct).abs() < 1e-13, "h {h} n {n} j {j}");
             }

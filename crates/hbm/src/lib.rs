@@ -18,6 +18,7 @@ pub mod driver;
 pub mod elements;
 pub mod error;
 pub mod fourier;
+pub mod harmonics;
 pub mod linear;
 pub mod newmark;
 pub mod newton;
@@ -50,6 +51,7 @@ pub fn sequential_dense_kernels() {
     faer::set_global_parallelism(faer::Par::Seq);
 }
 pub use fourier::FourierBasis;
+pub use harmonics::Harmonics;
 pub use linear::{ConstantMdk, LinearPart};
 pub use newton::{NewtonReport, NewtonSettings};
 pub use num_complex::Complex64;

@@ -24,6 +24,7 @@ use excitation::ExcitationKind;
 use crate::elements::NonlinearElement;
 use crate::error::HbmError;
 use crate::fourier::{default_samples, FourierBasis};
+use crate::harmonics::Harmonics;
 use crate::linear::{LinearPart, LinearSolver};
 use crate::newton::{self, NewtonReport, NewtonSettings};
 use faer::Mat;
@@ -318,14 +319,6 @@ impl HbmProblem {
         m * self.basis.n_coef()
     }
 
-    fn lam_k(k: usize, lambda: f64) -> f64 {
-        if k == 0 {
-            1.0
-        } else {
-            lambda
-        }
-    }
-
     /// As [`Self::eval`] with the Jacobian but without the omega derivative (Newton at fixed frequency).
     pub(crate) fn eval_fixed_frequency(
         &self,
@@ -376,17 +369,12 @@ impl HbmProblem {
             Formulation::Condensed => (self.elements.len(), &fd.gex),
             Formulation::Full => (self.n_free(), &fd.qex),
         };
-        let mut x = vec![0.0; m * (2 * h + 1)];
+        let mut x = vec![0.0; m * Harmonics::new(h).n_coef()];
         for k in 0..=h {
-            let lk = Self::lam_k(k, lambda);
+            let lk = Harmonics::amplitude_factor(k, lambda);
             for i in 0..m {
                 let v = src[k][i] * lk;
-                if k == 0 {
-                    x[i] = v.re;
-                } else {
-                    x[(2 * k - 1) * m + i] = v.re;
-                    x[(2 * k) * m + i] = -v.im;
-                }
+                Harmonics::set_complex(&mut x, m, k, i, v);
             }
         }
         x
@@ -446,36 +434,22 @@ impl HbmProblem {
             Formulation::Condensed => {
                 let forces = self.element_forces(fd, x, lambda);
                 for k in 0..=h {
-                    let lk = Self::lam_k(k, lambda);
+                    let lk = Harmonics::amplitude_factor(k, lambda);
                     for (l, &i) in free.iter().enumerate() {
                         let mut q = fd.qex[k][l] * lk;
                         for (e, f) in forces.iter().enumerate() {
-                            let fk = if k == 0 {
-                                C64::new(f[0], 0.0)
-                            } else {
-                                C64::new(f[2 * k - 1], -f[2 * k])
-                            };
+                            let fk = Harmonics::complex(f, 1, k, 0);
                             q -= fd.y[k][(l, e)] * fk;
                         }
-                        if k == 0 {
-                            out[i] = q.re;
-                        } else {
-                            out[(2 * k - 1) * n + i] = q.re;
-                            out[(2 * k) * n + i] = -q.im;
-                        }
+                        Harmonics::set_complex(&mut out, n, k, i, q);
                     }
                 }
             }
         }
         for (l, &i) in self.solver.imposed().iter().enumerate() {
             for k in 0..=h {
-                let z = fd.ex.qo[k][l] * Self::lam_k(k, lambda);
-                if k == 0 {
-                    out[i] = z.re;
-                } else {
-                    out[(2 * k - 1) * n + i] = z.re;
-                    out[(2 * k) * n + i] = -z.im;
-                }
+                let z = fd.ex.qo[k][l] * Harmonics::amplitude_factor(k, lambda);
+                Harmonics::set_complex(&mut out, n, k, i, z);
             }
         }
         out
@@ -501,39 +475,28 @@ impl HbmProblem {
             return out;
         }
         let forces = self.element_forces(fd, x, lambda);
-        let cplx = |v: &[f64], b: usize, k: usize, i: usize| -> C64 {
-            let _ = b;
-            if k == 0 {
-                C64::new(v[i], 0.0)
-            } else {
-                C64::new(v[(2 * k - 1) * n + i], -v[(2 * k) * n + i])
-            }
-        };
         for k in 0..=h {
             let f = &fd.factors[k];
-            let qc: Vec<C64> = free.iter().map(|&i| cplx(coefficients, 0, k, i)).collect();
-            let qo: Vec<C64> = imp.iter().map(|&i| cplx(coefficients, 0, k, i)).collect();
+            let qc: Vec<C64> = free
+                .iter()
+                .map(|&i| Harmonics::complex(coefficients, n, k, i))
+                .collect();
+            let qo: Vec<C64> = imp
+                .iter()
+                .map(|&i| Harmonics::complex(coefficients, n, k, i))
+                .collect();
             let mut r = vec![czero(); no];
             self.solver.apply_oc(f, &qc, &mut r);
             self.solver.apply_oo(f, &qo, &mut r);
             for (e, fe) in forces.iter().enumerate() {
-                let fk = if k == 0 {
-                    C64::new(fe[0], 0.0)
-                } else {
-                    C64::new(fe[2 * k - 1], -fe[2 * k])
-                };
+                let fk = Harmonics::complex(fe, 1, k, 0);
                 for &(i, w) in &self.wo[e] {
                     r[i] += fk * w;
                 }
             }
             for i in 0..no {
-                let v = r[i] - fd.ex.fo[k][i] * Self::lam_k(k, lambda);
-                if k == 0 {
-                    out[i] = v.re;
-                } else {
-                    out[(2 * k - 1) * no + i] = v.re;
-                    out[(2 * k) * no + i] = -v.im;
-                }
+                let v = r[i] - fd.ex.fo[k][i] * Harmonics::amplitude_factor(k, lambda);
+                Harmonics::set_complex(&mut out, no, k, i, v);
             }
         }
         out

@@ -6,6 +6,7 @@ use super::excitation::ExcitationHarmonics;
 use super::frequency::FrequencyData;
 use super::{Formulation, HbmProblem};
 use crate::error::HbmError;
+use crate::harmonics::Harmonics;
 use crate::profile::{Part, Timer};
 use num_complex::Complex64 as C64;
 
@@ -139,8 +140,8 @@ impl HbmProblem {
                     g[0] += w * ex.qo[0][i].re;
                     for k in 1..=h {
                         let z = ex.qo[k][i] * lambda;
-                        g[2 * k - 1] += w * z.re;
-                        g[2 * k] += w * (-z.im);
+                        g[Harmonics::cos(k)] += w * z.re;
+                        g[Harmonics::sin(k)] += w * (-z.im);
                     }
                 }
                 g

@@ -4,6 +4,7 @@
 use super::aft::ElementAft;
 use super::frequency::FrequencyData;
 use super::{czero, Evaluation, Formulation, HbmProblem};
+use crate::harmonics::Harmonics;
 use faer::Mat;
 use num_complex::Complex64 as C64;
 
@@ -49,101 +50,21 @@ impl HbmProblem {
         shift: f64,
         d_omega: bool,
     ) -> Evaluation {
-        let (ne, h) = (self.elements.len(), self.settings.harmonics);
-        let nco = 2 * h + 1;
-        let omega = fd.omega + shift;
-        let afts: Vec<ElementAft> = (0..ne)
-            .map(|e| {
-                let g: Vec<f64> = (0..nco).map(|b| x[b * ne + e]).collect();
-                self.element_aft(e, &g, omega, derivatives)
-            })
-            .collect();
-        let nx = ne * nco;
-        let mut r = x.to_vec();
-        let mut dw = vec![0.0; nx];
-        let mut dl = vec![0.0; nx];
+        let ne = self.elements.len();
+        let afts = self.condensed_afts(x, fd.omega + shift, derivatives);
         // dH F is needed for the omega derivative and for a shifted residual
         let with_d = ((derivatives && d_omega) || shift != 0.0) && fd.derivatives;
-        let nc = self.n_free();
-        let (mut fk, mut dfk) = (vec![czero(); ne], vec![czero(); ne]);
-        let mut dhf = vec![czero(); ne];
-        let (mut u, mut v) = if with_d {
-            (vec![czero(); nc], vec![czero(); nc])
-        } else {
-            (Vec::new(), Vec::new())
-        };
-        for k in 0..=h {
-            let lk = Self::lam_k(k, lambda);
-            for (j, f) in afts.iter().enumerate() {
-                (fk[j], dfk[j]) = if k == 0 {
-                    (C64::new(f.force[0], 0.0), C64::new(f.domega[0], 0.0))
-                } else {
-                    (
-                        C64::new(f.force[2 * k - 1], -f.force[2 * k]),
-                        C64::new(f.domega[2 * k - 1], -f.domega[2 * k]),
-                    )
-                };
-            }
-            if with_d {
-                let fac = &fd.factors[k];
-                if fac.symmetric() {
-                    // dH F = -Y^T Z' (Y F) (complex symmetric Z; see ensure_derivatives)
-                    // (matrix-vector products by faer's SIMD complex kernels for large models, where
-                    // the plain loops summed each dot product serially; below FAER_MIN DOFs its
-                    // dispatch costs more than the loops)
-                    use faer::linalg::matmul::matmul;
-                    use faer::{Accum, MatMut, MatRef, Par};
-                    let yk = &fd.y[k];
-                    if nc >= crate::linear::FAER_MIN {
-                        matmul(
-                            MatMut::from_column_major_slice_mut(&mut u, nc, 1),
-                            Accum::Replace,
-                            yk,
-                            MatRef::from_column_major_slice(&fk, ne, 1),
-                            C64::new(1.0, 0.0),
-                            Par::Seq,
-                        );
-                    } else {
-                        u.fill(czero());
-                        for (j, fj) in fk.iter().enumerate() {
-                            for (ul, yl) in u.iter_mut().zip(yk.col_as_slice(j)) {
-                                *ul += yl * fj;
-                            }
-                        }
-                    }
-                    v.fill(czero());
-                    self.solver.apply_cc(fac, true, &u, &mut v);
-                    if nc >= crate::linear::FAER_MIN {
-                        matmul(
-                            MatMut::from_column_major_slice_mut(&mut dhf, ne, 1),
-                            Accum::Replace,
-                            yk.transpose(),
-                            MatRef::from_column_major_slice(&v, nc, 1),
-                            C64::new(-1.0, 0.0),
-                            Par::Seq,
-                        );
-                    } else {
-                        for (i, d) in dhf.iter_mut().enumerate() {
-                            *d = -yk
-                                .col_as_slice(i)
-                                .iter()
-                                .zip(&v)
-                                .map(|(a, b)| a * b)
-                                .sum::<C64>();
-                        }
-                    }
-                } else {
-                    for (i, d) in dhf.iter_mut().enumerate() {
-                        *d = (0..ne).map(|j| fd.dh[k][(i, j)] * fk[j]).sum();
-                    }
-                }
-            }
+        let mut dh = DhProduct::new(with_d, self.n_free(), ne);
+        let (mut r, mut dw, mut dl) = (x.to_vec(), vec![0.0; x.len()], vec![0.0; x.len()]);
+        for k in 0..=self.settings.harmonics {
+            let lk = Harmonics::amplitude_factor(k, lambda);
+            let (fk, dfk) = force_harmonic(&afts, k);
+            let dhf = self.dh_times(fd, k, &fk, &mut dh);
             for i in 0..ne {
+                // G_k - g_ex,k + H_k F_k = 0, shifted to first order in omega: g_ex + shift dg_ex/dw, H + shift dH/dw
                 let dgx = if with_d { fd.dgex[k][i] * lk } else { czero() };
-                let dhf = if with_d { dhf[i] } else { czero() };
-                let mut gx = fd.gex[k][i] * lk;
-                let mut hf = czero();
-                let mut hdf = czero();
+                let dhf = dhf[i];
+                let (mut gx, mut hf, mut hdf) = (fd.gex[k][i] * lk, czero(), czero());
                 for j in 0..ne {
                     hf += fd.h[k][(i, j)] * fk[j];
                     if with_d {
@@ -154,41 +75,112 @@ impl HbmProblem {
                     gx += dgx * shift;
                     hf += dhf * shift;
                 }
-                if k == 0 {
-                    r[i] += -gx.re + hf.re;
-                    dw[i] = -dgx.re + dhf.re + hdf.re;
-                    dl[i] = 0.0;
-                } else {
-                    r[(2 * k - 1) * ne + i] += -gx.re + hf.re;
-                    r[(2 * k) * ne + i] += gx.im - hf.im;
-                    dw[(2 * k - 1) * ne + i] = -dgx.re + dhf.re + hdf.re;
-                    dw[(2 * k) * ne + i] = dgx.im - dhf.im - hdf.im;
-                    dl[(2 * k - 1) * ne + i] = -fd.gex[k][i].re;
-                    dl[(2 * k) * ne + i] = fd.gex[k][i].im;
+                Harmonics::add_complex(&mut r, ne, k, i, -gx + hf);
+                // d/domega: -dg_ex/dw + dH/dw F + H dF/dw (the AFT's velocity term)
+                Harmonics::set_complex(&mut dw, ne, k, i, -dgx + dhf + hdf);
+                if k > 0 {
+                    Harmonics::set_complex(&mut dl, ne, k, i, -fd.gex[k][i]);
                 }
             }
         }
-        if !derivatives {
-            return Evaluation {
-                residual: r,
-                jacobian: None,
-                d_omega: None,
-                d_lambda: None,
-            };
+        Evaluation {
+            jacobian: derivatives.then(|| self.condensed_jacobian(fd, &afts)),
+            d_omega: derivatives.then_some(dw),
+            d_lambda: derivatives.then_some(dl),
+            residual: r,
         }
-        // J = I + Hreal * blockdiag_e(dF_e/dG_e); Hreal per harmonic [[Hr, Hi], [-Hi, Hr]] on (c, s).
+    }
+
+    /// AFT of every element at the condensed unknowns x (its coordinates G_e, harmonic-major).
+    fn condensed_afts(&self, x: &[f64], omega: f64, derivatives: bool) -> Vec<ElementAft> {
+        let (ne, nco) = (self.elements.len(), self.basis.n_coef());
+        (0..ne)
+            .map(|e| {
+                let g: Vec<f64> = (0..nco).map(|b| x[b * ne + e]).collect();
+                self.element_aft(e, &g, omega, derivatives)
+            })
+            .collect()
+    }
+
+    /// dH_k/dw F_k per element (zero without the derivatives, see [`DhProduct`]).
+    fn dh_times<'w>(
+        &self,
+        fd: &FrequencyData,
+        k: usize,
+        fk: &[C64],
+        w: &'w mut DhProduct,
+    ) -> &'w [C64] {
+        if !w.active {
+            return &w.dhf;
+        }
+        let (nc, ne) = (self.n_free(), self.elements.len());
+        let (u, v, dhf) = (&mut w.u, &mut w.v, &mut w.dhf);
+        let fac = &fd.factors[k];
+        if fac.symmetric() {
+            // dH F = -Y^T Z' (Y F) (complex symmetric Z; see ensure_derivatives)
+            // (matrix-vector products by faer's SIMD complex kernels for large models, where
+            // the plain loops summed each dot product serially; below FAER_MIN DOFs its
+            // dispatch costs more than the loops)
+            use faer::linalg::matmul::matmul;
+            use faer::{Accum, MatMut, MatRef, Par};
+            let yk = &fd.y[k];
+            if nc >= crate::linear::FAER_MIN {
+                matmul(
+                    MatMut::from_column_major_slice_mut(u, nc, 1),
+                    Accum::Replace,
+                    yk,
+                    MatRef::from_column_major_slice(fk, ne, 1),
+                    C64::new(1.0, 0.0),
+                    Par::Seq,
+                );
+            } else {
+                u.fill(czero());
+                for (j, fj) in fk.iter().enumerate() {
+                    for (ul, yl) in u.iter_mut().zip(yk.col_as_slice(j)) {
+                        *ul += yl * fj;
+                    }
+                }
+            }
+            v.fill(czero());
+            self.solver.apply_cc(fac, true, u, v);
+            if nc >= crate::linear::FAER_MIN {
+                matmul(
+                    MatMut::from_column_major_slice_mut(dhf, ne, 1),
+                    Accum::Replace,
+                    yk.transpose(),
+                    MatRef::from_column_major_slice(v, nc, 1),
+                    C64::new(-1.0, 0.0),
+                    Par::Seq,
+                );
+            } else {
+                for (i, d) in dhf.iter_mut().enumerate() {
+                    *d = -yk
+                        .col_as_slice(i)
+                        .iter()
+                        .zip(v.iter())
+                        .map(|(a, b)| a * b)
+                        .sum::<C64>();
+                }
+            }
+        } else {
+            for (i, d) in dhf.iter_mut().enumerate() {
+                *d = (0..ne).map(|j| fd.dh[k][(i, j)] * fk[j]).sum();
+            }
+        }
+        &w.dhf
+    }
+
+    /// J = I + Hreal * blockdiag_e(dF_e/dG_e); Hreal per harmonic [[Hr, Hi], [-Hi, Hr]] on (c, s).
+    fn condensed_jacobian(&self, fd: &FrequencyData, afts: &[ElementAft]) -> Mat<f64> {
+        let (ne, nco) = (self.elements.len(), self.basis.n_coef());
+        let nx = ne * nco;
         let mut jac = Mat::<f64>::zeros(nx, nx);
         for i in 0..nx {
             jac[(i, i)] = 1.0;
         }
-        for k in 0..=h {
-            let rows: Vec<usize> = if k == 0 {
-                vec![0]
-            } else {
-                vec![2 * k - 1, 2 * k]
-            };
-            for (ri, &rb) in rows.iter().enumerate() {
-                for (ci, &cb) in rows.iter().enumerate() {
+        for k in 0..=self.settings.harmonics {
+            for (ri, rb) in Harmonics::blocks(k).enumerate() {
+                for (ci, cb) in Harmonics::blocks(k).enumerate() {
                     for i in 0..ne {
                         for j in 0..ne {
                             let hz = fd.h[k][(i, j)];
@@ -216,11 +208,40 @@ impl HbmProblem {
                 }
             }
         }
-        Evaluation {
-            residual: r,
-            jacobian: Some(jac),
-            d_omega: Some(dw),
-            d_lambda: Some(dl),
+        jac
+    }
+}
+
+/// Harmonic k of the element forces F_k and of their omega derivative at fixed coefficients, per
+/// element, complex (Q_k = Qc_k - i Qs_k).
+fn force_harmonic(afts: &[ElementAft], k: usize) -> (Vec<C64>, Vec<C64>) {
+    afts.iter()
+        .map(|f| {
+            (
+                Harmonics::complex(&f.force, 1, k, 0),
+                Harmonics::complex(&f.domega, 1, k, 0),
+            )
+        })
+        .unzip()
+}
+
+/// Work arrays of the products dH_k/dw F_k; inactive (zero products) where the omega derivative is not
+/// needed or the frequency data have none.
+struct DhProduct {
+    active: bool,
+    u: Vec<C64>,
+    v: Vec<C64>,
+    dhf: Vec<C64>,
+}
+
+impl DhProduct {
+    fn new(active: bool, nc: usize, ne: usize) -> Self {
+        let n = if active { nc } else { 0 };
+        Self {
+            active,
+            u: vec![czero(); n],
+            v: vec![czero(); n],
+            dhf: vec![czero(); ne],
         }
     }
 }

@@ -4,6 +4,7 @@
 use super::aft::ElementAft;
 use super::frequency::FrequencyData;
 use super::{czero, dot, Evaluation, HbmProblem};
+use crate::harmonics::Harmonics;
 use faer::Mat;
 
 impl HbmProblem {
@@ -16,26 +17,50 @@ impl HbmProblem {
         derivatives: bool,
     ) -> Evaluation {
         self.ensure_zreal(fd);
-        let (nc, ne, h) = (self.n_free(), self.elements.len(), self.settings.harmonics);
-        let nco = 2 * h + 1;
-        let nx = nc * nco;
-        let omega = fd.omega;
-        let (zs, dzs) = fd.zreal.as_ref().expect("built");
-        let ex = fd.ex.clone();
-        let coords = self.element_coords_full(&ex, q, lambda);
-        let afts: Vec<ElementAft> = (0..ne)
-            .map(|e| self.element_aft(e, &coords[e], omega, derivatives))
+        let fd = &*fd;
+        let coords = self.element_coords_full(&fd.ex, q, lambda);
+        let afts: Vec<ElementAft> = (0..self.elements.len())
+            .map(|e| self.element_aft(e, &coords[e], fd.omega, derivatives))
             .collect();
+        // Z_k Q_k - lambda_k b_k + W_c F_k(Q) per harmonic, with the omega and lambda derivatives
+        let (mut r, mut dw) = self.dynamic_stiffness_times(fd, q);
+        let mut dl = self.subtract_excitation(fd, lambda, &mut r, &mut dw);
+        self.add_element_forces(&afts, &mut r, &mut dw);
+        if !derivatives {
+            return Evaluation {
+                residual: r,
+                jacobian: None,
+                d_omega: None,
+                d_lambda: None,
+            };
+        }
+        self.add_base_motion_derivatives(fd, &afts, lambda, &mut dw, &mut dl);
+        Evaluation {
+            residual: r,
+            jacobian: Some(self.full_jacobian(fd, &afts)),
+            d_omega: Some(dw),
+            d_lambda: Some(dl),
+        }
+    }
+
+    /// Rows and size of harmonic k's block of the full unknowns (nc values per coefficient block).
+    fn harmonic_block(&self, k: usize) -> (usize, usize) {
+        let nc = self.n_free();
+        if k == 0 {
+            (0, nc)
+        } else {
+            (Harmonics::cos(k) * nc, 2 * nc)
+        }
+    }
+
+    /// Z_k Q_k and dZ_k/dw Q_k in the real block form of every harmonic.
+    fn dynamic_stiffness_times(&self, fd: &FrequencyData, q: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let (zs, dzs) = fd.zreal.as_ref().expect("built");
+        let nx = self.n_free() * self.basis.n_coef();
         let mut r = vec![0.0; nx];
         let mut dw = vec![0.0; nx];
-        let mut dl = vec![0.0; nx];
-        for k in 0..=h {
-            let lk = Self::lam_k(k, lambda);
-            let (off, m) = if k == 0 {
-                (0, nc)
-            } else {
-                ((2 * k - 1) * nc, 2 * nc)
-            };
+        for k in 0..=self.settings.harmonics {
+            let (off, m) = self.harmonic_block(k);
             let z = &zs[k];
             let dz = &dzs[k];
             for i in 0..m {
@@ -48,6 +73,24 @@ impl HbmProblem {
                 r[off + i] = s;
                 dw[off + i] = ds;
             }
+        }
+        (r, dw)
+    }
+
+    /// Subtracts lambda_k b_k from `r` and its omega derivative from `dw`; returns dR/dlambda.
+    fn subtract_excitation(
+        &self,
+        fd: &FrequencyData,
+        lambda: f64,
+        r: &mut [f64],
+        dw: &mut [f64],
+    ) -> Vec<f64> {
+        let nc = self.n_free();
+        let ex = &fd.ex;
+        let mut dl = vec![0.0; r.len()];
+        for k in 0..=self.settings.harmonics {
+            let lk = Harmonics::amplitude_factor(k, lambda);
+            let (off, _) = self.harmonic_block(k);
             // b_k = F_c - Z^co Q^o (times lambda for k >= 1); db/dw = dF_c - Z'^co Q^o - Z^co dQ^o
             let f = &fd.factors[k];
             let mut zq = vec![czero(); nc];
@@ -76,23 +119,33 @@ impl HbmProblem {
                 }
             }
         }
+        dl
+    }
+
+    /// Adds W_c F(Q) to `r` and W_c dF/dw to `dw`.
+    fn add_element_forces(&self, afts: &[ElementAft], r: &mut [f64], dw: &mut [f64]) {
+        let nc = self.n_free();
         for (e, a) in afts.iter().enumerate() {
             for &(i, w) in &self.wc[e] {
-                for blk in 0..nco {
+                for blk in 0..self.basis.n_coef() {
                     r[blk * nc + i] += w * a.force[blk];
                     dw[blk * nc + i] += w * a.domega[blk];
                 }
             }
         }
-        if !derivatives {
-            return Evaluation {
-                residual: r,
-                jacobian: None,
-                d_omega: None,
-                d_lambda: None,
-            };
-        }
-        // d(base)/dlambda (and d(base)/domega of a varying source) for elements touching imposed DOFs
+    }
+
+    /// d(base)/dlambda (and d(base)/domega of a varying source) for elements touching imposed DOFs.
+    fn add_base_motion_derivatives(
+        &self,
+        fd: &FrequencyData,
+        afts: &[ElementAft],
+        lambda: f64,
+        dw: &mut [f64],
+        dl: &mut [f64],
+    ) {
+        let (nc, h, nco) = (self.n_free(), self.settings.harmonics, self.basis.n_coef());
+        let ex = &fd.ex;
         for (e, a) in afts.iter().enumerate() {
             if self.wo[e].is_empty() {
                 continue;
@@ -101,14 +154,14 @@ impl HbmProblem {
             let mut dbw = vec![0.0; nco];
             for &(i, w) in &self.wo[e] {
                 for k in 1..=h {
-                    db[2 * k - 1] += w * ex.qo[k][i].re;
-                    db[2 * k] -= w * ex.qo[k][i].im;
+                    db[Harmonics::cos(k)] += w * ex.qo[k][i].re;
+                    db[Harmonics::sin(k)] -= w * ex.qo[k][i].im;
                 }
                 if let Some(dex) = &fd.dex {
                     dbw[0] += w * dex.qo[0][i].re;
                     for k in 1..=h {
-                        dbw[2 * k - 1] += w * lambda * dex.qo[k][i].re;
-                        dbw[2 * k] -= w * lambda * dex.qo[k][i].im;
+                        dbw[Harmonics::cos(k)] += w * lambda * dex.qo[k][i].re;
+                        dbw[Harmonics::sin(k)] -= w * lambda * dex.qo[k][i].im;
                     }
                 }
             }
@@ -122,13 +175,16 @@ impl HbmProblem {
                 }
             }
         }
+    }
+
+    /// J = blockdiag_k(Z_k real form) + W_c dF/dQ W_c^T.
+    fn full_jacobian(&self, fd: &FrequencyData, afts: &[ElementAft]) -> Mat<f64> {
+        let (zs, _) = fd.zreal.as_ref().expect("built");
+        let (nc, nco) = (self.n_free(), self.basis.n_coef());
+        let nx = nc * nco;
         let mut jac = Mat::<f64>::zeros(nx, nx);
-        for k in 0..=h {
-            let (off, m) = if k == 0 {
-                (0, nc)
-            } else {
-                ((2 * k - 1) * nc, 2 * nc)
-            };
+        for k in 0..=self.settings.harmonics {
+            let (off, m) = self.harmonic_block(k);
             for i in 0..m {
                 for j in 0..m {
                     jac[(off + i, off + j)] = zs[k][(i, j)];
@@ -149,11 +205,6 @@ impl HbmProblem {
                 }
             }
         }
-        Evaluation {
-            residual: r,
-            jacobian: Some(jac),
-            d_omega: Some(dw),
-            d_lambda: Some(dl),
-        }
+        jac
     }
 }
