@@ -284,8 +284,8 @@ enum Engine {
     Reduced(Box<ReducedModel>, std::cell::Cell<usize>),
 }
 
-/// Hill stability of the points of a branch (Krack & Gross ch. 5; hbm-notes "Stability"), prepared at the
-/// first point.
+/// Hill stability of the points of a branch (Krack & Gross ch. 5.2; hbm-notes "Stability (Hill)"),
+/// prepared at the first point.
 struct StabilityObserver {
     engine: Option<Engine>,
     prepared: bool,

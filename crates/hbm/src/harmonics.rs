@@ -1,4 +1,4 @@
-//! The harmonic-major layout of the real unknowns and its complex form (Krack & Gross ch. 2.2; NLvib's
+//! The harmonic-major layout of the real unknowns and its complex form (Krack & Gross ch. 2; NLvib's
 //! ordering; docs/hbm.md "Conventions"). A periodic coordinate q(tau) = Q0 + sum_k (Qc_k cos k tau +
 //! Qs_k sin k tau), tau = omega t, is stored as the blocks [Q0; Qc1; Qs1; ...; QcH; QsH] of n values each
 //! (n coordinates: DOFs, free DOFs or element coordinates); block 0 is the mean, block 2k-1 the cosine and

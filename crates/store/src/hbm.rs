@@ -191,12 +191,12 @@ impl Record for BranchRecord {
         let n = self.omega.len();
         let (cn, n_dof, nc) = self.coefficients.dim();
         check_shape("branch.coefficients", &[cn], &[n])?;
-        if nc != 2 * self.harmonics as usize + 1 {
+        let expected = Harmonics::new(self.harmonics as usize).n_coef();
+        if nc != expected {
             return Err(invalid(
                 "branch.coefficients",
                 format!(
-                    "last dimension {nc} is not 2H+1 = {} for harmonics = {}",
-                    2 * self.harmonics + 1,
+                    "last dimension {nc} is not 2H+1 = {expected} for harmonics = {}",
                     self.harmonics
                 ),
             ));
@@ -394,7 +394,7 @@ impl Record for SolutionRecord {
 
     fn validate(&self) -> Result<()> {
         let (n_dof, nc) = self.coefficients.dim();
-        if nc != 2 * self.harmonics as usize + 1 {
+        if nc != Harmonics::new(self.harmonics as usize).n_coef() {
             return Err(invalid(
                 "solution.coefficients",
                 format!(
@@ -502,7 +502,7 @@ impl Record for SolutionRecord {
 
 // ---- conversions from the hbm crate's results ------------------------------------------------------------
 
-use shipcargo_hbm::{Bifurcation, Branch, Parameter, Termination};
+use shipcargo_hbm::{Bifurcation, Branch, Harmonics, Parameter, Termination};
 
 /// Flattens a serde-serialisable settings struct into attribute values, `prefix_field_subfield`; `null`s
 /// are skipped. Generic so that new solver settings are stored without touching the store.
@@ -575,7 +575,7 @@ impl From<&Branch> for BranchRecord {
         let n = b.points.len();
         let n_dof = b.n_dof;
         let h = b.hbm.harmonics;
-        let nc = 2 * h + 1;
+        let nc = Harmonics::new(h).n_coef();
         let mut coefficients = Array3::<f64>::zeros((n, n_dof, nc));
         for (p, pt) in b.points.iter().enumerate() {
             for i in 0..n_dof {

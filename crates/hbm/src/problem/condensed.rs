@@ -61,7 +61,7 @@ impl HbmProblem {
             let (fk, dfk) = force_harmonic(&afts, k);
             let dhf = self.dh_times(fd, k, &fk, &mut dh);
             for i in 0..ne {
-                // G_k - g_ex,k + H_k F_k = 0, shifted to first order in omega: g_ex + shift dg_ex/dw, H + shift dH/dw
+                // G_k - g_ex,k + H_k F_k = 0; shifted: g_ex + shift dg_ex/dw, H + shift dH/dw
                 let dgx = if with_d { fd.dgex[k][i] * lk } else { czero() };
                 let dhf = dhf[i];
                 let (mut gx, mut hf, mut hdf) = (fd.gex[k][i] * lk, czero(), czero());

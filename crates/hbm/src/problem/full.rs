@@ -1,4 +1,4 @@
-//! The full balance on the free DOFs (Krack & Gross ch. 2.3): per harmonic
+//! The full balance on the free DOFs (Krack & Gross ch. 2): per harmonic
 //! Z_k^cc(omega) Q_k + W_c F_k(Q) - b_k(omega, lambda) = 0, b_k = F^c_k - Z_k^co Q^o_k.
 
 use super::aft::ElementAft;
