@@ -25,7 +25,7 @@ pub trait ExtendedResidual {
         &mut self,
         x: &[f64],
         lambda: f64,
-    ) -> Result<(Vec<f64>, Mat<f64>, Vec<f64>), HbmError>;
+    ) -> Result<ExtendedLinearisation, HbmError>;
     /// Solve R(X, lambda) = 0 at fixed lambda from `initial` (None: the implementation's own start).
     fn solve_at(&mut self, lambda: f64, initial: Option<&[f64]>) -> Result<FixedPoint, HbmError>;
     /// Scales of the unknowns and of the residual at lambda (the unknowns are scaled by the larger of
@@ -42,6 +42,13 @@ pub trait ExtendedResidual {
         Ok(true)
     }
 }
+
+/// R, dR/dX and dR/dlambda at one point.
+pub type ExtendedLinearisation = (Vec<f64>, Mat<f64>, Vec<f64>);
+
+/// What [`maximize_on_chord`] maximises: the value at a converged point (unknowns, parameter), with what
+/// the caller keeps of the best point.
+pub type ChordMeasure<'a, R, T> = dyn FnMut(&mut R, &[f64], f64) -> Result<(f64, T), HbmError> + 'a;
 
 /// A solution of R(X, lambda) = 0 at fixed lambda.
 #[derive(Debug, Clone, PartialEq)]
@@ -839,7 +846,7 @@ pub fn maximize_on_chord<R: ExtendedResidual + ?Sized, T>(
     b: (&[f64], f64),
     scales: CurveScales,
     tolerance: f64,
-    measure: &mut dyn FnMut(&mut R, &[f64], f64) -> Result<(f64, T), HbmError>,
+    measure: &mut ChordMeasure<R, T>,
 ) -> Result<(f64, T), HbmError> {
     let mut c = Continuer {
         r,

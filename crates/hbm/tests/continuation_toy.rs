@@ -60,6 +60,9 @@ impl ExtendedResidual for Cubic {
     }
 }
 
+/// (x, lambda) of a point of the curve.
+type Point = (f64, f64);
+
 /// The real root of x^3 - 3 x - q for |q| > 2 (Cardano).
 fn cardano(q: f64) -> f64 {
     let d = (q * q / 4.0 - 1.0).sqrt();
@@ -81,7 +84,7 @@ fn cubic_folds_at_closed_form_parameter() {
     };
     // (x, lambda) of every point, and the points around each fold with its interpolated parameter
     let mut points: Vec<(f64, f64)> = Vec::new();
-    let mut folds: Vec<(f64, (f64, f64), (f64, f64))> = Vec::new();
+    let mut folds: Vec<(f64, Point, Point)> = Vec::new();
     let out = trace(&mut Cubic, &settings, None, &mut |_, p: &ArcPoint| {
         if let (Some(w), Some(&prev)) = (p.fold, points.last()) {
             let lambda = prev.1 + w * (p.lambda - prev.1);
