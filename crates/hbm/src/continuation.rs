@@ -399,73 +399,24 @@ pub fn trace<R: ExtendedResidual + ?Sized>(
     let mut ds = ds0;
     // curvature of the branch from the last step (none yet: the first step uses the plane corrector)
     let mut kappa = f64::INFINITY;
-    let tol = settings.tolerance;
-    'outer: while points.get() < settings.max_points {
+    while points.get() < settings.max_points {
         // predictor + corrector, halving the step on failure
         // The fixed-parameter corrector is for smooth branches: Rheinboldt's local parametrisation assumes
         // a smooth solution manifold, and where exact-penalty samples straddle the contact kink the
         // discretised branch has a kink per sample crossing; there the plane corrector's sampling (and its
         // step control through the kinks) is kept.
         let smooth_here = settings.corrector == Corrector::Auto && c.smooth_at(&y)?;
-        let (y_new, iters, res, t_new) = loop {
-            let yp: Vec<f64> = y.iter().zip(t.iter()).map(|(a, b)| a + ds * b).collect();
-            if settings.corrector == Corrector::Auto && fold_far_ahead(&t, kappa, ds) && smooth_here
-            {
-                let out = corrector_with(
-                    &mut c,
-                    &yp,
-                    Constraint::Parameter,
-                    tol,
-                    settings.max_corrector_iterations.min(LOCAL_MAX_ITERATIONS),
-                );
-                if let Ok(Ok((yc, it, rn))) = out {
-                    if consistent_with_step(&y, &yc, &t, ds) && c.smooth_at(&yc)? {
-                        let tc = new_tangent(&mut c, &y, &yc, &t)?;
-                        if same_piece(&t, &tc) {
-                            trace.fixed_parameter_steps += 1;
-                            break (yc, it, rn, tc);
-                        }
-                    }
-                }
-            }
-            let mut out = corrector(&mut c, &yp, &t, tol, settings.max_corrector_iterations);
-            if !matches!(out, Ok(Ok(_))) {
-                out = corrector_with(
-                    &mut c,
-                    &yp,
-                    Constraint::Sphere(&y, ds),
-                    tol,
-                    settings.max_corrector_iterations,
-                );
-            }
-            match out {
-                Ok(Ok((yc, it, rn))) => {
-                    let tc = new_tangent(&mut c, &y, &yc, &t)?;
-                    break (yc, it, rn, tc);
-                }
-                Ok(Err(failure)) => {
-                    if ds <= ds_min * (1.0 + 1e-12) {
-                        trace.termination = Termination::StepTooSmall {
-                            parameter: yp[n] * c.ps,
-                            step: ds * c.ps,
-                            failure,
-                        };
-                        break 'outer;
-                    }
-                    ds = (ds * 0.5).max(ds_min);
-                }
-                Err(e) => {
-                    if ds <= ds_min * (1.0 + 1e-12) {
-                        trace.termination = Termination::LinearFailure {
-                            parameter: yp[n] * c.ps,
-                            message: e.to_string(),
-                        };
-                        break 'outer;
-                    }
-                    ds = (ds * 0.5).max(ds_min);
-                }
-            }
+        let step = StepState {
+            y: &y,
+            t: &t,
+            kappa,
+            smooth_here,
         };
+        let (y_new, iters, res, t_new) =
+            match advance(&mut c, &step, &mut ds, ds_min, settings, &mut trace)? {
+                Some(point) => point,
+                None => break,
+            };
         let p_new = y_new[n] * c.ps;
         let passed_end = (p_new - settings.to) * dir >= 0.0;
         if passed_end {
@@ -514,6 +465,93 @@ pub fn trace<R: ExtendedResidual + ?Sized>(
         t = t_new;
     }
     Ok(trace)
+}
+
+/// Where a step of the continuation starts: the point, its unit tangent, the curvature of the last step
+/// and whether the residual is smooth there.
+struct StepState<'a> {
+    y: &'a [f64],
+    t: &'a [f64],
+    kappa: f64,
+    smooth_here: bool,
+}
+
+/// A converged step: scaled point, corrector iterations, residual norm, unit tangent.
+type Step = (Vec<f64>, usize, f64, Vec<f64>);
+
+/// One predictor-corrector step from `s` with step `ds` (scaled), halved on failure down to `ds_min`:
+/// the fixed-parameter corrector where [`Corrector::Auto`] allows it, else the plane, then the sphere.
+/// Returns the new point, corrector iterations, residual norm and tangent, or None with
+/// `trace.termination` set when the step cannot be made smaller.
+fn advance<R: ExtendedResidual + ?Sized>(
+    c: &mut Continuer<R>,
+    s: &StepState,
+    ds: &mut f64,
+    ds_min: f64,
+    settings: &ArcSettings,
+    trace: &mut Trace,
+) -> Result<Option<Step>, HbmError> {
+    let (y, t, kappa, smooth_here) = (s.y, s.t, s.kappa, s.smooth_here);
+    let n = y.len() - 1;
+    let tol = settings.tolerance;
+    loop {
+        let yp: Vec<f64> = y.iter().zip(t.iter()).map(|(a, b)| a + *ds * b).collect();
+        if settings.corrector == Corrector::Auto && fold_far_ahead(t, kappa, *ds) && smooth_here {
+            let out = corrector_with(
+                c,
+                &yp,
+                Constraint::Parameter,
+                tol,
+                settings.max_corrector_iterations.min(LOCAL_MAX_ITERATIONS),
+            );
+            if let Ok(Ok((yc, it, rn))) = out {
+                if consistent_with_step(y, &yc, t, *ds) && c.smooth_at(&yc)? {
+                    let tc = new_tangent(c, y, &yc, t)?;
+                    if same_piece(t, &tc) {
+                        trace.fixed_parameter_steps += 1;
+                        return Ok(Some((yc, it, rn, tc)));
+                    }
+                }
+            }
+        }
+        let mut out = corrector(c, &yp, t, tol, settings.max_corrector_iterations);
+        if !matches!(out, Ok(Ok(_))) {
+            out = corrector_with(
+                c,
+                &yp,
+                Constraint::Sphere(y, *ds),
+                tol,
+                settings.max_corrector_iterations,
+            );
+        }
+        match out {
+            Ok(Ok((yc, it, rn))) => {
+                let tc = new_tangent(c, y, &yc, t)?;
+                return Ok(Some((yc, it, rn, tc)));
+            }
+            Ok(Err(failure)) => {
+                if *ds <= ds_min * (1.0 + 1e-12) {
+                    trace.termination = Termination::StepTooSmall {
+                        parameter: yp[n] * c.ps,
+                        step: *ds * c.ps,
+                        failure,
+                    };
+                    return Ok(None);
+                }
+                *ds = (*ds * 0.5).max(ds_min);
+            }
+            Err(e) => {
+                if *ds <= ds_min * (1.0 + 1e-12) {
+                    trace.termination = Termination::LinearFailure {
+                        parameter: yp[n] * c.ps,
+                        message: e.to_string(),
+                    };
+                    return Ok(None);
+                }
+                *ds = (*ds * 0.5).max(ds_min);
+            }
+        }
+    }
 }
 
 /// The watchdog of the fixed-parameter Newton is not used in the corrector: there a merit increase can
