@@ -12,10 +12,13 @@
 #![allow(clippy::needless_range_loop)]
 
 mod band;
+pub mod branch;
 pub mod continuation;
+pub mod driver;
 pub mod elements;
 pub mod error;
 pub mod fourier;
+pub mod harmonics;
 mod hill;
 mod krylov;
 pub mod linear;
@@ -28,11 +31,12 @@ pub mod spec;
 pub mod stability;
 pub mod time;
 
-pub use continuation::{
-    continue_branch, continue_branch_from, refine_maximum, Branch, BranchPoint,
-    ContinuationSettings, Corrector, Fold, Parameter, Progress, RefinedPeak, StabilityChange,
-    Termination,
+pub use branch::{
+    amplitudes_and_peaks, Branch, BranchPoint, ContinuationSettings, Fold, Parameter, Progress,
+    RefinedPeak, StabilityChange,
 };
+pub use continuation::{Corrector, ExtendedResidual, Termination};
+pub use driver::{continue_branch, continue_branch_from, refine_maximum, HbmCurve};
 pub use elements::{Law, NonlinearElement, Regularization};
 pub use error::{HbmError, NewtonFailure};
 /// Re-exported so that users build sparse matrices with the same faer version.
@@ -49,6 +53,7 @@ pub fn sequential_dense_kernels() {
     faer::set_global_parallelism(faer::Par::Seq);
 }
 pub use fourier::FourierBasis;
+pub use harmonics::Harmonics;
 pub use linear::{ConstantMdk, LinearPart};
 pub use newton::{NewtonReport, NewtonSettings};
 pub use num_complex::Complex64;
