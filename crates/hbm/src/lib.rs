@@ -16,6 +16,7 @@ pub mod continuation;
 pub mod elements;
 pub mod error;
 pub mod fourier;
+pub mod friction;
 pub mod linear;
 pub mod newmark;
 pub mod newton;

@@ -1,0 +1,522 @@
+//! Friction contact: a unilateral normal spring and a Jenkins element (a tangential spring in series
+//! with a Coulomb slider) whose slip limit follows the normal force at every instant.
+//!
+//! Coordinates, like the other elements (docs/hbm.md, "Element laws"): g_n = W_n^T q grows as the two
+//! bodies approach, g_t = W_t^T q is their tangential relative displacement. The law at one instant is
+//!
+//!   f_n = k_n max(g_n - gap, 0),
+//!   f_t = k_t (g_t - s),   |f_t| <= mu f_n,
+//!
+//! where the slip point s moves only when the limit is reached (then s = g_t - sign(f_t) mu f_n / k_t)
+//! and follows g_t while the contact is open (f_n = 0), so that a recontact starts at zero tangential
+//! force. This is the elastic dry-friction (Jenkins) element of Krack & Gross (2019) ch. 2 with the
+//! normal-load-dependent limit of stick-slip-separation contacts (Yang, Chu & Menq 1998; Petrov & Ewins
+//! 2003). The element adds W_n f_n + W_t f_t to the left-hand side, like a spring.
+//!
+//! The law is history dependent. Time integration applies [`FrictionContact::step`] once per converged
+//! step; the harmonic balance marches the same step over the samples of a period
+//! ([`FrictionContact::periodic`]) until the period repeats. The linearisation of the marched law is exact:
+//! the tangential force at a sample depends only on the samples at that instant and at the last reset of
+//! the slip point (the last slip or open sample before it), so each sample carries at most four partial
+//! derivatives ([`TangentialDependence`]).
+
+use crate::error::HbmError;
+use serde::{Deserialize, Serialize};
+
+/// Parameters of one friction contact.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FrictionContact {
+    /// k_n [N/m]: the normal (contact) stiffness.
+    pub normal_stiffness: f64,
+    /// k_t [N/m]: the tangential (shear) stiffness in stick.
+    pub tangential_stiffness: f64,
+    /// mu [-]: the friction coefficient.
+    pub friction: f64,
+    /// Normal gap [m]: contact while g_n > gap; negative = initial interference.
+    pub gap: f64,
+}
+
+/// State of the contact at one instant.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FrictionPhase {
+    /// f_n = 0: no normal contact, no tangential force.
+    Open,
+    /// In contact, |f_t| < mu f_n: the slip point stays.
+    Stick,
+    /// In contact and slipping with f_t = +mu f_n.
+    SlipPositive,
+    /// In contact and slipping with f_t = -mu f_n.
+    SlipNegative,
+}
+
+impl FrictionPhase {
+    /// Open or slipping: the slip point is reset at this instant.
+    pub fn resets(self) -> bool {
+        !matches!(self, FrictionPhase::Stick)
+    }
+
+    fn slip_sign(self) -> f64 {
+        match self {
+            FrictionPhase::SlipPositive => 1.0,
+            FrictionPhase::SlipNegative => -1.0,
+            _ => 0.0,
+        }
+    }
+}
+
+/// The contact forces after one step of the law and their derivatives with the previous slip point held
+/// (the consistent tangent of the step for an implicit time integrator).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FrictionStep {
+    pub normal_force: f64,
+    pub tangential_force: f64,
+    /// The slip point after the step [m].
+    pub slip_point: f64,
+    pub phase: FrictionPhase,
+    /// df_n/dg_n.
+    pub dfn_dgn: f64,
+    /// df_t/dg_n (non-zero while slipping: the limit mu f_n moves with g_n).
+    pub dft_dgn: f64,
+    /// df_t/dg_t (k_t in stick, zero while slipping or open).
+    pub dft_dgt: f64,
+}
+
+/// Partial derivatives of the tangential force at one sample of a periodic march with respect to the
+/// samples it depends on: its own instant j and the instant r of the last reset of the slip point.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TangentialDependence {
+    /// df_t[j]/dg_n[j].
+    pub own_normal: f64,
+    /// df_t[j]/dg_t[j].
+    pub own_tangential: f64,
+    /// The sample r of the last reset before j (cyclically, r may equal j only for a slip or open
+    /// sample, whose dependence is then all in `own_*`); `None` while sticking with no reset in the
+    /// period.
+    pub reset: Option<usize>,
+    /// df_t[j]/dg_n[r].
+    pub reset_normal: f64,
+    /// df_t[j]/dg_t[r].
+    pub reset_tangential: f64,
+}
+
+/// The periodic state of a friction contact over one period of samples.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PeriodicFriction {
+    pub normal_force: Vec<f64>,
+    pub tangential_force: Vec<f64>,
+    /// The slip point after each sample [m].
+    pub slip_point: Vec<f64>,
+    pub phase: Vec<FrictionPhase>,
+    /// df_n[j]/dg_n[j].
+    pub dfn_dgn: Vec<f64>,
+    pub tangential: Vec<TangentialDependence>,
+    /// Periods marched until the slip point at the end of a period repeated.
+    pub periods: usize,
+    /// True when the contact sticks over the whole period: the slip point is the one given (the state
+    /// is neutral in the slip point, which the caller fixes by its own rule).
+    pub sticks_throughout: bool,
+}
+
+impl FrictionContact {
+    /// Checks the parameters; `field` names the element in the message (e.g. `elements[2]`).
+    pub fn validate(&self, field: &str) -> Result<(), HbmError> {
+        let positive = |name: &str, v: f64| {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(HbmError::input(
+                    format!("{field}.{name}"),
+                    format!("must be a finite positive number, got {v}"),
+                ))
+            }
+        };
+        positive("normal_stiffness", self.normal_stiffness)?;
+        positive("tangential_stiffness", self.tangential_stiffness)?;
+        if !(self.friction.is_finite() && self.friction >= 0.0) {
+            return Err(HbmError::input(
+                format!("{field}.friction"),
+                format!("must be a finite number >= 0, got {}", self.friction),
+            ));
+        }
+        if !self.gap.is_finite() {
+            return Err(HbmError::input(
+                format!("{field}.gap"),
+                format!("must be finite, got {}", self.gap),
+            ));
+        }
+        Ok(())
+    }
+
+    /// f_n = k_n max(g_n - gap, 0).
+    pub fn normal_force(&self, g_n: f64) -> f64 {
+        self.normal_stiffness * (g_n - self.gap).max(0.0)
+    }
+
+    /// One step of the law from the slip point `slip_point` to the instant (g_n, g_t): an elastic
+    /// predictor f_t = k_t (g_t - s) and a return onto the slip limit |f_t| = mu f_n when it is exceeded
+    /// (the return mapping of a rigid-plastic slider, exact for this one-dimensional law).
+    pub fn step(&self, slip_point: f64, g_n: f64, g_t: f64) -> FrictionStep {
+        let kt = self.tangential_stiffness;
+        let penetration = g_n - self.gap;
+        if penetration <= 0.0 {
+            return FrictionStep {
+                normal_force: 0.0,
+                tangential_force: 0.0,
+                slip_point: g_t,
+                phase: FrictionPhase::Open,
+                dfn_dgn: 0.0,
+                dft_dgn: 0.0,
+                dft_dgt: 0.0,
+            };
+        }
+        let normal_force = self.normal_stiffness * penetration;
+        let limit = self.friction * normal_force;
+        let trial = kt * (g_t - slip_point);
+        if trial.abs() <= limit {
+            return FrictionStep {
+                normal_force,
+                tangential_force: trial,
+                slip_point,
+                phase: FrictionPhase::Stick,
+                dfn_dgn: self.normal_stiffness,
+                dft_dgn: 0.0,
+                dft_dgt: kt,
+            };
+        }
+        let (phase, sign) = if trial > 0.0 {
+            (FrictionPhase::SlipPositive, 1.0)
+        } else {
+            (FrictionPhase::SlipNegative, -1.0)
+        };
+        let tangential_force = sign * limit;
+        FrictionStep {
+            normal_force,
+            tangential_force,
+            slip_point: g_t - tangential_force / kt,
+            phase,
+            dfn_dgn: self.normal_stiffness,
+            dft_dgn: sign * self.friction * self.normal_stiffness,
+            dft_dgt: 0.0,
+        }
+    }
+
+    /// Marches the law over the samples of one period (g_n[j], g_t[j] at equally spaced instants in
+    /// time order) from `initial_slip_point` until the period repeats.
+    ///
+    /// After the first reset (a slip or open sample) the state depends only on the samples since that
+    /// reset, so the second period is periodic; the march stops when the slip point at the end of a
+    /// period equals the one a period before to 1e-12 of the largest |g_t| (at least two periods, at most
+    /// four). Without any reset the contact sticks throughout with the given slip point.
+    pub fn periodic(&self, g_n: &[f64], g_t: &[f64], initial_slip_point: f64) -> PeriodicFriction {
+        let n = g_n.len().min(g_t.len());
+        let mut out = PeriodicFriction {
+            normal_force: vec![0.0; n],
+            tangential_force: vec![0.0; n],
+            slip_point: vec![0.0; n],
+            phase: vec![FrictionPhase::Stick; n],
+            dfn_dgn: vec![0.0; n],
+            tangential: vec![TangentialDependence::default(); n],
+            periods: 0,
+            sticks_throughout: true,
+        };
+        if n == 0 {
+            return out;
+        }
+        let scale = g_t.iter().fold(0.0_f64, |m, v| m.max(v.abs())).max(1e-300);
+        let mut s = initial_slip_point;
+        let mut end_of_last = f64::NAN;
+        const MAX_PERIODS: usize = 4;
+        for period in 1..=MAX_PERIODS {
+            for j in 0..n {
+                let st = self.step(s, g_n[j], g_t[j]);
+                s = st.slip_point;
+                out.normal_force[j] = st.normal_force;
+                out.tangential_force[j] = st.tangential_force;
+                out.slip_point[j] = st.slip_point;
+                out.phase[j] = st.phase;
+                out.dfn_dgn[j] = st.dfn_dgn;
+            }
+            out.periods = period;
+            if period >= 2 && (s - end_of_last).abs() <= 1e-12 * scale {
+                break;
+            }
+            end_of_last = s;
+        }
+        out.sticks_throughout = !out.phase.iter().any(|p| p.resets());
+        self.linearize(&mut out);
+        out
+    }
+
+    /// Fills the exact partial derivatives of the marched tangential force (see
+    /// [`TangentialDependence`]): with the last reset at r before a sticking sample j,
+    /// s = g_t[r] - sigma_r mu k_n (g_n[r] - gap) / k_t (sigma_r = 0 for an open r), so
+    /// f_t[j] = k_t (g_t[j] - g_t[r]) + sigma_r mu k_n (g_n[r] - gap).
+    fn linearize(&self, out: &mut PeriodicFriction) {
+        let n = out.phase.len();
+        let kt = self.tangential_stiffness;
+        let mu_kn = self.friction * self.normal_stiffness;
+        // The last reset before sample 0 is the last reset of the period (the state is periodic).
+        let mut last_reset = (0..n).rev().find(|&j| out.phase[j].resets());
+        for j in 0..n {
+            let phase = out.phase[j];
+            out.tangential[j] = match phase {
+                FrictionPhase::Open => TangentialDependence::default(),
+                FrictionPhase::SlipPositive | FrictionPhase::SlipNegative => TangentialDependence {
+                    own_normal: phase.slip_sign() * mu_kn,
+                    ..Default::default()
+                },
+                FrictionPhase::Stick => match last_reset {
+                    None => TangentialDependence {
+                        own_tangential: kt,
+                        ..Default::default()
+                    },
+                    Some(r) => TangentialDependence {
+                        own_tangential: kt,
+                        reset: Some(r),
+                        reset_tangential: -kt,
+                        reset_normal: out.phase[r].slip_sign() * mu_kn,
+                        ..Default::default()
+                    },
+                },
+            };
+            if phase.resets() {
+                last_reset = Some(j);
+            }
+        }
+    }
+
+    /// Regularised variant: the same normal spring and f_t = mu f_n tanh(v_t / v_s) in the tangential
+    /// slip velocity v_t = g_t' (no stick stiffness). Returns (f_n, f_t, df_n/dg_n, df_t/dg_n, df_t/dv_t).
+    pub fn regularized(
+        &self,
+        velocity_scale: f64,
+        g_n: f64,
+        v_t: f64,
+    ) -> (f64, f64, f64, f64, f64) {
+        if g_n - self.gap <= 0.0 {
+            return (0.0, 0.0, 0.0, 0.0, 0.0);
+        }
+        let f_n = self.normal_force(g_n);
+        let th = (v_t / velocity_scale).tanh();
+        let f_t = self.friction * f_n * th;
+        (
+            f_n,
+            f_t,
+            self.normal_stiffness,
+            self.friction * self.normal_stiffness * th,
+            self.friction * f_n * (1.0 - th * th) / velocity_scale,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    fn contact() -> FrictionContact {
+        FrictionContact {
+            normal_stiffness: 1.0e8,
+            tangential_stiffness: 2.0e7,
+            friction: 0.3,
+            gap: 0.0,
+        }
+    }
+
+    fn samples(n: usize, f: impl Fn(f64) -> f64) -> Vec<f64> {
+        (0..n).map(|j| f(2.0 * PI * j as f64 / n as f64)).collect()
+    }
+
+    /// Energy dissipated per cycle, the loop integral of f_t dg_t (trapezoidal over the closed loop).
+    fn dissipated(gt: &[f64], ft: &[f64]) -> f64 {
+        let n = gt.len();
+        (0..n)
+            .map(|j| {
+                let k = (j + 1) % n;
+                0.5 * (ft[j] + ft[k]) * (gt[k] - gt[j])
+            })
+            .sum()
+    }
+
+    #[test]
+    fn constant_normal_load_dissipates_the_jenkins_loop_energy() {
+        // Constant normal force N and g_t = A sin(tau): the Jenkins loop dissipates
+        // 4 mu N (A - mu N / k_t) per cycle for A > mu N / k_t (Krack & Gross 2019, ch. 2).
+        let c = contact();
+        let n = 20_000;
+        let penetration = 1.0e-4;
+        let normal = c.normal_stiffness * penetration;
+        let slip_amp = c.friction * normal / c.tangential_stiffness;
+        for amplitude in [1.5 * slip_amp, 4.0 * slip_amp, 20.0 * slip_amp] {
+            let gn = vec![penetration; n];
+            let gt = samples(n, |t| amplitude * t.sin());
+            let p = c.periodic(&gn, &gt, 0.0);
+            assert!(p.periods <= 3, "periods {}", p.periods);
+            let w = dissipated(&gt, &p.tangential_force);
+            let exact = 4.0 * c.friction * normal * (amplitude - slip_amp);
+            assert!(
+                (w - exact).abs() <= 2e-4 * exact,
+                "A = {amplitude}: {w} vs {exact}"
+            );
+            let peak = p
+                .tangential_force
+                .iter()
+                .fold(0.0_f64, |m, f| m.max(f.abs()));
+            assert!((peak - c.friction * normal).abs() <= 1e-9 * normal);
+        }
+    }
+
+    #[test]
+    fn small_amplitude_sticks_and_keeps_the_given_slip_point() {
+        let c = contact();
+        let n = 64;
+        let gn = vec![1e-4; n];
+        let amplitude = 0.5 * c.friction * c.normal_stiffness * 1e-4 / c.tangential_stiffness;
+        let gt = samples(n, |t| amplitude * t.cos());
+        let p = c.periodic(&gn, &gt, 0.25 * amplitude);
+        assert!(p.sticks_throughout);
+        for j in 0..n {
+            let expect = c.tangential_stiffness * (gt[j] - 0.25 * amplitude);
+            assert!((p.tangential_force[j] - expect).abs() <= 1e-9 * expect.abs().max(1.0));
+        }
+    }
+
+    #[test]
+    fn separation_zeroes_the_tangential_force_and_recontact_starts_from_zero() {
+        let c = contact();
+        let n = 400;
+        // The normal gap opens over part of the period while the tangential motion goes on.
+        let gn = samples(n, |t| 1e-4 * (0.3 + t.cos()));
+        let gt = samples(n, |t| 2e-4 * t.sin());
+        let p = c.periodic(&gn, &gt, 0.0);
+        let mut saw_open = false;
+        for j in 0..n {
+            if gn[j] <= 0.0 {
+                saw_open = true;
+                assert_eq!(p.phase[j], FrictionPhase::Open);
+                assert_eq!(p.tangential_force[j], 0.0);
+                assert_eq!(p.slip_point[j], gt[j]);
+            }
+            let prev = (j + n - 1) % n;
+            if p.phase[prev] == FrictionPhase::Open && p.phase[j] != FrictionPhase::Open {
+                // The first closed sample loads from the last open position: k_t (g_t[j] - g_t[j-1]) or
+                // the (small) limit, whichever is smaller.
+                let expect = c.tangential_stiffness * (gt[j] - gt[prev]);
+                let limit = c.friction * p.normal_force[j];
+                assert!((p.tangential_force[j].abs() - expect.abs().min(limit)).abs() <= 1e-6);
+            }
+            assert!(p.tangential_force[j].abs() <= c.friction * p.normal_force[j] * (1.0 + 1e-12));
+        }
+        assert!(saw_open);
+    }
+
+    #[test]
+    fn the_march_does_not_depend_on_the_initial_slip_point_once_it_slips() {
+        let c = contact();
+        let n = 256;
+        let gn = samples(n, |t| 1e-4 * (1.0 + 0.5 * (t + 0.4).cos()));
+        let gt = samples(n, |t| 5e-6 + 4e-4 * t.sin() + 1e-4 * (2.0 * t).cos());
+        let a = c.periodic(&gn, &gt, 0.0);
+        let b = c.periodic(&gn, &gt, 3e-5);
+        assert!(!a.sticks_throughout);
+        for j in 0..n {
+            assert!((a.tangential_force[j] - b.tangential_force[j]).abs() <= 1e-9);
+        }
+        // The marched period is the fixed point of stepping sample by sample (the time integrator's law).
+        let mut s = a.slip_point[n - 1];
+        for j in 0..n {
+            let st = c.step(s, gn[j], gt[j]);
+            assert_eq!(st.tangential_force, a.tangential_force[j]);
+            s = st.slip_point;
+        }
+    }
+
+    #[test]
+    fn linearisation_matches_finite_differences_of_the_march() {
+        // Central differences of the whole march (a perturbed sample changes every later force through the
+        // slip point); the perturbation is small enough that no sample changes phase.
+        let c = contact();
+        let n = 96;
+        let gn = samples(n, |t| 1e-4 * (0.4 + (t + 0.3).cos()));
+        let gt = samples(n, |t| 6e-6 * t.sin() + 2e-6 * (3.0 * t).cos());
+        let p = c.periodic(&gn, &gt, 0.0);
+        assert!(p.phase.contains(&FrictionPhase::Open));
+        assert!(p.phase.contains(&FrictionPhase::Stick));
+        assert!(p
+            .phase
+            .iter()
+            .any(|x| matches!(x, FrictionPhase::SlipPositive | FrictionPhase::SlipNegative)));
+        let h = 1e-12;
+        let mut checked = 0;
+        for i in 0..n {
+            for normal in [true, false] {
+                let (mut plus_n, mut plus_t) = (gn.clone(), gt.clone());
+                let (mut minus_n, mut minus_t) = (gn.clone(), gt.clone());
+                if normal {
+                    plus_n[i] += h;
+                    minus_n[i] -= h;
+                } else {
+                    plus_t[i] += h;
+                    minus_t[i] -= h;
+                }
+                let fp = c.periodic(&plus_n, &plus_t, 0.0);
+                let fm = c.periodic(&minus_n, &minus_t, 0.0);
+                if fp.phase != p.phase || fm.phase != p.phase {
+                    continue;
+                }
+                checked += 1;
+                for j in 0..n {
+                    let fd = (fp.tangential_force[j] - fm.tangential_force[j]) / (2.0 * h);
+                    let d = &p.tangential[j];
+                    let mut exact = 0.0;
+                    if i == j {
+                        exact += if normal {
+                            d.own_normal
+                        } else {
+                            d.own_tangential
+                        };
+                    }
+                    if d.reset == Some(i) {
+                        exact += if normal {
+                            d.reset_normal
+                        } else {
+                            d.reset_tangential
+                        };
+                    }
+                    let scale = c.tangential_stiffness;
+                    assert!(
+                        (fd - exact).abs() <= 1e-4 * scale,
+                        "df_t[{j}]/dg_{}[{i}]: fd {fd}, exact {exact}",
+                        if normal { "n" } else { "t" }
+                    );
+                }
+            }
+        }
+        assert!(
+            checked >= 2 * n - 4,
+            "only {checked} perturbations kept every phase"
+        );
+    }
+
+    #[test]
+    fn regularised_law_tends_to_coulomb() {
+        let c = contact();
+        let (f_n, f_t, _, _, dv) = c.regularized(1e-3, 1e-4, 0.5);
+        assert!((f_t - c.friction * f_n).abs() <= 1e-9 * f_n);
+        assert!(dv >= 0.0);
+        assert_eq!(c.regularized(1e-3, -1e-4, 0.5).1, 0.0);
+    }
+
+    #[test]
+    fn bad_parameters_name_the_field() {
+        let mut c = contact();
+        c.friction = -0.1;
+        let e = c.validate("elements[3]").unwrap_err().to_string();
+        assert!(e.contains("elements[3].friction"), "{e}");
+        c = contact();
+        c.tangential_stiffness = 0.0;
+        let e = c.validate("elements[0]").unwrap_err().to_string();
+        assert!(e.contains("tangential_stiffness"), "{e}");
+    }
+}
