@@ -21,6 +21,7 @@
 //! derivatives ([`TangentialDependence`]).
 
 use crate::error::HbmError;
+use crate::fourier::FourierBasis;
 use serde::{Deserialize, Serialize};
 
 /// Parameters of one friction contact.
@@ -310,6 +311,162 @@ impl FrictionContact {
     }
 }
 
+/// Harmonics of the contact forces over one period and their Jacobian with respect to the harmonics of
+/// the two coordinates (each (2H+1)^2, row-major; dF_n/dG_t is zero).
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrictionAft {
+    pub normal_force: Vec<f64>,
+    pub tangential_force: Vec<f64>,
+    /// dF_n/dG_n.
+    pub jac_nn: Vec<f64>,
+    /// dF_t/dG_n.
+    pub jac_tn: Vec<f64>,
+    /// dF_t/dG_t.
+    pub jac_tt: Vec<f64>,
+    /// dF_t/domega at fixed coefficients (non-zero for the regularised law only).
+    pub tangential_domega: Vec<f64>,
+    /// The marched samples (Coulomb law) for diagnostics; `None` for the regularised law.
+    pub periodic: Option<PeriodicFriction>,
+}
+
+impl FrictionContact {
+    /// Alternating frequency-time evaluation of the Coulomb (Jenkins) law: the coordinates' harmonics
+    /// `g_n`, `g_t` (2H+1 each, harmonic-major [G0, Gc1, Gs1, ...]) are synthesised at the basis'
+    /// samples, the law is marched to its periodic state ([`Self::periodic`]) and the forces are
+    /// projected back. The Jacobian is that of the marched law, not a finite difference: the column of
+    /// dF_t/dG_t for coefficient l is the projection of the samples own_t[j] E[j, l] + reset_t[j]
+    /// E[r_j, l] (E the synthesis matrix), and likewise for dF_t/dG_n.
+    pub fn aft(
+        &self,
+        basis: &FourierBasis,
+        g_n: &[f64],
+        g_t: &[f64],
+        initial_slip_point: f64,
+    ) -> FrictionAft {
+        let (nn, nco) = (basis.samples(), basis.n_coef());
+        let mut gn = vec![0.0; nn];
+        let mut gt = vec![0.0; nn];
+        basis.synthesize(g_n, &mut gn);
+        basis.synthesize(g_t, &mut gt);
+        let p = self.periodic(&gn, &gt, initial_slip_point);
+        let mut normal_force = vec![0.0; nco];
+        let mut tangential_force = vec![0.0; nco];
+        basis.analyze(&p.normal_force, &mut normal_force);
+        basis.analyze(&p.tangential_force, &mut tangential_force);
+        let mut jac_nn = vec![0.0; nco * nco];
+        basis.product_matrix(&basis.spectrum(&p.dfn_dgn), &mut jac_nn);
+        let synthesis = synthesis_columns(basis);
+        let mut jac_tn = vec![0.0; nco * nco];
+        let mut jac_tt = vec![0.0; nco * nco];
+        let mut column = vec![0.0; nn];
+        let mut coef = vec![0.0; nco];
+        for (normal, jac) in [(true, &mut jac_tn), (false, &mut jac_tt)] {
+            for (l, e) in synthesis.iter().enumerate() {
+                for j in 0..nn {
+                    let d = &p.tangential[j];
+                    let (own, at_reset) = if normal {
+                        (d.own_normal, d.reset_normal)
+                    } else {
+                        (d.own_tangential, d.reset_tangential)
+                    };
+                    column[j] = own * e[j] + d.reset.map_or(0.0, |r| at_reset * e[r]);
+                }
+                basis.analyze(&column, &mut coef);
+                for (r, c) in coef.iter().enumerate() {
+                    jac[r * nco + l] = *c;
+                }
+            }
+        }
+        FrictionAft {
+            normal_force,
+            tangential_force,
+            jac_nn,
+            jac_tn,
+            jac_tt,
+            tangential_domega: vec![0.0; nco],
+            periodic: Some(p),
+        }
+    }
+
+    /// Alternating frequency-time evaluation of the regularised law ([`Self::regularized`]) at angular
+    /// frequency `omega`; no history, so the Jacobian is the usual product matrix of the sample
+    /// derivatives, with the velocity term through the derivative operator Nabla(omega).
+    pub fn aft_regularized(
+        &self,
+        basis: &FourierBasis,
+        velocity_scale: f64,
+        g_n: &[f64],
+        g_t: &[f64],
+        omega: f64,
+    ) -> FrictionAft {
+        let (nn, nco) = (basis.samples(), basis.n_coef());
+        let mut gn = vec![0.0; nn];
+        let mut vt = vec![0.0; nn];
+        let mut dgt = vec![0.0; nco];
+        basis.synthesize(g_n, &mut gn);
+        basis.derivative(g_t, omega, &mut dgt);
+        basis.synthesize(&dgt, &mut vt);
+        let (mut fns, mut fts) = (vec![0.0; nn], vec![0.0; nn]);
+        let (mut dnn, mut dtn, mut dtv) = (vec![0.0; nn], vec![0.0; nn], vec![0.0; nn]);
+        for j in 0..nn {
+            let (f_n, f_t, a, b, c) = self.regularized(velocity_scale, gn[j], vt[j]);
+            fns[j] = f_n;
+            fts[j] = f_t;
+            dnn[j] = a;
+            dtn[j] = b;
+            dtv[j] = c;
+        }
+        let mut normal_force = vec![0.0; nco];
+        let mut tangential_force = vec![0.0; nco];
+        basis.analyze(&fns, &mut normal_force);
+        basis.analyze(&fts, &mut tangential_force);
+        let mut jac_nn = vec![0.0; nco * nco];
+        let mut jac_tn = vec![0.0; nco * nco];
+        let mut jac_tv = vec![0.0; nco * nco];
+        basis.product_matrix(&basis.spectrum(&dnn), &mut jac_nn);
+        basis.product_matrix(&basis.spectrum(&dtn), &mut jac_tn);
+        basis.product_matrix(&basis.spectrum(&dtv), &mut jac_tv);
+        // dF_t/dG_t = A_v Nabla(omega); dF_t/domega = A_v Nabla(1) G_t.
+        let nabla = basis.derivative_matrix(omega);
+        let mut g1 = vec![0.0; nco];
+        basis.derivative(g_t, 1.0, &mut g1);
+        let mut jac_tt = vec![0.0; nco * nco];
+        let mut tangential_domega = vec![0.0; nco];
+        for r in 0..nco {
+            for c in 0..nco {
+                jac_tt[r * nco + c] = (0..nco)
+                    .map(|m| jac_tv[r * nco + m] * nabla[m * nco + c])
+                    .sum();
+            }
+            tangential_domega[r] = (0..nco).map(|m| jac_tv[r * nco + m] * g1[m]).sum();
+        }
+        FrictionAft {
+            normal_force,
+            tangential_force,
+            jac_nn,
+            jac_tn,
+            jac_tt,
+            tangential_domega,
+            periodic: None,
+        }
+    }
+}
+
+/// The samples of every basis function: column l of the synthesis matrix E (E[j, l]).
+fn synthesis_columns(basis: &FourierBasis) -> Vec<Vec<f64>> {
+    let (nn, nco) = (basis.samples(), basis.n_coef());
+    let mut unit = vec![0.0; nco];
+    (0..nco)
+        .map(|l| {
+            unit.iter_mut().for_each(|u| *u = 0.0);
+            unit[l] = 1.0;
+            let mut e = vec![0.0; nn];
+            basis.synthesize(&unit, &mut e);
+            e
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -518,5 +675,131 @@ mod tests {
         c.tangential_stiffness = 0.0;
         let e = c.validate("elements[0]").unwrap_err().to_string();
         assert!(e.contains("tangential_stiffness"), "{e}");
+    }
+
+    #[test]
+    fn first_harmonic_is_the_jenkins_describing_function() {
+        // Constant normal load, g_t = A cos(tau): the cosine coefficient of f_t is k_t A (beta - sin 2beta / 2)
+        // / pi with cos beta = 1 - 2 x_s / A, x_s = mu N / k_t (Griffin 1980; Krack & Gross 2019, ch. 2),
+        // and the sine coefficient follows from the dissipated energy, b_1 = 4 mu N (1 - x_s / A) / pi.
+        let c = contact();
+        let basis = FourierBasis::new(5, 4096).unwrap();
+        let penetration = 1.0e-4;
+        let normal = c.normal_stiffness * penetration;
+        let xs = c.friction * normal / c.tangential_stiffness;
+        for ratio in [1.3, 3.0, 10.0] {
+            let a = ratio * xs;
+            let mut gn = vec![0.0; 11];
+            let mut gt = vec![0.0; 11];
+            gn[0] = penetration;
+            gt[1] = a;
+            let r = c.aft(&basis, &gn, &gt, 0.0);
+            let beta = (1.0 - 2.0 * xs / a).acos();
+            let a1 = c.tangential_stiffness * a * (beta - (2.0 * beta).sin() / 2.0) / PI;
+            let b1 = 4.0 * c.friction * normal * (1.0 - xs / a) / PI;
+            let scale = c.friction * normal;
+            assert!(
+                (r.tangential_force[1] - a1).abs() <= 2e-3 * scale,
+                "{ratio}: {} vs {a1}",
+                r.tangential_force[1]
+            );
+            assert!(
+                (r.tangential_force[2].abs() - b1).abs() <= 2e-3 * scale,
+                "{ratio}: {} vs {b1}",
+                r.tangential_force[2]
+            );
+            assert!((r.normal_force[0] - normal).abs() <= 1e-9 * normal);
+        }
+    }
+
+    #[test]
+    fn aft_jacobian_matches_finite_differences() {
+        let c = contact();
+        let basis = FourierBasis::new(3, 256).unwrap();
+        let nco = basis.n_coef();
+        let gn = vec![4e-5, 1e-4, 3e-5, 0.0, 2e-5, 1e-5, 0.0];
+        let gt = vec![1e-5, 2e-4, -1e-4, 3e-5, 0.0, 0.0, 2e-5];
+        let r = c.aft(&basis, &gn, &gt, 0.0);
+        let p = r.periodic.as_ref().unwrap();
+        assert!(p.phase.contains(&FrictionPhase::Open) && !p.sticks_throughout);
+        let h = 1e-11;
+        let mut worst = 0.0_f64;
+        let mut checked = 0;
+        for l in 0..nco {
+            for normal in [true, false] {
+                let shift = |sign: f64| {
+                    let (mut a, mut b) = (gn.clone(), gt.clone());
+                    if normal {
+                        a[l] += sign * h;
+                    } else {
+                        b[l] += sign * h;
+                    }
+                    c.aft(&basis, &a, &b, 0.0)
+                };
+                let (fp, fm) = (shift(1.0), shift(-1.0));
+                if fp.periodic.as_ref().unwrap().phase != p.phase
+                    || fm.periodic.as_ref().unwrap().phase != p.phase
+                {
+                    continue;
+                }
+                checked += 1;
+                for k in 0..nco {
+                    let fd = (fp.tangential_force[k] - fm.tangential_force[k]) / (2.0 * h);
+                    let exact = if normal {
+                        r.jac_tn[k * nco + l]
+                    } else {
+                        r.jac_tt[k * nco + l]
+                    };
+                    worst = worst.max((fd - exact).abs() / c.tangential_stiffness);
+                    let fdn = (fp.normal_force[k] - fm.normal_force[k]) / (2.0 * h);
+                    let exact_n = if normal { r.jac_nn[k * nco + l] } else { 0.0 };
+                    worst = worst.max((fdn - exact_n).abs() / c.normal_stiffness);
+                }
+            }
+        }
+        assert!(
+            worst <= 1e-4,
+            "largest Jacobian error {worst:e} of the stiffness"
+        );
+    }
+
+    #[test]
+    fn regularised_aft_jacobian_matches_finite_differences() {
+        let c = contact();
+        let basis = FourierBasis::new(3, 128).unwrap();
+        let nco = basis.n_coef();
+        let (vs, omega) = (2e-4, 0.7);
+        let gn = vec![4e-5, 1e-4, 3e-5, 0.0, 2e-5, 1e-5, 0.0];
+        let gt = vec![1e-5, 2e-4, -1e-4, 3e-5, 0.0, 0.0, 2e-5];
+        let r = c.aft_regularized(&basis, vs, &gn, &gt, omega);
+        let mut worst = 0.0_f64;
+        let h = 1e-11;
+        for l in 0..nco {
+            let mut plus = gt.clone();
+            let mut minus = gt.clone();
+            plus[l] += h;
+            minus[l] -= h;
+            let fp = c.aft_regularized(&basis, vs, &gn, &plus, omega);
+            let fm = c.aft_regularized(&basis, vs, &gn, &minus, omega);
+            for k in 0..nco {
+                let fd = (fp.tangential_force[k] - fm.tangential_force[k]) / (2.0 * h);
+                worst = worst.max(
+                    (fd - r.jac_tt[k * nco + l]).abs()
+                        / (c.friction * c.normal_stiffness * 1e-4 / vs),
+                );
+            }
+        }
+        let (wp, wm) = (omega * (1.0 + 1e-7), omega * (1.0 - 1e-7));
+        let fp = c.aft_regularized(&basis, vs, &gn, &gt, wp);
+        let fm = c.aft_regularized(&basis, vs, &gn, &gt, wm);
+        for k in 0..nco {
+            let fd = (fp.tangential_force[k] - fm.tangential_force[k]) / (wp - wm);
+            let scale = r
+                .tangential_domega
+                .iter()
+                .fold(1.0_f64, |m, v| m.max(v.abs()));
+            assert!((fd - r.tangential_domega[k]).abs() <= 1e-5 * scale);
+        }
+        assert!(worst <= 1e-5, "{worst:e}");
     }
 }
