@@ -757,6 +757,7 @@ mod tests {
                 }
             }
         }
+        assert_eq!(checked, 2 * nco, "a perturbation changed a phase");
         assert!(
             worst <= 1e-4,
             "largest Jacobian error {worst:e} of the stiffness"
