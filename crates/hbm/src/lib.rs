@@ -18,6 +18,7 @@ pub mod driver;
 pub mod elements;
 pub mod error;
 pub mod fourier;
+pub mod friction;
 pub mod harmonics;
 mod hill;
 mod krylov;
