@@ -1,5 +1,5 @@
 //! Pseudo-arclength continuation of a solution curve R(X, lambda) = 0 of any extended residual
-//! (Krack & Gross ch. 4.2; hbm-notes "Continuation"): tangent predictor, corrector at fixed parameter where
+//! (Krack & Gross ch. 4.2; docs/hbm.md, "Continuation"): tangent predictor, corrector at fixed parameter where
 //! the curve is smooth and far from a fold (local parametrisation) or else orthogonal to the tangent, step
 //! adapted to the corrector's iteration count within bounds, folds from sign changes of the tangent's
 //! parameter component. What is done with each converged point (recovery of the physical response,

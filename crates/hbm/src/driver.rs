@@ -284,7 +284,7 @@ enum Engine {
     Reduced(Box<ReducedModel>, std::cell::Cell<usize>),
 }
 
-/// Hill stability of the points of a branch (Krack & Gross ch. 5.2; hbm-notes "Stability (Hill)"),
+/// Hill stability of the points of a branch (Krack & Gross ch. 5.2; docs/hbm.md, "Stability (Hill)"),
 /// prepared at the first point.
 struct StabilityObserver {
     engine: Option<Engine>,

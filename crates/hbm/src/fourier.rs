@@ -3,7 +3,7 @@
 //! Per scalar signal the real coefficients are ordered `[c0, c1, s1, ..., cH, sH]` (the NLvib ordering):
 //! x(tau) = c0 + sum_k (c_k cos k tau + s_k sin k tau), tau = omega t, tau_j = 2 pi j / N.
 //! The discrete projection is c0 = (1/N) sum x_j, c_k = (2/N) sum x_j cos k tau_j, s_k = (2/N) sum x_j sin k tau_j,
-//! i.e. the complex harmonic X_k = c_k - i s_k = (2/N) sum x_j e^{-i k tau_j} (hbm-notes, "AFT").
+//! i.e. the complex harmonic X_k = c_k - i s_k = (2/N) sum x_j e^{-i k tau_j} (docs/hbm.md, "AFT").
 
 use crate::error::HbmError;
 use crate::harmonics::Harmonics;
@@ -51,7 +51,7 @@ impl std::fmt::Debug for FourierBasis {
 }
 
 /// Default number of time samples for `h` harmonics: a power of two of at least 32 h (and 64), far above
-/// the 2H+1 minimum because piecewise-linear contact forces alias slowly (hbm-notes, "AFT"; NLvib uses
+/// the 2H+1 minimum because piecewise-linear contact forces alias slowly (docs/hbm.md, "AFT"; NLvib uses
 /// N = 1024 for H = 21).
 pub fn default_samples(h: usize) -> usize {
     (32 * h.max(1)).max(64).next_power_of_two()
@@ -275,7 +275,7 @@ impl FourierBasis {
 
     /// Matrix A (row-major, (2H+1)^2) of the map delta coef -> projection of (d(t) * delta signal(t)),
     /// i.e. E^+ diag(d_j) E, computed exactly from the discrete spectrum of d up to order 2H (mod N):
-    /// with S_m = a_m - i b_m, (2/N) sum d cos k cos l = a_{k-l} + a_{k+l}, etc. (hbm-notes, "AFT").
+    /// with S_m = a_m - i b_m, (2/N) sum d cos k cos l = a_{k-l} + a_{k+l}, etc. (docs/hbm.md, "AFT").
     pub fn product_matrix(&self, d_spectrum: &[C64], out: &mut [f64]) {
         let h = self.harmonics;
         let nc = self.n_coef();

@@ -1,5 +1,5 @@
 //! The linear part of the equations of motion, given per harmonic as a complex dynamic stiffness
-//! Z_k(omega) on a fixed sparsity pattern (hbm-notes, "Unknowns and linear part").
+//! Z_k(omega) on a fixed sparsity pattern (docs/hbm.md, "Unknowns and linear part").
 //!
 //! A [`LinearPart`] only fills values; the engine ([`LinearSolver`]) partitions the DOFs into free (c) and
 //! imposed (o) ones (thesis eq. 5.4), computes the symbolic LU of Z^cc once and a numeric LU per (k, omega).

@@ -36,7 +36,7 @@ use std::sync::Arc;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum Formulation {
-    /// Harmonics of the element coordinates g_e only (receptance per harmonic; hbm-notes "Condensation").
+    /// Harmonics of the element coordinates g_e only (receptance per harmonic; docs/hbm.md, "Condensation").
     #[default]
     Condensed,
     /// All free DOFs (dense Jacobian; for cross-checks and small systems).
@@ -417,7 +417,7 @@ impl HbmProblem {
     }
 
     /// Coefficients of all n DOFs (harmonic-major) from the unknowns: the recovery
-    /// q_c,k = q_ex,k - Y_k F_k in the condensed form (hbm-notes, "Condensation").
+    /// q_c,k = q_ex,k - Y_k F_k in the condensed form (docs/hbm.md, "Condensation").
     pub fn recover(&self, fd: &FrequencyData, x: &[f64], lambda: f64) -> Vec<f64> {
         let (n, nc, h) = (self.n_dof(), self.n_free(), self.settings.harmonics);
         let nco = 2 * h + 1;
@@ -456,8 +456,8 @@ impl HbmProblem {
     }
 
     /// Reaction forces at the imposed DOFs, R^o = Z^oc Q^c + Z^oo Q^o + W_o F_nl - F^o (the force the
-    /// prescribed motion must apply; thesis eq. 5.4 with the sign correction of hbm-notes), harmonic-major
-    /// coefficients over the imposed DOFs (sorted).
+    /// prescribed motion must apply; thesis eq. 5.4 with the sign of docs/hbm.md, "Sign correction of
+    /// thesis eq. 5.4"), harmonic-major coefficients over the imposed DOFs (sorted).
     pub fn reactions(
         &self,
         fd: &FrequencyData,

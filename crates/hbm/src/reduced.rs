@@ -9,7 +9,7 @@
 //! (H = 21) the HBM orbit is ~2 % from the exact periodic orbit in velocity, the contact durations along it
 //! are off, and its verdicts differed from dense Hill at 41 of 162 points and from shooting at 38 of 60
 //! compared points, while Hill (H = 21) agrees with shooting at 18 of 21 sampled points (docs/hbm.md,
-//! "Stability").
+//! "Stability (Hill)").
 //!
 //! The stability of one orbit ([`ReducedModel::stability`]) is an orchestration of the parts in
 //! `crate::hill`, whose module documentation gives the method: the Hill pencil on the basis in block form

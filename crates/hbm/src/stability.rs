@@ -1,4 +1,4 @@
-//! Stability by Hill's method (Krack & Gross ch. 5.2; hbm-notes "Stability (Hill)").
+//! Stability by Hill's method (Krack & Gross ch. 5.2; docs/hbm.md, "Stability (Hill)").
 //!
 //! Perturbing the periodic solution by e^{lambda t} p(t) gives the quadratic eigenproblem
 //! [lambda^2 (I (x) M) + lambda (2 Nabla (x) M + I (x) D + dF/dQdot) + J] P = 0 with J = dR/dQ of the full

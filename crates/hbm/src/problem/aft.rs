@@ -1,5 +1,5 @@
 //! Alternating frequency-time evaluation of the nonlinear element forces (Krack & Gross ch. 2.4;
-//! hbm-notes "AFT"): the element coordinate is synthesised at the time samples, the law evaluated per
+//! docs/hbm.md, "AFT"): the element coordinate is synthesised at the time samples, the law evaluated per
 //! sample, and the force and its derivatives analysed back to harmonics.
 
 use super::excitation::ExcitationHarmonics;

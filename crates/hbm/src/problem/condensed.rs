@@ -1,4 +1,4 @@
-//! The condensed balance on the element coordinates (hbm-notes "Condensation"): per harmonic
+//! The condensed balance on the element coordinates (docs/hbm.md, "Condensation"): per harmonic
 //! G_k - g_ex,k(omega, lambda) + H_k(omega) F_k(G) = 0, with H_k = W_c^T (Z_k^cc)^-1 W_c.
 
 use super::aft::ElementAft;

@@ -1,6 +1,6 @@
 //! Everything of a harmonic balance problem that depends on the frequency alone: the factorised dynamic
 //! stiffness Z_k(omega) per harmonic, the receptances Y_k = (Z_k^cc)^-1 W_c and H_k = W_c^T Y_k of the
-//! condensation (hbm-notes "Condensation"), the linear responses to the excitation, and their omega
+//! condensation (docs/hbm.md, "Condensation"), the linear responses to the excitation, and their omega
 //! derivatives.
 
 use super::excitation::{ExcitationHarmonics, ExcitationKind, SOURCE_STEP};
