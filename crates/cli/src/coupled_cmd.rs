@@ -5,7 +5,7 @@ use crate::output::emit;
 use crate::{outln, CliError};
 use clap::{Args, ValueEnum};
 use serde_json::json;
-use shipcargo_coupled::config::SweepParameter;
+use shipcargo_coupled::scenario::SweepParameter;
 use shipcargo_coupled::output::{summary_json, sweep_csv, sweep_json};
 use shipcargo_coupled::records::{modes_record, run_record, sweep_labelled, ScenarioSource};
 use shipcargo_coupled::{CoupledModel, Mode, SweepSettings};

@@ -8,7 +8,8 @@ use clap::{Args, Subcommand};
 use num_complex::Complex64 as C64;
 use serde_json::{json, Value};
 use shipcargo_coupled::{CoupledModel, Mode, ModelSystem};
-use shipcargo_vessel::{ModeKind, ScenarioText, Vessel, VesselError};
+use shipcargo_vessel::{ModeKind, Vessel, VesselError};
+use shipcargo_coupled::Scenario;
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -91,16 +92,16 @@ fn vessel_error(path: &std::path::Path, e: VesselError) -> CliError {
 /// The vessel of a scenario file; with `[[cargo]]` in it, the loaded ship of the two-way model (hull, cargo on
 /// its saddles closed, ballast), so that its loading condition and still water count the cargo.
 fn load(path: &std::path::Path) -> Result<Arc<Vessel>, CliError> {
-    let scenario = ScenarioText::from_path(path).map_err(|e| vessel_error(path, e))?;
-    let v = if scenario.scenario.contains_key("cargo") {
-        let m = CoupledModel::from_path_with(path, Some(Mode::TwoWay), Some(true))
-            .map_err(|e| vessel_error(path, e))?;
+    let scenario = Scenario::from_path(path).map_err(|e| vessel_error(path, e.into()))?;
+    let v = if !scenario.tables.cargo.is_empty() {
+        let sc = scenario.with_overrides(Some(Mode::TwoWay), Some(true));
+        let m = CoupledModel::assemble(&sc).map_err(|e| vessel_error(path, e))?;
         match &m.system {
             ModelSystem::TwoWay(v) => v.clone(),
             ModelSystem::OneWay(_) => unreachable!("built two-way"),
         }
     } else {
-        Arc::new(Vessel::from_scenario(&scenario).map_err(|e| vessel_error(path, e))?)
+        Arc::new(Vessel::from_scenario(&scenario.text).map_err(|e| vessel_error(path, e))?)
     };
     for n in &v.notes {
         eprintln!("note: {n}");

@@ -3,7 +3,7 @@
 //! build, one sea state (static + periodic), and a 300-point frequency sweep 0.2-1.5 rad/s at 3 m waves
 //! (pseudo-arclength continuation, with and without stability; the linear variant on the same grid); then
 //! four separate piles side by side (12 saddles).
-use shipcargo_coupled::config::SweepParameter;
+use shipcargo_coupled::scenario::SweepParameter;
 use shipcargo_coupled::{CoupledModel, SweepSettings};
 use std::time::Instant;
 

@@ -4,7 +4,7 @@
 //!
 //!     cargo run --release -p shipcargo-coupled --example record_cost [scenario.toml]
 
-use shipcargo_coupled::config::SweepParameter;
+use shipcargo_coupled::scenario::SweepParameter;
 use shipcargo_coupled::records::{run_record, sweep_labelled, ScenarioSource};
 use shipcargo_coupled::{CoupledModel, SweepSettings};
 use std::path::PathBuf;

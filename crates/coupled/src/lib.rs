@@ -11,17 +11,17 @@
 // Sparse-pattern loops index values and row indices with the same position.
 #![allow(clippy::needless_range_loop)]
 
-pub mod config;
-pub mod model;
+pub mod assembly;
 pub mod modes;
 pub mod oneway;
 pub mod output;
 pub mod records;
 pub mod run;
+pub mod scenario;
 pub mod sweep;
 
-pub use config::{Mode, ScenarioTables};
-pub use model::{Contact, CoupledModel, ModelSystem};
+pub use assembly::{Contact, CoupledModel, ModelSystem};
+pub use scenario::{Mode, Scenario, ScenarioError, ScenarioTables};
 pub use modes::CoupledMode;
 pub use run::{BeamResult, ContactResult, RunResult};
 pub use sweep::{SweepFold, SweepProgress, SweepResult, SweepSettings, SweepStabilityChange};

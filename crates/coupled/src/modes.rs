@@ -2,7 +2,7 @@
 //! wet with the added mass frozen at a frequency, or wet self-consistent, with the share of each mode's
 //! kinetic energy that is in the hull (hull beam DOFs, its added mass included).
 
-use crate::model::{CoupledModel, ModelSystem};
+use crate::assembly::{CoupledModel, ModelSystem};
 use shipcargo_hbm::LinearPart;
 use shipcargo_vessel::{ModeKind, VesselError};
 

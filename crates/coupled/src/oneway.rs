@@ -9,8 +9,8 @@
 //! harmonic 0 is its still-water deflection, harmonic 1 its response to the wave per metre of amplitude.
 //! Without a vessel, `[[deck_motion]]` gives the motion of each base.
 
-use crate::config::{DeckDof, DeckMotionFile, ScenarioTables};
-use crate::model::Contact;
+use crate::assembly::{Contact, Term};
+use crate::scenario::{DeckDof, DeckMotionFile, ScenarioTables};
 use faer::sparse::SparseColMat;
 use num_complex::Complex64 as C64;
 use shipcargo_beam::{Assembly, At, Dof, Model};
@@ -55,10 +55,8 @@ pub struct OneWaySystem {
     pub deck_motion: Vec<DeckMotionFile>,
     /// The hull's still-water displacement (computed once: it does not depend on the sea state).
     still_water: std::sync::OnceLock<Vec<f64>>,
-}
-
-fn input(f: impl Into<String>, m: impl Into<String>) -> VesselError {
-    VesselError::input(f, m)
+    /// Triplets of the stiffness, mass and damping the linear part was assembled from.
+    triplets: [Vec<(usize, usize, f64)>; 3],
 }
 
 /// The stiffness entries k c c^T of a spring whose elongation is sum c_i q_i.
@@ -69,6 +67,15 @@ pub(crate) fn link_entries(
     terms
         .iter()
         .flat_map(move |&(i, ci)| terms.iter().map(move |&(j, cj)| (i, j, k * ci * cj)))
+}
+
+/// The linear part of triplets [stiffness, mass, damping] over `n` DOFs.
+fn linear_part(n: usize, t: &[Vec<(usize, usize, f64)>; 3]) -> Result<ConstantMdk, VesselError> {
+    let sp = |t: &[(usize, usize, f64)]| {
+        sparse_from_triplets(n, t).map_err(|e| VesselError::solve("one-way cargo model", e))
+    };
+    ConstantMdk::from_sparse(&sp(&t[1])?, &sp(&t[2])?, &sp(&t[0])?)
+        .map_err(|e| VesselError::solve("one-way cargo model", e))
 }
 
 pub(crate) fn matrix_triplets(a: &SparseColMat<usize, f64>, out: &mut Vec<(usize, usize, f64)>) {
@@ -113,11 +120,8 @@ impl OneWaySystem {
                 }
             }
         }
-        let sp = |t: &[(usize, usize, f64)]| {
-            sparse_from_triplets(n, t).map_err(|e| VesselError::solve("one-way cargo model", e))
-        };
-        let linear = ConstantMdk::from_sparse(&sp(&m)?, &sp(&d)?, &sp(&k)?)
-            .map_err(|e| VesselError::solve("one-way cargo model", e))?;
+        let triplets = [k, m, d];
+        let linear = linear_part(n, &triplets)?;
         let mut imposed: Vec<usize> = cargo_assembly.constraints.iter().map(|c| c.0).collect();
         for b in &bases {
             imposed.push(b.w);
@@ -134,7 +138,16 @@ impl OneWaySystem {
             vessel,
             deck_motion,
             still_water: std::sync::OnceLock::new(),
+            triplets,
         })
+    }
+
+    /// The same system with further stiffness entries (row, col, value) in its linear part (the tilt of the
+    /// static reactions): the cargo assembly, the bases and the vessel are kept.
+    pub(crate) fn with_stiffness(mut self, extra: &[(usize, usize, f64)]) -> Result<Self, VesselError> {
+        self.triplets[0].extend_from_slice(extra);
+        self.linear = linear_part(self.n(), &self.triplets)?;
+        Ok(self)
     }
 
     /// Imposed displacement harmonics over `imposed` per harmonic k = 0..=H (k >= 1 per metre of wave
@@ -200,14 +213,8 @@ impl OneWaySystem {
                 Ok((q, Some((sw, q1))))
             }
             None => {
-                for (i, dm) in self.deck_motion.iter().enumerate() {
-                    let dof = self.deck_motion_dof(i, dm)?;
-                    if dm.harmonic > harmonics {
-                        return Err(input(
-                            format!("deck_motion[{i}].harmonic"),
-                            format!("{} exceeds analysis.harmonics = {harmonics}", dm.harmonic),
-                        ));
-                    }
+                for dm in &self.deck_motion {
+                    let dof = self.deck_motion_dof(dm);
                     // Q_k = Qc_k - i Qs_k; the static part has no sine
                     q[dm.harmonic][pos(dof)] += if dm.harmonic == 0 {
                         C64::new(dm.cos, 0.0)
@@ -222,62 +229,36 @@ impl OneWaySystem {
 }
 
 impl OneWaySystem {
-    /// The imposed DOF that `[[deck_motion]]` entry `i` moves.
-    fn deck_motion_dof(&self, i: usize, dm: &DeckMotionFile) -> Result<usize, VesselError> {
-        let f = |k: &str| format!("deck_motion[{i}].{k}");
+    /// The imposed DOF that a `[[deck_motion]]` entry moves (entries are checked by
+    /// [`crate::scenario::Scenario::validate`]).
+    fn deck_motion_dof(&self, dm: &DeckMotionFile) -> usize {
         match (&dm.saddle, &dm.stopper) {
-            (Some(name), None) => {
-                let b = self.bases.iter().find(|b| &b.name == name).ok_or_else(|| {
-                    input(
-                        f("saddle"),
-                        format!("'{name}' is not a saddle or lashing of the scenario"),
-                    )
-                })?;
+            (Some(name), _) => {
+                let b = (self.bases.iter().find(|b| &b.name == name)).expect("validated");
                 match dm.dof.unwrap_or_default() {
-                    DeckDof::W => Ok(b.w),
-                    DeckDof::Theta => b.theta.ok_or_else(|| {
-                        input(
-                            f("dof"),
-                            format!(
-                                "the base of '{name}' does not rotate: it has no rotational_stiffness, no rotary_inertia and its cargo no stoppers"
-                            ),
-                        )
-                    }),
+                    DeckDof::W => b.w,
+                    DeckDof::Theta => b.theta.expect("validated"),
                 }
             }
-            (None, Some(name)) => {
-                if dm.dof.is_some() {
-                    return Err(input(
-                        f("dof"),
-                        "a stopper's deck motion is axial (m, +x forward): leave dof out",
-                    ));
-                }
-                self.stopper_bases
-                    .iter()
-                    .find(|b| &b.name == name)
-                    .map(|b| b.u)
-                    .ok_or_else(|| {
-                        input(
-                            f("stopper"),
-                            format!("'{name}' is not a stopper of the scenario"),
-                        )
-                    })
+            (None, name) => {
+                let name = name.as_ref().expect("validated");
+                (self.stopper_bases.iter().find(|b| &b.name == name))
+                    .expect("validated")
+                    .u
             }
-            (Some(_), Some(_)) => Err(input(
-                f("stopper"),
-                "give either saddle (a saddle or lashing) or stopper, not both",
-            )),
-            (None, None) => Err(input(
-                f("saddle"),
-                "missing: the saddle, lashing (saddle = NAME) or stopper (stopper = NAME) it moves",
-            )),
         }
     }
 }
 
 /// The cargo-only beam model: the file's beams without the hull, with mesh points at the saddle, lashing
-/// and stopper points and the surge of a cargo without stoppers held at its first saddle.
-pub(crate) fn cargo_model(model: &Model, tables: &ScenarioTables, hull: Option<&str>) -> Model {
+/// and stopper points and the surge holds of the sea-fastening `terms` (a cargo without stoppers held at its
+/// first saddle).
+pub(crate) fn cargo_model(
+    model: &Model,
+    tables: &ScenarioTables,
+    hull: Option<&str>,
+    terms: &[Term],
+) -> Model {
     let mut m = model.clone();
     if let Some(h) = hull {
         retain_beams(&mut m, |b| b != h);
@@ -291,13 +272,13 @@ pub(crate) fn cargo_model(model: &Model, tables: &ScenarioTables, hull: Option<&
     for s in &tables.stopper {
         m.add_mesh_point(At::new(&s.cargo, s.at));
     }
-    for c in tables
-        .cargo
-        .iter()
-        .filter(|c| !tables.has_stoppers(&c.beam))
-    {
-        if let Some(s) = tables.saddle.iter().find(|s| s.cargo == c.beam) {
-            m.add_prescribed(At::new(&c.beam, s.at), Dof::U, 0.0);
+    for term in terms {
+        if let Term::Surge {
+            cargo: crate::assembly::Point::Beam(at),
+            ..
+        } = term
+        {
+            m.add_prescribed(at.clone(), Dof::U, 0.0);
         }
     }
     m

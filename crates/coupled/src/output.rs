@@ -1,7 +1,7 @@
 //! What the front ends print and store of a run or a sweep: the JSON summary (docs/coupled.md, "Output") and the HDF5
 //! solution record (docs/store.md), shared by the CLI and the Python package.
 
-use crate::model::CoupledModel;
+use crate::assembly::CoupledModel;
 use crate::run::{BeamResult, ContactResult, RunResult};
 use crate::sweep::SweepResult;
 use serde_json::{json, Value};

@@ -8,7 +8,7 @@
 //! other object at the top level) becomes a group of attributes. A field added to the summary therefore
 //! lands in the record as it is, and the record equals the JSON to round-off by construction.
 
-use crate::model::{Contact, CoupledModel};
+use crate::assembly::{Contact, CoupledModel};
 use crate::modes::CoupledMode;
 use crate::output::{solution_record, summary_json, sweep_json, sweep_settings};
 use crate::run::{BeamResult, RunResult};

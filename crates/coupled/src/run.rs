@@ -1,7 +1,7 @@
 //! One sea state: the static state with contact, the periodic response by harmonic balance, and the
 //! summaries a naval architect reads (saddle forces over a period, detachment, cargo and hull moments).
 
-use crate::model::{Contact, CoupledModel, ModelSystem};
+use crate::assembly::{Contact, CoupledModel, ModelSystem};
 use faer::Mat;
 use num_complex::Complex64 as C64;
 use shipcargo_beam::Dof;
@@ -418,16 +418,6 @@ impl CoupledModel {
             self.settings(),
         )
         .map_err(|e| VesselError::input("analysis", e.to_string()))
-    }
-
-    /// A frequency to build the static problem at (the static state does not depend on it): the waves',
-    /// else the start of an omega sweep, else 1 rad/s.
-    pub(crate) fn reference_omega(&self) -> f64 {
-        let t = &self.tables;
-        t.waves.map(|w| w.omega).unwrap_or(match t.sweep {
-            Some(sw) if sw.parameter == crate::config::SweepParameter::Omega => sw.from,
-            _ => 1.0,
-        })
     }
 
     /// The static state with contact over all DOFs of the system (harmonic 0 at zero wave amplitude).

@@ -7,8 +7,8 @@
 //! excitation changes with omega. In an amplitude sweep the engine's amplitude scale lambda is the wave
 //! amplitude in metres.
 
-use crate::config::{ScenarioTables, SweepParameter};
-use crate::model::CoupledModel;
+use crate::scenario::{ScenarioTables, SweepParameter};
+use crate::assembly::CoupledModel;
 use crate::run::{check_sea_state, hbm_error, linear_response, static_state, RunResult};
 use shipcargo_hbm::linear::LinearSolver;
 use shipcargo_hbm::{

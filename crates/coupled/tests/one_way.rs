@@ -157,7 +157,7 @@ fn base_with_s2(dir: &Path, extra: &str) -> std::path::PathBuf {
 /// (k_support d0 = items (F0 + m g)) and the deck reactions grow by the saddles' weight.
 #[test]
 fn saddle_node_limits_and_balance_in_both_modes() {
-    use shipcargo_coupled::config::Mode;
+    use shipcargo_coupled::scenario::Mode;
     let dir = tempfile::tempdir().unwrap();
     let plain = base_with_s2(dir.path(), "");
     let rigid = base_with_s2(dir.path(), "mass = 0.0\nsupport_stiffness = 1e15");

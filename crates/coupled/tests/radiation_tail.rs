@@ -4,23 +4,15 @@
 //! crosses a table frequency is the noise floor (quadratic extrapolation, Newton tolerance) the jump is
 //! compared with. Depends only on smoothness, not on the base case's numbers.
 
-use shipcargo_coupled::{CoupledModel, RunResult};
-use shipcargo_vessel::ScenarioText;
+use shipcargo_coupled::{CoupledModel, RunResult, Scenario};
 use std::path::Path;
 
 /// The base case with H harmonics (a lighter copy: H = 5 >= 3, so harmonic 3 is in the balance).
-fn base_case(harmonics: i64) -> CoupledModel {
+fn base_case(harmonics: usize) -> CoupledModel {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/scenarios/base-case.toml");
-    let mut s = ScenarioText::from_path(&p).unwrap();
-    let analysis = s
-        .scenario
-        .entry("analysis")
-        .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-    analysis
-        .as_table_mut()
-        .unwrap()
-        .insert("harmonics".into(), toml::Value::Integer(harmonics));
-    CoupledModel::from_scenario(&s).unwrap()
+    let mut s = Scenario::from_path(&p).unwrap();
+    s.tables.analysis.harmonics = harmonics;
+    CoupledModel::assemble(&s).unwrap()
 }
 
 /// Every saddle's force coefficients (k = 0..H, cos and sin), N per pile.
@@ -143,27 +135,21 @@ fn saddle_forces_have_no_jump_where_harmonic_3_leaves_the_radiation_table() {
 fn hill_block_zero_sees_the_wet_hull_and_dense_and_reduced_hill_agree() {
     use shipcargo_hbm::{stability, Formulation, LinearPart, ReducedModel, ReductionSettings};
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/scenarios/base-case.toml");
-    let mut s = ScenarioText::from_path(&p).unwrap();
-    for b in s.model.get_mut("beam").unwrap().as_array_mut().unwrap() {
+    let mut s = Scenario::from_path(&p).unwrap();
+    for b in s.text.model.get_mut("beam").unwrap().as_array_mut().unwrap() {
         b.as_table_mut()
             .unwrap()
             .insert("element_size".into(), toml::Value::Float(8.0));
     }
-    s.scenario
-        .get_mut("vessel")
+    s.text
+        .vessel_table
+        .as_mut()
         .unwrap()
         .as_table_mut()
         .unwrap()
         .insert("element_size".into(), toml::Value::Float(8.0));
-    let analysis = s
-        .scenario
-        .entry("analysis")
-        .or_insert_with(|| toml::Value::Table(toml::Table::new()));
-    analysis
-        .as_table_mut()
-        .unwrap()
-        .insert("harmonics".into(), toml::Value::Integer(2));
-    let m = CoupledModel::from_scenario(&s).unwrap();
+    s.tables.analysis.harmonics = 2;
+    let m = CoupledModel::assemble(&s).unwrap();
     let lin = &m.vessel().unwrap().linear;
     let omega = 0.7;
     let (m0, d0) = lin.mass_damping_at(0, omega).unwrap();

@@ -4,7 +4,7 @@
 //! stable ones.
 
 use num_complex::Complex64 as C64;
-use shipcargo_coupled::config::SweepParameter;
+use shipcargo_coupled::scenario::SweepParameter;
 use shipcargo_coupled::{CoupledModel, ModelSystem, RunResult, SweepSettings};
 use shipcargo_hbm::faer::Mat;
 use shipcargo_hbm::newmark::{HarmonicLoad, NewmarkSystem};

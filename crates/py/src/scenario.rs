@@ -6,7 +6,7 @@ use crate::vessel::{column, mode_kind, vessel_error};
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use shipcargo_coupled::config::SweepParameter;
+use shipcargo_coupled::scenario::SweepParameter;
 use shipcargo_coupled::output::{
     solution_record, summary_json, sweep_csv, sweep_json, sweep_record, sweep_tables,
 };

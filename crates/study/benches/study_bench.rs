@@ -17,9 +17,9 @@ fn main() {
     // solving it (static state, then Newton from it at the sea state)
     for mode in ["one-way", "two-way"] {
         let m_of = if mode == "one-way" {
-            shipcargo_coupled::config::Mode::OneWay
+            shipcargo_coupled::scenario::Mode::OneWay
         } else {
-            shipcargo_coupled::config::Mode::TwoWay
+            shipcargo_coupled::scenario::Mode::TwoWay
         };
         let m = shipcargo_coupled::CoupledModel::from_path_with(&base, Some(m_of), None).unwrap();
         let n = 20;

@@ -537,7 +537,7 @@ impl StudyRun {
             let t = case_scenario(study, c)?;
             let s = parse_scenario(&t, "study", &study.base_path)
                 .map_err(|e| StudyError::input("base", e))?;
-            shipcargo_coupled::ScenarioTables::from_scenario(&s)
+            shipcargo_coupled::ScenarioTables::from_text(&s)
                 .map_err(|e| StudyError::input("grid", format!("{}: {e}", c.name)))?;
         }
         if out.exists() && !resume {

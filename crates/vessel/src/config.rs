@@ -4,20 +4,21 @@
 use crate::error::{Result, VesselError};
 use serde::{Deserialize, Serialize};
 
-/// Top-level keys of a scenario file that are not part of the beam-model schema. The vessel crate reads
-/// `vessel`; the coupled-scenario layer reads the others.
-pub const SCENARIO_KEYS: &[&str] = &[
-    "vessel",
-    "mode",
-    "linear",
-    "cargo",
-    "saddle",
-    "lashing",
-    "stopper",
-    "deck_motion",
-    "waves",
-    "analysis",
-    "sweep",
+/// Top-level keys of the beam-model schema (docs/model-schema.md). A scenario file's other keys are
+/// `[vessel]`, read here, and the tables of the layers above the vessel, which this crate does not read.
+pub const MODEL_KEYS: &[&str] = &[
+    "gravity",
+    "beam",
+    "support",
+    "spring",
+    "damper",
+    "mass",
+    "load",
+    "distributed_load",
+    "foundation",
+    "prescribed",
+    "rayleigh",
+    "mesh_point",
 ];
 
 /// Hydrostatic restoring distribution.
@@ -178,15 +179,18 @@ impl VesselFile {
     }
 }
 
-/// A scenario file split into its beam-model part and the rest.
+/// A scenario file split into its beam-model part, its `[vessel]` table and the tables of other layers.
 #[derive(Debug, Clone)]
 pub struct ScenarioText {
     /// Directory of the scenario file: relative paths are taken from here.
     pub base_dir: std::path::PathBuf,
     /// Tables of the beam-model schema.
     pub model: toml::Table,
-    /// The scenario tables (keys of [`SCENARIO_KEYS`]).
-    pub scenario: toml::Table,
+    /// The `[vessel]` table as written (read by [`ScenarioText::vessel`]).
+    pub vessel_table: Option<toml::Value>,
+    /// The tables of the layers above the vessel (cargo, sea-fastening, waves, ...): every top-level key
+    /// that is neither the beam model's nor `vessel`. The vessel does not read them.
+    pub layers: toml::Table,
     /// True when the file sets `gravity` (otherwise the vessel takes g from the database).
     pub has_gravity: bool,
 }
@@ -208,19 +212,23 @@ impl ScenarioText {
             )
         })?;
         let mut model = toml::Table::new();
-        let mut scenario = toml::Table::new();
+        let mut layers = toml::Table::new();
+        let mut vessel = None;
         for (k, v) in table {
-            if SCENARIO_KEYS.contains(&k.as_str()) {
-                scenario.insert(k, v);
-            } else {
+            if k == "vessel" {
+                vessel = Some(v);
+            } else if MODEL_KEYS.contains(&k.as_str()) {
                 model.insert(k, v);
+            } else {
+                layers.insert(k, v);
             }
         }
         let has_gravity = model.contains_key("gravity");
         Ok(ScenarioText {
             base_dir: base_dir.to_path_buf(),
             model,
-            scenario,
+            vessel_table: vessel,
+            layers,
             has_gravity,
         })
     }
@@ -239,7 +247,7 @@ impl ScenarioText {
 
     /// The `[vessel]` table, if present.
     pub fn vessel(&self) -> Result<Option<VesselFile>> {
-        match self.scenario.get("vessel") {
+        match &self.vessel_table {
             None => Ok(None),
             Some(v) => v
                 .clone()

@@ -18,13 +18,14 @@
 //! active across an open contact and transmits tension. k_theta, the support springs of a saddle with its
 //! own node and the surge link keep their Rayleigh share (they never open).
 
-use crate::config::{
-    CargoFile, ContactLaw, LashingLaw, Mode, SaddleFile, ScenarioTables, StopperDirection,
-};
 use crate::oneway::{Base, OneWaySystem, StopperBase};
+use crate::scenario::{
+    CargoFile, ContactLaw, LashingLaw, Mode, SaddleFile, Scenario, ScenarioTables,
+    StopperDirection,
+};
 use shipcargo_beam::{At, Dof, Model};
 use shipcargo_hbm::{Law, NonlinearElement, Regularization};
-use shipcargo_vessel::{Placement, ScenarioText, Vessel, VesselError};
+use shipcargo_vessel::{Placement, ScenarioText, Vessel, VesselError, VesselFile};
 use std::sync::Arc;
 
 type Result<T> = std::result::Result<T, VesselError>;
@@ -131,209 +132,6 @@ pub struct CoupledModel {
     /// closed springs.
     pub static_load: Vec<f64>,
     pub cargo: Vec<CargoFile>,
-}
-
-fn positive(field: &str, v: f64) -> Result<()> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(input(field, format!("{v} must be a positive number")))
-    }
-}
-
-fn non_negative(field: &str, v: f64) -> Result<()> {
-    if v.is_finite() && v >= 0.0 {
-        Ok(())
-    } else {
-        Err(input(field, format!("{v} must be >= 0")))
-    }
-}
-
-/// Checks the cargo and sea-fastening tables against the beam model; `hull` = (name, length) when there is
-/// a hull to put the cargo on.
-fn check_tables(model: &Model, t: &ScenarioTables, hull: Option<(&str, f64)>) -> Result<()> {
-    if t.cargo.is_empty() {
-        return Err(input("cargo", "the scenario has no [[cargo]]"));
-    }
-    let cargo_len = |beam: &str| model.beam(beam).map(|b| b.length);
-    for (i, c) in t.cargo.iter().enumerate() {
-        let f = format!("cargo[{i}]");
-        if hull.is_some_and(|h| h.0 == c.beam) {
-            return Err(input(
-                format!("{f}.beam"),
-                format!("'{}' is the hull", c.beam),
-            ));
-        }
-        if t.cargo[..i].iter().any(|o| o.beam == c.beam) {
-            return Err(input(
-                format!("{f}.beam"),
-                format!("'{}' is listed twice", c.beam),
-            ));
-        }
-        if c.count == 0 {
-            return Err(input(format!("{f}.count"), "must be at least 1"));
-        }
-        let len = cargo_len(&c.beam).ok_or_else(|| {
-            input(
-                format!("{f}.beam"),
-                format!("'{}' is not a [[beam]] of the file", c.beam),
-            )
-        })?;
-        if let Some((_, hl)) = hull {
-            if !(c.position.is_finite() && c.position >= 0.0 && c.position + len <= hl + 1e-9) {
-                return Err(input(
-                    format!("{f}.position"),
-                    format!(
-                        "{} m puts the cargo ({len} m long) off the hull (0 to {hl} m)",
-                        c.position
-                    ),
-                ));
-            }
-        }
-        if !t.saddle.iter().any(|s| s.cargo == c.beam) {
-            return Err(input(
-                "saddle",
-                format!("cargo '{}' has no [[saddle]]", c.beam),
-            ));
-        }
-    }
-    let on_cargo = |f: &str, beam: &str, at: f64| -> Result<()> {
-        if !t.cargo.iter().any(|c| c.beam == beam) {
-            return Err(input(
-                format!("{f}.cargo"),
-                format!("'{beam}' is not a [[cargo]] beam"),
-            ));
-        }
-        let len = cargo_len(beam).unwrap_or(0.0);
-        if !(at >= 0.0 && at <= len) {
-            return Err(input(
-                format!("{f}.at"),
-                format!("{at} m is off cargo '{beam}' (0 to {len} m)"),
-            ));
-        }
-        Ok(())
-    };
-    for (i, sd) in t.saddle.iter().enumerate() {
-        let f = format!("saddle '{}'", sd.name);
-        if t.saddle[..i].iter().any(|o| o.name == sd.name) {
-            return Err(input(
-                format!("saddle[{i}].name"),
-                format!("'{}' is used twice", sd.name),
-            ));
-        }
-        check_saddle(sd, &f)?;
-        on_cargo(&f, &sd.cargo, sd.at)?;
-    }
-    for (i, l) in t.lashing.iter().enumerate() {
-        let f = format!("lashing '{}'", l.name);
-        if t.lashing[..i].iter().any(|o| o.name == l.name)
-            || t.saddle.iter().any(|o| o.name == l.name)
-        {
-            return Err(input(
-                format!("lashing[{i}].name"),
-                format!("'{}' is used twice", l.name),
-            ));
-        }
-        positive(&format!("{f}.stiffness"), l.stiffness)?;
-        non_negative(&format!("{f}.pretension"), l.pretension)?;
-        on_cargo(&f, &l.cargo, l.at)?;
-        if let Some((_, hl)) = hull {
-            if !(l.hull_at >= 0.0 && l.hull_at <= hl) {
-                return Err(input(
-                    format!("{f}.hull_at"),
-                    format!("{} m is off the hull (0 to {hl} m)", l.hull_at),
-                ));
-            }
-        }
-    }
-    for (i, st) in t.stopper.iter().enumerate() {
-        let f = format!("stopper '{}'", st.name);
-        if t.stopper[..i].iter().any(|o| o.name == st.name)
-            || t.saddle.iter().any(|o| o.name == st.name)
-            || t.lashing.iter().any(|o| o.name == st.name)
-        {
-            return Err(input(
-                format!("stopper[{i}].name"),
-                format!("'{}' is used twice", st.name),
-            ));
-        }
-        positive(&format!("{f}.stiffness"), st.stiffness)?;
-        for (k, v) in [
-            ("gap", st.gap),
-            ("hull_z", st.hull_z),
-            ("cargo_z", st.cargo_z),
-        ] {
-            if !v.is_finite() {
-                return Err(input(format!("{f}.{k}"), format!("{v} is not finite")));
-            }
-        }
-        check_regularization(st.law, st.regularization, &f)?;
-        on_cargo(&f, &st.cargo, st.at)?;
-    }
-    check_stopper_restraint(t, |b| cargo_len(b).unwrap_or(0.0))
-}
-
-/// A cargo with stoppers is held axially by them alone (the saddles' friction is not modelled): it needs a
-/// stopper each way (a linear one holds both ways), and no free travel between them, or its axial position
-/// inside the clearance is undetermined (any position is an equilibrium while neither stopper touches).
-fn check_stopper_restraint(t: &ScenarioTables, cargo_len: impl Fn(&str) -> f64) -> Result<()> {
-    for c in t.cargo.iter().filter(|c| t.has_stoppers(&c.beam)) {
-        let len = cargo_len(&c.beam);
-        // the smallest clearance of the stoppers that hold each way
-        let mut clearance = [f64::INFINITY; 2];
-        for st in t.stopper.iter().filter(|s| s.cargo == c.beam) {
-            let ways: &[usize] = match (st.law, st.direction_on(len)) {
-                (ContactLaw::Linear, _) => &[0, 1],
-                (_, StopperDirection::Aft) => &[0],
-                (_, StopperDirection::Forward) => &[1],
-            };
-            for &w in ways {
-                let g = if st.law == ContactLaw::Linear {
-                    f64::NEG_INFINITY
-                } else {
-                    st.gap
-                };
-                clearance[w] = clearance[w].min(g);
-            }
-        }
-        for (w, name) in [(0, "aft"), (1, "forward")] {
-            if clearance[w] == f64::INFINITY {
-                return Err(input(
-                    "stopper",
-                    format!(
-                        "cargo '{}' has no stopper against {name} motion: the stoppers alone hold it axially (add one with direction = \"{name}\", or law = \"linear\")",
-                        c.beam
-                    ),
-                ));
-            }
-        }
-        let travel = clearance[0] + clearance[1];
-        if travel > 0.0 {
-            return Err(input(
-                "stopper",
-                format!(
-                    "cargo '{}' would move freely over {travel} m between its stoppers (the saddles' friction is not modelled): give clearances whose sum over an aft and a forward stopper is <= 0 (a negative gap is a preload)",
-                    c.beam
-                ),
-            ));
-        }
-    }
-    Ok(())
-}
-
-fn check_regularization(law: ContactLaw, regularization: Option<f64>, f: &str) -> Result<()> {
-    if law == ContactLaw::Regularized {
-        match regularization {
-            Some(p) => positive(&format!("{f}.regularization"), p)?,
-            None => {
-                return Err(input(
-                    format!("{f}.regularization"),
-                    "law = \"regularized\" needs regularization (1/m, e.g. 1000)",
-                ))
-            }
-        }
-    }
-    Ok(())
 }
 
 /// `count` identical items moving together: one beam with count times the section and mass.
@@ -517,11 +315,328 @@ impl ReactionTilt {
     }
 }
 
+/// Where a sea-fastening term attaches: a beam point (the cargo, or a saddle's own node) or the deck side,
+/// which is the hull beam's DOFs in the two-way model and the imposed base DOFs in the one-way model.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum Point {
+    /// A point of a beam of the model: a cargo beam, or a saddle's own node (`saddle NAME`, x = 0).
+    Beam(At),
+    /// The deck under saddle or lashing `base` (saddles first, then lashings), at `hull_x` on the hull beam.
+    Deck { base: usize, hull_x: f64 },
+    /// The deck contact point of stopper `stopper`, at `hull_x` on the hull beam and `hull_z` above its axis.
+    StopperDeck {
+        stopper: usize,
+        hull_x: f64,
+        hull_z: f64,
+    },
+}
+
+/// A linear term of the sea-fastening (module documentation), written once for both deck sides.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum Term {
+    /// Spring `k` on `dof` between `a` (deck side) and `b`; `contact`: a link that opens, kept out of
+    /// Rayleigh damping.
+    Spring {
+        name: String,
+        a: Point,
+        b: Point,
+        dof: Dof,
+        k: f64,
+        contact: bool,
+    },
+    /// Dashpot `c` on w between `a` and `b` (the saddle's contact dashpot, closed like its spring).
+    Damper {
+        name: String,
+        a: Point,
+        b: Point,
+        c: f64,
+    },
+    /// Axial link k delta^2 / 2 between the deck contact point `deck` and the cargo point `cargo`, `cargo_z`
+    /// above the cargo's axis (the stopper closed, whichever way it stops).
+    AxialLink {
+        name: String,
+        deck: Point,
+        cargo: Point,
+        cargo_z: f64,
+        k: f64,
+    },
+    /// The surge of a cargo without stoppers, held to the deck at its first saddle (friction is not
+    /// modelled; without the tilt of the reactions, which only cargo with stoppers carries, the axial DOFs
+    /// carry no load in head seas on a straight beam): two-way a spring `k` on u, one-way the cargo's u
+    /// held (its bases have no axial motion).
+    Surge {
+        name: String,
+        deck: Point,
+        cargo: Point,
+        k: f64,
+    },
+}
+
+/// The linear sea-fastening of the tables: per saddle its own node's support springs, the contact spring
+/// closed with the parallel k_z, k_theta, the contact's dashpot and the surge hold; the lashings' springs;
+/// the stoppers' axial links. Stiffness and damping are of all items of a `count`.
+pub(crate) fn sea_fastening(t: &ScenarioTables) -> Vec<Term> {
+    let mut out = Vec::new();
+    for (i, sd) in t.saddle.iter().enumerate() {
+        let n = t.count_of(&sd.cargo) as f64;
+        let deck = Point::Deck {
+            base: i,
+            hull_x: t.position_of(&sd.cargo) + sd.at,
+        };
+        let cargo = Point::Beam(At::new(&sd.cargo, sd.at));
+        // The saddle's own node (thesis fig. 5.6) between the deck and the cargo, on its support springs;
+        // the deck side of the contact is then the node (its rotation, if it has rotary inertia).
+        let (side_w, side_th) = if sd.has_node() {
+            let node = Point::Beam(At::new(sd.node_name(), 0.0));
+            out.push(Term::Spring {
+                name: format!("{} support", sd.name),
+                a: deck.clone(),
+                b: node.clone(),
+                dof: Dof::W,
+                k: n * sd.support_stiffness.expect("validated"),
+                contact: false,
+            });
+            match (sd.rotary_inertia, sd.support_rotational_stiffness) {
+                (Some(_), Some(kr)) => {
+                    out.push(Term::Spring {
+                        name: format!("{} support rotation", sd.name),
+                        a: deck.clone(),
+                        b: node.clone(),
+                        dof: Dof::Theta,
+                        k: n * kr,
+                        contact: false,
+                    });
+                    (node.clone(), node)
+                }
+                _ => (node, deck.clone()),
+            }
+        } else {
+            (deck.clone(), deck.clone())
+        };
+        out.push(Term::Spring {
+            name: format!("{} contact", sd.name),
+            a: side_w.clone(),
+            b: cargo.clone(),
+            dof: Dof::W,
+            k: n * (sd.stiffness + sd.linear_stiffness.unwrap_or(0.0)),
+            contact: true,
+        });
+        if let Some(kt) = sd.rotational_stiffness.filter(|&v| v > 0.0) {
+            out.push(Term::Spring {
+                name: format!("{} rotation", sd.name),
+                a: side_th,
+                b: cargo.clone(),
+                dof: Dof::Theta,
+                k: n * kt,
+                contact: false,
+            });
+        }
+        if let Some(d) = sd.damping.filter(|&v| v > 0.0) {
+            out.push(Term::Damper {
+                name: format!("{} damper", sd.name),
+                a: side_w,
+                b: cargo.clone(),
+                c: n * d,
+            });
+        }
+        if i == first_saddle_of(&t.saddle, &sd.cargo) && !t.has_stoppers(&sd.cargo) {
+            out.push(Term::Surge {
+                name: format!("{} surge", sd.name),
+                deck,
+                cargo,
+                k: n * sd.stiffness,
+            });
+        }
+    }
+    for (i, l) in t.lashing.iter().enumerate() {
+        out.push(Term::Spring {
+            name: format!("{} lashing", l.name),
+            a: Point::Deck {
+                base: t.saddle.len() + i,
+                hull_x: l.hull_at,
+            },
+            b: Point::Beam(At::new(&l.cargo, l.at)),
+            dof: Dof::W,
+            k: t.count_of(&l.cargo) as f64 * l.stiffness,
+            contact: true,
+        });
+    }
+    for (i, st) in t.stopper.iter().enumerate() {
+        out.push(Term::AxialLink {
+            name: format!("{} stopper", st.name),
+            deck: Point::StopperDeck {
+                stopper: i,
+                hull_x: t.position_of(&st.cargo) + st.at,
+                hull_z: st.hull_z,
+            },
+            cargo: Point::Beam(At::new(&st.cargo, st.at)),
+            cargo_z: st.cargo_z,
+            k: t.count_of(&st.cargo) as f64 * st.stiffness,
+        });
+    }
+    out
+}
+
+/// Adds the own nodes of the saddles with mass or rotary inertia (thesis fig. 5.6) to a beam model, with
+/// their mass and rotary inertia (times the cargo's `count`). A node's u is held (the 2-D model carries no
+/// axial load through the saddles), and so is its rotation when it has no rotary inertia (k_theta then acts
+/// between deck and cargo directly). Its springs are [`sea_fastening`]'s.
+fn add_saddle_nodes(model: &mut Model, t: &ScenarioTables) {
+    for sd in t.saddle.iter().filter(|sd| sd.has_node()) {
+        let items = t.count_of(&sd.cargo) as f64;
+        let node = At::new(sd.node_name(), 0.0);
+        model.add_node(sd.node_name());
+        model.add_mass(
+            node.clone(),
+            items * sd.mass.unwrap_or(0.0),
+            items * sd.rotary_inertia.unwrap_or(0.0),
+        );
+        model.add_prescribed(node.clone(), Dof::U, 0.0);
+        if sd.rotary_inertia.is_none() {
+            model.add_prescribed(node, Dof::Theta, 0.0);
+        }
+    }
+}
+
+/// The deck side of the two-way model: every deck point is the hull beam's point there.
+fn on_hull(hull: &str, p: &Point) -> At {
+    match p {
+        Point::Beam(at) => at.clone(),
+        Point::Deck { hull_x, .. } | Point::StopperDeck { hull_x, .. } => At::new(hull, *hull_x),
+    }
+}
+
+/// Enters the sea-fastening terms into the two-way beam model (hull and cargo in one model).
+fn enter_on_hull(model: &mut Model, hull: &str, terms: &[Term]) {
+    for term in terms {
+        match term {
+            Term::Spring {
+                name,
+                a,
+                b,
+                dof,
+                k,
+                contact,
+            } => {
+                model.add_link_spring(name.clone(), on_hull(hull, a), on_hull(hull, b), *dof, *k);
+                if *contact {
+                    model.exclude_from_rayleigh(name);
+                }
+            }
+            Term::Damper { name, a, b, c } => {
+                model.add_damper(
+                    name.clone(),
+                    on_hull(hull, a),
+                    Some(on_hull(hull, b)),
+                    Dof::W,
+                    *c,
+                );
+            }
+            Term::AxialLink {
+                name,
+                deck,
+                cargo,
+                cargo_z,
+                k,
+            } => {
+                let Point::StopperDeck { hull_z, .. } = deck else {
+                    unreachable!("a stopper's deck point")
+                };
+                model.add_offset_axial_link(
+                    name.clone(),
+                    on_hull(hull, deck),
+                    *hull_z,
+                    on_hull(hull, cargo),
+                    *cargo_z,
+                    *k,
+                );
+                model.exclude_from_rayleigh(name);
+            }
+            Term::Surge {
+                name,
+                deck,
+                cargo,
+                k,
+            } => {
+                model.add_link_spring(
+                    name.clone(),
+                    on_hull(hull, deck),
+                    on_hull(hull, cargo),
+                    Dof::U,
+                    *k,
+                );
+            }
+        }
+    }
+}
+
+/// The deck side of the one-way model: the cargo system's DOFs and the imposed base DOFs.
+struct OnBases<'a> {
+    cargo: &'a shipcargo_beam::Assembly,
+    bases: &'a [Base],
+    stopper_bases: &'a [StopperBase],
+}
+
+impl OnBases<'_> {
+    fn dof(&self, p: &Point, dof: Dof) -> usize {
+        match p {
+            Point::Beam(at) => self
+                .cargo
+                .dofs
+                .dof_at(&at.beam, at.at, dof)
+                .expect("mesh point"),
+            Point::Deck { base, .. } => match dof {
+                Dof::W => self.bases[*base].w,
+                Dof::Theta => self.bases[*base].theta.expect("a rotating base"),
+                Dof::U => unreachable!("the bases of saddles and lashings move vertically"),
+            },
+            Point::StopperDeck { stopper, .. } => self.stopper_bases[*stopper].u,
+        }
+    }
+
+    /// The springs (a, b, stiffness, damping) and the stoppers' links (terms of the relative axial motion
+    /// delta = cargo contact point - deck contact point, stiffness) of the terms. The deck contact point's
+    /// height enters the base's imposed motion (u - z theta of the hull there).
+    #[allow(clippy::type_complexity)]
+    fn enter(
+        &self,
+        terms: &[Term],
+    ) -> (Vec<(usize, usize, f64, f64)>, Vec<(Vec<(usize, f64)>, f64)>) {
+        let (mut springs, mut links) = (Vec::new(), Vec::new());
+        for term in terms {
+            match term {
+                Term::Spring { a, b, dof, k, .. } => {
+                    springs.push((self.dof(b, *dof), self.dof(a, *dof), *k, 0.0))
+                }
+                Term::Damper { a, b, c, .. } => {
+                    springs.push((self.dof(b, Dof::W), self.dof(a, Dof::W), 0.0, *c))
+                }
+                Term::AxialLink {
+                    deck,
+                    cargo,
+                    cargo_z,
+                    k,
+                    ..
+                } => links.push((
+                    vec![
+                        (self.dof(cargo, Dof::U), 1.0),
+                        (self.dof(cargo, Dof::Theta), -cargo_z),
+                        (self.dof(deck, Dof::U), -1.0),
+                    ],
+                    *k,
+                )),
+                // held in the cargo model (`cargo_model`)
+                Term::Surge { .. } => {}
+            }
+        }
+        (springs, links)
+    }
+}
+
 impl CoupledModel {
     /// Builds the scenario of a file.
     pub fn from_path(path: &std::path::Path) -> Result<Self> {
-        let s = ScenarioText::from_path(path)?;
-        Self::from_scenario(&s)
+        Self::assemble(&Scenario::from_path(path)?)
     }
 
     /// Builds the scenario of a file with the file's `mode` and `linear` overridden where given.
@@ -530,32 +645,31 @@ impl CoupledModel {
         mode: Option<Mode>,
         linear: Option<bool>,
     ) -> Result<Self> {
-        let mut s = ScenarioText::from_path(path)?;
-        if let Some(m) = mode {
-            let v = match m {
-                Mode::TwoWay => "two-way",
-                Mode::OneWay => "one-way",
-            };
-            s.scenario
-                .insert("mode".into(), toml::Value::String(v.into()));
-        }
-        if let Some(l) = linear {
-            s.scenario.insert("linear".into(), toml::Value::Boolean(l));
-        }
-        Self::from_scenario(&s)
+        Self::assemble(&Scenario::from_path(path)?.with_overrides(mode, linear))
     }
 
+    /// Builds the scenario of a parsed file.
     pub fn from_scenario(s: &ScenarioText) -> Result<Self> {
-        let tables = ScenarioTables::from_scenario(s)?;
-        let model = Self::build(s, tables.clone(), None)?;
-        if tables.stopper.is_empty() {
+        Self::assemble(&Scenario::from_text(s.clone())?)
+    }
+
+    /// Validates and assembles a scenario. A cargo with stoppers also carries the tilt of its static
+    /// reactions, linear about the static forces: a static solve of the assembly without the tilt gives
+    /// them, and the tilt's stiffness is added to that assembly's linear part. The tilt acts on the axial
+    /// DOFs, which move the vertical static state it is taken from only through the stoppers' lever arms,
+    /// by a second-order amount (docs/coupled.md section 11).
+    pub fn assemble(sc: &Scenario) -> Result<Self> {
+        sc.validate()?;
+        let vf = sc.vessel()?;
+        let mut model = match sc.tables.mode {
+            Mode::TwoWay => Self::two_way(sc, vf.expect("validated"), None)?,
+            Mode::OneWay => Self::one_way(sc, vf)?,
+        };
+        if sc.tables.stopper.is_empty() {
             return Ok(model);
         }
-        // The stoppers carry the axial load of the tilted saddle reactions, linear about the static
-        // forces: a static solve of the model without the tilt gives them. The tilt acts on the axial
-        // DOFs, which move the vertical static state it is taken from only through the stoppers' lever
-        // arms, by a second-order amount (docs/coupled.md section 11).
         let stat = model.static_coefficients(model.reference_omega())?;
+        let t = &sc.tables;
         let linear = model.elements.is_empty();
         let total = |c: &Contact, of_stopper_cargo: bool| {
             if of_stopper_cargo {
@@ -565,32 +679,46 @@ impl CoupledModel {
             }
         };
         let tilt = ReactionTilt {
-            saddles: (model.saddles.iter().zip(&tables.saddle))
-                .map(|(c, sd)| total(c, tables.has_stoppers(&sd.cargo)))
+            saddles: (model.saddles.iter().zip(&t.saddle))
+                .map(|(c, sd)| total(c, t.has_stoppers(&sd.cargo)))
                 .collect(),
-            lashings: (model.lashings.iter().zip(&tables.lashing))
-                .map(|(c, l)| total(c, tables.has_stoppers(&l.cargo)))
+            lashings: (model.lashings.iter().zip(&t.lashing))
+                .map(|(c, l)| total(c, t.has_stoppers(&l.cargo)))
                 .collect(),
         };
-        Self::build(s, tables, Some(tilt))
-    }
-
-    /// The model of the tables, with the reaction tilt's stiffness when given.
-    fn build(s: &ScenarioText, tables: ScenarioTables, tilt: Option<ReactionTilt>) -> Result<Self> {
-        let vf = s.vessel()?;
-        match tables.mode {
-            Mode::TwoWay => {
-                let vf =
-                    vf.ok_or_else(|| input("vessel", "the two-way model needs a [vessel] table"))?;
-                if !tables.deck_motion.is_empty() {
-                    return Err(input(
-                        "deck_motion",
-                        "[[deck_motion]] drives the one-way mode only",
-                    ));
-                }
-                Self::two_way(s, tables, vf, tilt)
+        match model.system {
+            // The hull's linear part takes the tilt on its sparsity pattern when the vessel is built.
+            ModelSystem::TwoWay(_) => Self::two_way(sc, sc.vessel()?.expect("validated"), Some(tilt)),
+            ModelSystem::OneWay(sys) => {
+                let sys = Arc::try_unwrap(sys).ok().expect("a fresh assembly");
+                let entries = {
+                    let u_at = |beam: &str, x: f64| {
+                        (sys.cargo_assembly.dofs)
+                            .dof_at(beam, x, Dof::U)
+                            .expect("mesh point")
+                    };
+                    let ns = t.saddle.len();
+                    let base = |i: usize, saddle: bool| &sys.bases[if saddle { i } else { ns + i }];
+                    tilt.entries(
+                        |i, sd| {
+                            if sd {
+                                u_at(&t.saddle[i].cargo, t.saddle[i].at)
+                            } else {
+                                u_at(&t.lashing[i].cargo, t.lashing[i].at)
+                            }
+                        },
+                        |_, _| None,
+                        |i, sd| {
+                            base(i, sd)
+                                .theta
+                                .expect("a rotating base for cargo with stoppers")
+                        },
+                    )
+                };
+                model.system = ModelSystem::OneWay(Arc::new(sys.with_stiffness(&entries)?));
+                model.tilt = Some(tilt);
+                Ok(model)
             }
-            Mode::OneWay => Self::one_way(s, tables, vf, tilt),
         }
     }
 
@@ -639,94 +767,39 @@ impl CoupledModel {
         format!("dof{g}")
     }
 
-    fn two_way(
-        s: &ScenarioText,
-        tables: ScenarioTables,
-        vf: shipcargo_vessel::VesselFile,
-        tilt: Option<ReactionTilt>,
-    ) -> Result<Self> {
+    /// A frequency to build the static problem at (the static state does not depend on it): the waves',
+    /// else the start of an omega sweep, else 1 rad/s.
+    pub(crate) fn reference_omega(&self) -> f64 {
+        let t = &self.tables;
+        t.waves.map(|w| w.omega).unwrap_or(match t.sweep {
+            Some(sw) if sw.parameter == crate::scenario::SweepParameter::Omega => sw.from,
+            _ => 1.0,
+        })
+    }
+
+    fn two_way(sc: &Scenario, vf: VesselFile, tilt: Option<ReactionTilt>) -> Result<Self> {
+        let s = &sc.text;
+        let tables = sc.tables.clone();
         let hull_name = vf.hull_name();
         let t = &tables;
         let position_of = |beam: &str| t.position_of(beam);
-        let count_of = |beam: &str| t.count_of(beam) as f64;
+        let terms = sea_fastening(t);
         let extend = |model: &mut Model| -> Result<()> {
-            let hull_len = model.beam(&hull_name).map(|b| b.length).expect("hull");
-            check_tables(model, t, Some((&hull_name, hull_len)))?;
             scale_counts(model, t);
-            for (i, sd) in t.saddle.iter().enumerate() {
-                let n = count_of(&sd.cargo);
-                let (c, h) = (
-                    At::new(&sd.cargo, sd.at),
-                    At::new(&hull_name, position_of(&sd.cargo) + sd.at),
-                );
-                model.add_mesh_point(c.clone());
-                model.add_mesh_point(h.clone());
-                // The saddle's own node (thesis fig. 5.6) between the deck and the cargo, if it has mass.
-                let (s_w, s_th) = add_saddle_node(model, sd, &h, n);
-                // The contact spring closed (module documentation) with the parallel k_z, out of Rayleigh
-                // damping; k_theta; the contact's dashpot, closed like its spring.
-                let k = n * (sd.stiffness + sd.linear_stiffness.unwrap_or(0.0));
-                let contact = format!("{} contact", sd.name);
-                model.add_link_spring(contact.clone(), s_w.clone(), c.clone(), Dof::W, k);
-                model.exclude_from_rayleigh(&contact);
-                if let Some(kt) = sd.rotational_stiffness.filter(|&v| v > 0.0) {
-                    model.add_link_spring(
-                        format!("{} rotation", sd.name),
-                        s_th.clone(),
-                        c.clone(),
-                        Dof::Theta,
-                        n * kt,
-                    );
-                }
-                if let Some(d) = sd.damping.filter(|&v| v > 0.0) {
-                    model.add_damper(
-                        format!("{} damper", sd.name),
-                        s_w.clone(),
-                        Some(c.clone()),
-                        Dof::W,
-                        n * d,
-                    );
-                }
-                if i == first_saddle_of(&t.saddle, &sd.cargo) && !t.has_stoppers(&sd.cargo) {
-                    // The cargo's surge without stoppers: held to the deck at its first saddle (friction is
-                    // not modelled; without the tilt of the reactions, which only cargo with stoppers
-                    // carries, the axial DOFs carry no load in head seas on a straight beam).
-                    model.add_link_spring(
-                        format!("{} surge", sd.name),
-                        h,
-                        c,
-                        Dof::U,
-                        n * sd.stiffness,
-                    );
-                }
+            for sd in &t.saddle {
+                model.add_mesh_point(At::new(&sd.cargo, sd.at));
+                model.add_mesh_point(At::new(&hull_name, position_of(&sd.cargo) + sd.at));
             }
             for l in &t.lashing {
-                let (c, h) = (At::new(&l.cargo, l.at), At::new(&hull_name, l.hull_at));
-                model.add_mesh_point(c.clone());
-                model.add_mesh_point(h.clone());
-                let name = format!("{} lashing", l.name);
-                model.add_link_spring(name.clone(), h, c, Dof::W, count_of(&l.cargo) * l.stiffness);
-                model.exclude_from_rayleigh(&name);
+                model.add_mesh_point(At::new(&l.cargo, l.at));
+                model.add_mesh_point(At::new(&hull_name, l.hull_at));
             }
             for st in &t.stopper {
-                let (c, h) = (
-                    At::new(&st.cargo, st.at),
-                    At::new(&hull_name, position_of(&st.cargo) + st.at),
-                );
-                model.add_mesh_point(c.clone());
-                model.add_mesh_point(h.clone());
-                // closed: k delta^2 / 2 whichever way it stops (module documentation)
-                let name = format!("{} stopper", st.name);
-                model.add_offset_axial_link(
-                    name.clone(),
-                    h,
-                    st.hull_z,
-                    c,
-                    st.cargo_z,
-                    count_of(&st.cargo) * st.stiffness,
-                );
-                model.exclude_from_rayleigh(&name);
+                model.add_mesh_point(At::new(&st.cargo, st.at));
+                model.add_mesh_point(At::new(&hull_name, position_of(&st.cargo) + st.at));
             }
+            add_saddle_nodes(model, t);
+            enter_on_hull(model, &hull_name, &terms);
             Ok(())
         };
         let hull_x = |i: usize, saddle: bool| {
@@ -795,7 +868,7 @@ impl CoupledModel {
             if sd.has_node() {
                 c.support = Some((
                     deck_w(sd),
-                    c.count as f64 * sd.support_stiffness.expect("checked"),
+                    c.count as f64 * sd.support_stiffness.expect("validated"),
                 ));
             }
         }
@@ -834,143 +907,54 @@ impl CoupledModel {
         })
     }
 
-    fn one_way(
-        s: &ScenarioText,
-        tables: ScenarioTables,
-        vf: Option<shipcargo_vessel::VesselFile>,
-        tilt: Option<ReactionTilt>,
-    ) -> Result<Self> {
+    fn one_way(sc: &Scenario, vf: Option<VesselFile>) -> Result<Self> {
+        let s = &sc.text;
+        let tables = sc.tables.clone();
         let t = &tables;
-        if vf.is_none() && t.deck_motion.is_empty() {
-            return Err(input(
-                "mode",
-                "\"one-way\" needs a [vessel] table or [[deck_motion]] to move the saddle bases",
-            ));
-        }
         let hull_name = vf.as_ref().map(|v| v.hull_name());
-        let mut table = s.model.clone();
-        if !table.contains_key("beam") {
-            table.insert("beam".into(), toml::Value::Array(vec![]));
-        }
-        let file: shipcargo_beam::schema::ModelFile = toml::Value::Table(table)
-            .try_into()
-            .map_err(|e: toml::de::Error| input("model", e.message().replace('\n', " ")))?;
-        let mut model = file.into_model().map_err(|e| input("model", e.message))?;
-        if !s.has_gravity {
-            model.gravity = 9.81;
-        }
-        check_tables(&model, t, None)?;
-        let mut cm = crate::oneway::cargo_model(&model, t, hull_name.as_deref());
+        let model = sc.file_model()?;
+        let terms = sea_fastening(t);
+        let mut cm = crate::oneway::cargo_model(&model, t, hull_name.as_deref(), &terms);
         scale_counts(&mut cm, t);
         // saddles with mass: their nodes belong to the cargo system (free), between the imposed base and
         // the cargo (thesis fig. 5.6: the forced displacement at the bottom of the saddle)
-        for sd in t.saddle.iter().filter(|sd| sd.has_node()) {
-            let at = At::new(sd.node_name(), 0.0);
-            let n = t.count_of(&sd.cargo) as f64;
-            cm.add_node(sd.node_name());
-            cm.add_mass(
-                at.clone(),
-                n * sd.mass.unwrap_or(0.0),
-                n * sd.rotary_inertia.unwrap_or(0.0),
-            );
-            cm.add_prescribed(at.clone(), Dof::U, 0.0);
-            if sd.rotary_inertia.is_none() {
-                cm.add_prescribed(at, Dof::Theta, 0.0);
-            }
-        }
+        add_saddle_nodes(&mut cm, t);
         let cargo_asm = cm.assemble().map_err(|e| input("model", e.message))?;
         let nc = cargo_asm.dofs.len();
         let cdofs = cargo_asm.dofs.clone();
         let w_at = |beam: &str, x: f64| cdofs.dof_at(beam, x, Dof::W).expect("mesh point");
-        let th_at = |beam: &str, x: f64| cdofs.dof_at(beam, x, Dof::Theta).expect("mesh point");
-        let u_at = |beam: &str, x: f64| cdofs.dof_at(beam, x, Dof::U).expect("mesh point");
         let position_of = |beam: &str| t.position_of(beam);
-        let count_of = |beam: &str| t.count_of(beam) as f64;
-        // Bases: a deck w DOF per saddle and lashing (and theta for k_theta), numbered after the cargo's.
+        // Bases: a deck w DOF per saddle and lashing (and theta where it rotates), numbered after the
+        // cargo's, then a deck u per stopper.
         let mut bases = Vec::new();
         let mut next = nc;
-        let mut springs = Vec::new();
-        for sd in &t.saddle {
-            let w = next;
-            next += 1;
-            // the deck rotation is a base DOF where k_theta, a rotating saddle node or the tilt of the
-            // reaction (cargo with stoppers) needs it
-            let rotates = sd.rotational_stiffness.is_some_and(|v| v > 0.0)
-                || sd.rotary_inertia.is_some()
-                || t.has_stoppers(&sd.cargo);
-            let theta = rotates.then(|| {
-                next += 1;
-                next - 1
-            });
-            let b = Base {
-                name: sd.name.clone(),
-                hull_x: position_of(&sd.cargo) + sd.at,
-                w,
-                theta,
-            };
-            let n = count_of(&sd.cargo);
-            // the deck side of the contact: the base, or the saddle's node on its support springs
-            let (side_w, side_th) = if sd.has_node() {
-                let (nw, nth) = (w_at(&sd.node_name(), 0.0), th_at(&sd.node_name(), 0.0));
-                springs.push((nw, b.w, n * sd.support_stiffness.expect("checked"), 0.0));
-                match (sd.support_rotational_stiffness, b.theta) {
-                    (Some(kr), Some(bt)) if sd.rotary_inertia.is_some() => {
-                        springs.push((nth, bt, n * kr, 0.0));
-                        (nw, Some(nth))
-                    }
-                    _ => (nw, b.theta),
-                }
-            } else {
-                (b.w, b.theta)
-            };
-            springs.push((
-                w_at(&sd.cargo, sd.at),
-                side_w,
-                n * (sd.stiffness + sd.linear_stiffness.unwrap_or(0.0)),
-                n * sd.damping.unwrap_or(0.0),
-            ));
-            if let (Some(kt), Some(st)) = (sd.rotational_stiffness.filter(|&v| v > 0.0), side_th) {
-                springs.push((th_at(&sd.cargo, sd.at), st, n * kt, 0.0));
-            }
-            bases.push(b);
-        }
-        for l in &t.lashing {
-            let rotates = t.has_stoppers(&l.cargo);
-            let b = Base {
-                name: l.name.clone(),
-                hull_x: l.hull_at,
+        let names = (t.saddle.iter().map(|sd| (&sd.name, position_of(&sd.cargo) + sd.at)))
+            .chain(t.lashing.iter().map(|l| (&l.name, l.hull_at)));
+        for (i, (name, hull_x)) in names.enumerate() {
+            let theta = t.base_rotates(i).then_some(next + 1);
+            bases.push(Base {
+                name: name.clone(),
+                hull_x,
                 w: next,
-                theta: rotates.then_some(next + 1),
-            };
-            next += 1 + rotates as usize;
-            springs.push((
-                w_at(&l.cargo, l.at),
-                b.w,
-                count_of(&l.cargo) * l.stiffness,
-                0.0,
-            ));
-            bases.push(b);
+                theta,
+            });
+            next += 1 + theta.is_some() as usize;
         }
-        // A stopper's base: the axial motion of its deck contact point (u - z theta of the hull there);
-        // its link to the cargo's contact point (u - z theta of the cargo) is the closed spring k delta^2/2.
-        let mut stopper_bases = Vec::new();
-        let mut stopper_links = Vec::new();
-        for st in &t.stopper {
-            let delta = vec![
-                (u_at(&st.cargo, st.at), 1.0),
-                (th_at(&st.cargo, st.at), -st.cargo_z),
-                (next, -1.0),
-            ];
-            stopper_links.push((delta, count_of(&st.cargo) * st.stiffness));
-            stopper_bases.push(StopperBase {
+        let stopper_bases: Vec<StopperBase> = (t.stopper.iter().enumerate())
+            .map(|(i, st)| StopperBase {
                 name: st.name.clone(),
                 hull_x: position_of(&st.cargo) + st.at,
                 hull_z: st.hull_z,
-                u: next,
-            });
-            next += 1;
-        }
-        let n = next;
+                u: next + i,
+            })
+            .collect();
+        let n = next + stopper_bases.len();
+        let side = OnBases {
+            cargo: &cargo_asm,
+            bases: &bases,
+            stopper_bases: &stopper_bases,
+        };
+        let (springs, stopper_links) = side.enter(&terms);
         let mut static_load = cargo_asm.load.clone();
         static_load.resize(n, 0.0);
         let mut elements = Vec::new();
@@ -991,7 +975,7 @@ impl CoupledModel {
             if sd.has_node() {
                 c.support = Some((
                     bases[i].w,
-                    c.count as f64 * sd.support_stiffness.expect("checked"),
+                    c.count as f64 * sd.support_stiffness.expect("validated"),
                 ));
             }
         }
@@ -1026,8 +1010,6 @@ impl CoupledModel {
                 let v = Vessel::build(s, vf, |m: &mut Model| {
                     // The hull alone: the cargo beams are the one-way cargo model's.
                     crate::oneway::retain_beams(m, |b| !cargo_beams.iter().any(|c| c == b));
-                    let hl = m.beam(&hull).map(|b| b.length).expect("hull");
-                    check_tables(&model, t, Some((&hull, hl)))?;
                     for &(x, mass) in &masses {
                         m.add_mass(At::new(&hull, x), mass.max(0.0), 0.0);
                     }
@@ -1054,25 +1036,6 @@ impl CoupledModel {
         for (delta, k) in &stopper_links {
             extra.extend(crate::oneway::link_entries(delta, *k));
         }
-        if let Some(tl) = &tilt {
-            let base = |i: usize, saddle: bool| &bases[if saddle { i } else { ns + i }];
-            extra.extend(tl.entries(
-                |i, sd| {
-                    if sd {
-                        u_at(&t.saddle[i].cargo, t.saddle[i].at)
-                    } else {
-                        u_at(&t.lashing[i].cargo, t.lashing[i].at)
-                    }
-                },
-                |_, _| None,
-                |i, sd| {
-                    base(i, sd)
-                        .theta
-                        .expect("a rotating base for cargo with stoppers")
-                },
-            ));
-        }
-        let deck_motion = t.deck_motion.clone();
         let sys = OneWaySystem::new(
             cargo_asm,
             bases,
@@ -1080,7 +1043,7 @@ impl CoupledModel {
             &springs,
             &extra,
             vessel,
-            deck_motion,
+            t.deck_motion.clone(),
         )?;
         Ok(CoupledModel {
             cargo: tables.cargo.clone(),
@@ -1089,53 +1052,10 @@ impl CoupledModel {
             saddles,
             lashings,
             stoppers,
-            tilt,
+            tilt: None,
             elements,
             static_load,
         })
-    }
-}
-
-/// The points a saddle's springs attach to on the deck side, (w, theta): the deck point `deck` itself, or,
-/// for a saddle with mass (thesis fig. 5.6), its own node, which this adds with its mass and rotary inertia
-/// (times `items`), on the support stiffness to the deck. The node's u is held (the 2-D model carries no
-/// axial load through the saddles), and so is its rotation when it has no rotary inertia (the rotational
-/// spring k_theta then acts between deck and cargo directly).
-fn add_saddle_node(model: &mut Model, sd: &SaddleFile, deck: &At, items: f64) -> (At, At) {
-    if !sd.has_node() {
-        return (deck.clone(), deck.clone());
-    }
-    let name = sd.node_name();
-    let node = At::new(&name, 0.0);
-    model.add_node(name.clone());
-    model.add_mass(
-        node.clone(),
-        items * sd.mass.unwrap_or(0.0),
-        items * sd.rotary_inertia.unwrap_or(0.0),
-    );
-    model.add_prescribed(node.clone(), Dof::U, 0.0);
-    model.add_link_spring(
-        format!("{} support", sd.name),
-        deck.clone(),
-        node.clone(),
-        Dof::W,
-        items * sd.support_stiffness.expect("checked"),
-    );
-    match (sd.rotary_inertia, sd.support_rotational_stiffness) {
-        (Some(_), Some(kr)) => {
-            model.add_link_spring(
-                format!("{} support rotation", sd.name),
-                deck.clone(),
-                node.clone(),
-                Dof::Theta,
-                items * kr,
-            );
-            (node.clone(), node)
-        }
-        _ => {
-            model.add_prescribed(node.clone(), Dof::Theta, 0.0);
-            (node, deck.clone())
-        }
     }
 }
 
@@ -1144,64 +1064,6 @@ fn first_saddle_of(saddles: &[SaddleFile], cargo: &str) -> usize {
         .iter()
         .position(|s| s.cargo == cargo)
         .unwrap_or(usize::MAX)
-}
-
-fn check_saddle(sd: &SaddleFile, f: &str) -> Result<()> {
-    positive(&format!("{f}.stiffness"), sd.stiffness)?;
-    if !sd.gap.is_finite() {
-        return Err(input(
-            format!("{f}.gap"),
-            format!("{} is not finite", sd.gap),
-        ));
-    }
-    for (k, v) in [
-        ("linear_stiffness", sd.linear_stiffness),
-        ("rotational_stiffness", sd.rotational_stiffness),
-        ("damping", sd.damping),
-    ] {
-        if let Some(v) = v {
-            non_negative(&format!("{f}.{k}"), v)?;
-        }
-    }
-    check_regularization(sd.law, sd.regularization, f)?;
-    for (k, v) in [("mass", sd.mass), ("rotary_inertia", sd.rotary_inertia)] {
-        if let Some(v) = v {
-            non_negative(&format!("{f}.{k}"), v)?;
-        }
-    }
-    match (sd.has_node(), sd.support_stiffness) {
-        (true, None) => {
-            return Err(input(
-                format!("{f}.support_stiffness"),
-                "a saddle with mass or rotary_inertia needs support_stiffness (N/m, the saddle structure between deck and saddle)",
-            ))
-        }
-        (true, Some(k)) => positive(&format!("{f}.support_stiffness"), k)?,
-        (false, Some(_)) => {
-            return Err(input(
-                format!("{f}.support_stiffness"),
-                "belongs to a saddle with its own mass (give mass)",
-            ))
-        }
-        (false, None) => {}
-    }
-    match (sd.rotary_inertia.is_some(), sd.support_rotational_stiffness) {
-        (true, None) => {
-            return Err(input(
-                format!("{f}.support_rotational_stiffness"),
-                "a saddle with rotary_inertia needs support_rotational_stiffness (N m/rad)",
-            ))
-        }
-        (true, Some(k)) => positive(&format!("{f}.support_rotational_stiffness"), k)?,
-        (false, Some(_)) => {
-            return Err(input(
-                format!("{f}.support_rotational_stiffness"),
-                "belongs to a saddle with rotary_inertia",
-            ))
-        }
-        (false, None) => {}
-    }
-    Ok(())
 }
 
 /// Adds the nonlinear correction f(u, u') - k u - c u' of a contact (module documentation); None for linear
