@@ -5,9 +5,9 @@ use crate::output::emit;
 use crate::{outln, CliError};
 use clap::{Args, ValueEnum};
 use serde_json::json;
-use shipcargo_coupled::scenario::SweepParameter;
 use shipcargo_coupled::output::{summary_json, sweep_csv, sweep_json};
 use shipcargo_coupled::records::{modes_record, run_record, sweep_labelled, ScenarioSource};
+use shipcargo_coupled::scenario::SweepParameter;
 use shipcargo_coupled::{CoupledModel, Mode, SweepSettings};
 use shipcargo_vessel::VesselError;
 use std::path::PathBuf;
@@ -188,8 +188,7 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
             a.scenario.display()
         ))
     })?;
-    let r = m
-        .run_with(omega, amplitude, !a.no_stability)
+    let r = shipcargo_coupled::run_with(&m, omega, amplitude, !a.no_stability)
         .map_err(|e| err(&a.scenario, e))?;
     if let Some(p) = &a.out {
         let source = ScenarioSource::read(&a.scenario);
@@ -323,7 +322,7 @@ pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
         )
         .expect("static template"),
     );
-    let result = m.sweep(&settings, &mut |p| {
+    let result = shipcargo_coupled::sweep(&m, &settings, &mut |p| {
         bar.set_position((p.fraction.clamp(0.0, 1.0) * 1000.0).round() as u64);
         bar.set_message(format!(
             "point {}, omega {:.4} rad/s, amplitude {:.3} m",
@@ -390,7 +389,7 @@ pub fn modes(a: &ModesArgs) -> Result<(), CliError> {
     let kind = crate::vessel_cmd::mode_kind(a.modes, a.dry, a.omega)?;
     // the coupled modes are the two-way system's, whatever the file's mode
     let m = build(&a.scenario, Some(ModeArg::TwoWay), false)?;
-    let modes = m.modes(a.modes, kind).map_err(|e| err(&a.scenario, e))?;
+    let modes = shipcargo_coupled::modes(&m, a.modes, kind).map_err(|e| err(&a.scenario, e))?;
     if let Some(p) = &a.out {
         let source = ScenarioSource::read(&a.scenario);
         let added = match (a.dry, a.omega) {

@@ -102,7 +102,6 @@ pub fn hydro_error(e: HydroError) -> CliError {
 }
 
 /// Loads a database with default WAMIT options (for the fit/pressure commands in `hydro_fit_cmd`).
-#[allow(dead_code)] // used once the fit/pressure side calls it
 pub fn load_database(paths: &[PathBuf], format: &str) -> Result<HydroDatabase, CliError> {
     let format = Format::parse(format).map_err(|e| CliError::input(format!("--format: {e}")))?;
     load(paths, format, &LoadOptions::default()).map_err(hydro_error)

@@ -7,9 +7,9 @@ use crate::{outln, CliError};
 use clap::{Args, Subcommand};
 use num_complex::Complex64 as C64;
 use serde_json::{json, Value};
+use shipcargo_coupled::Scenario;
 use shipcargo_coupled::{CoupledModel, Mode, ModelSystem};
 use shipcargo_vessel::{ModeKind, Vessel, VesselError};
-use shipcargo_coupled::Scenario;
 use std::path::PathBuf;
 use std::sync::Arc;
 

@@ -134,6 +134,13 @@ fn bad_input_exits_2_with_a_message_naming_the_field() {
         &good.replace("step = 0.0085", "step = -1.0"),
         "continuation.step",
     );
-    let (code, _, stderr) = run(&["hbm", "/nonexistent/system.toml", "--out", "/tmp/x.csv"]);
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.csv");
+    let (code, _, stderr) = run(&[
+        "hbm",
+        "/nonexistent/system.toml",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(code, 2, "{stderr}");
 }

@@ -50,7 +50,7 @@ fn main() {
             let m = CoupledModel::from_path_with(&path, None, Some(linear)).unwrap();
             let build = t.elapsed().as_secs_f64();
             let t = Instant::now();
-            let r = m.run(0.6, 3.0).unwrap();
+            let r = shipcargo_coupled::run(&m, 0.6, 3.0).unwrap();
             let one = t.elapsed().as_secs_f64();
             // a sweep 0.2-1.5 rad/s at 3 m: continuation from a first step of 0.005 rad/s (the step adapts
             // to the response; about 300 points), the linear variant on a grid of 300 points
@@ -70,7 +70,7 @@ fn main() {
                     stability,
                 };
                 let t = Instant::now();
-                let s = m.sweep(&st, &mut |_| true).unwrap();
+                let s = shipcargo_coupled::sweep(&m, &st, &mut |_| true).unwrap();
                 let wall = t.elapsed().as_secs_f64();
                 let cont = s.timings.map_or(0.0, |t| t.total_s);
                 println!(

@@ -4,8 +4,8 @@
 //!
 //!     cargo run --release -p shipcargo-coupled --example record_cost [scenario.toml]
 
-use shipcargo_coupled::scenario::SweepParameter;
 use shipcargo_coupled::records::{run_record, sweep_labelled, ScenarioSource};
+use shipcargo_coupled::scenario::SweepParameter;
 use shipcargo_coupled::{CoupledModel, SweepSettings};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -32,7 +32,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut r = None;
     for _ in 0..3 {
         let t = Instant::now();
-        r = Some(m.run_with(waves.omega, waves.amplitude, true)?);
+        r = Some(shipcargo_coupled::run_with(
+            &m,
+            waves.omega,
+            waves.amplitude,
+            true,
+        )?);
         run_s.push(t.elapsed().as_secs_f64());
     }
     let r = r.expect("ran");
@@ -68,7 +73,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         amplitude: waves.amplitude,
         stability: false,
     };
-    let s = lin.sweep(&settings, &mut |_| true)?;
+    let s = shipcargo_coupled::sweep(&lin, &settings, &mut |_| true)?;
     let file = dir.join("sweep.h5");
     let mut write_s = Vec::new();
     for _ in 0..5 {

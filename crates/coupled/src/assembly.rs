@@ -20,8 +20,7 @@
 
 use crate::oneway::{Base, OneWaySystem, StopperBase};
 use crate::scenario::{
-    CargoFile, ContactLaw, LashingLaw, Mode, SaddleFile, Scenario, ScenarioTables,
-    StopperDirection,
+    CargoFile, ContactLaw, LashingLaw, Mode, SaddleFile, Scenario, ScenarioTables, StopperDirection,
 };
 use shipcargo_beam::{At, Dof, Model};
 use shipcargo_hbm::{Law, NonlinearElement, Regularization};
@@ -668,7 +667,7 @@ impl CoupledModel {
         if sc.tables.stopper.is_empty() {
             return Ok(model);
         }
-        let stat = model.static_coefficients(model.reference_omega())?;
+        let stat = crate::run::static_coefficients(&model, model.reference_omega())?;
         let t = &sc.tables;
         let linear = model.elements.is_empty();
         let total = |c: &Contact, of_stopper_cargo: bool| {
@@ -688,7 +687,9 @@ impl CoupledModel {
         };
         match model.system {
             // The hull's linear part takes the tilt on its sparsity pattern when the vessel is built.
-            ModelSystem::TwoWay(_) => Self::two_way(sc, sc.vessel()?.expect("validated"), Some(tilt)),
+            ModelSystem::TwoWay(_) => {
+                Self::two_way(sc, sc.vessel()?.expect("validated"), Some(tilt))
+            }
             ModelSystem::OneWay(sys) => {
                 let sys = Arc::try_unwrap(sys).ok().expect("a fresh assembly");
                 let entries = {
@@ -928,8 +929,11 @@ impl CoupledModel {
         // cargo's, then a deck u per stopper.
         let mut bases = Vec::new();
         let mut next = nc;
-        let names = (t.saddle.iter().map(|sd| (&sd.name, position_of(&sd.cargo) + sd.at)))
-            .chain(t.lashing.iter().map(|l| (&l.name, l.hull_at)));
+        let names = (t
+            .saddle
+            .iter()
+            .map(|sd| (&sd.name, position_of(&sd.cargo) + sd.at)))
+        .chain(t.lashing.iter().map(|l| (&l.name, l.hull_at)));
         for (i, (name, hull_x)) in names.enumerate() {
             let theta = t.base_rotates(i).then_some(next + 1);
             bases.push(Base {

@@ -21,7 +21,12 @@ pub mod scenario;
 pub mod sweep;
 
 pub use assembly::{Contact, CoupledModel, ModelSystem};
+pub use modes::{modes, CoupledMode};
+pub use run::{
+    problem, run, run_with, static_coefficients, varying_problem, BeamResult, ContactResult,
+    RunResult,
+};
 pub use scenario::{Mode, Scenario, ScenarioError, ScenarioTables};
-pub use modes::CoupledMode;
-pub use run::{BeamResult, ContactResult, RunResult};
-pub use sweep::{SweepFold, SweepProgress, SweepResult, SweepSettings, SweepStabilityChange};
+pub use sweep::{
+    sweep, SweepFold, SweepProgress, SweepResult, SweepSettings, SweepStabilityChange,
+};

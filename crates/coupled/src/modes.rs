@@ -19,54 +19,56 @@ pub struct CoupledMode {
     pub shape: Vec<f64>,
 }
 
-impl CoupledModel {
-    pub fn modes(&self, n: usize, kind: ModeKind) -> Result<Vec<CoupledMode>, VesselError> {
-        // Coupled modes are those of the two-way system (every contact closed).
-        let ModelSystem::TwoWay(v) = &self.system else {
-            return Err(VesselError::input(
-                "mode",
-                "coupled modes need the two-way model (mode = \"two-way\")",
-            ));
-        };
-        let modes = v.modes(n, kind)?;
-        let mut hull = vec![false; v.assembly.dofs.len()];
-        for (w, t, _) in v.hull_nodes() {
-            hull[w] = true;
-            hull[t] = true;
-            hull[w - 1] = true; // u of the same node
-        }
-        let pat = v.linear.pattern();
-        Ok(modes
-            .iter()
-            .map(|m| {
-                // harmonic 0 sees no added mass; harmonic 1 at s sees A(s)
-                let (k, s) = match kind {
-                    ModeKind::Dry => (0, 1.0),
-                    ModeKind::Frozen(w) => (1, w),
-                    ModeKind::SelfConsistent => (1, m.omega),
-                };
-                let (mass, _) = v.linear.harmonic_mass_damping(k, s);
-                let (mut total, mut part) = (0.0, 0.0);
-                for j in 0..pat.ncols() {
-                    for p in pat.col_ptr()[j]..pat.col_ptr()[j + 1] {
-                        let i = pat.row_idx()[p];
-                        let e = m.shape[i] * mass[p] * m.shape[j];
-                        total += e;
-                        if hull[i] && hull[j] {
-                            part += e;
-                        }
+pub fn modes(
+    model: &CoupledModel,
+    n: usize,
+    kind: ModeKind,
+) -> Result<Vec<CoupledMode>, VesselError> {
+    // Coupled modes are those of the two-way system (every contact closed).
+    let ModelSystem::TwoWay(v) = &model.system else {
+        return Err(VesselError::input(
+            "mode",
+            "coupled modes need the two-way model (mode = \"two-way\")",
+        ));
+    };
+    let modes = v.modes(n, kind)?;
+    let mut hull = vec![false; v.assembly.dofs.len()];
+    for (w, t, _) in v.hull_nodes() {
+        hull[w] = true;
+        hull[t] = true;
+        hull[w - 1] = true; // u of the same node
+    }
+    let pat = v.linear.pattern();
+    Ok(modes
+        .iter()
+        .map(|m| {
+            // harmonic 0 sees no added mass; harmonic 1 at s sees A(s)
+            let (k, s) = match kind {
+                ModeKind::Dry => (0, 1.0),
+                ModeKind::Frozen(w) => (1, w),
+                ModeKind::SelfConsistent => (1, m.omega),
+            };
+            let (mass, _) = v.linear.harmonic_mass_damping(k, s);
+            let (mut total, mut part) = (0.0, 0.0);
+            for j in 0..pat.ncols() {
+                for p in pat.col_ptr()[j]..pat.col_ptr()[j + 1] {
+                    let i = pat.row_idx()[p];
+                    let e = m.shape[i] * mass[p] * m.shape[j];
+                    total += e;
+                    if hull[i] && hull[j] {
+                        part += e;
                     }
                 }
-                CoupledMode {
-                    index: m.index,
-                    omega: m.omega,
-                    frequency_hz: m.frequency_hz,
-                    iterations: m.iterations,
-                    converged: m.converged,
-                    hull_energy_fraction: part / total,
-                    shape: m.shape.clone(),
-                }
-            })
-            .collect())
-    }
+            }
+            CoupledMode {
+                index: m.index,
+                omega: m.omega,
+                frequency_hz: m.frequency_hz,
+                iterations: m.iterations,
+                converged: m.converged,
+                hull_energy_fraction: part / total,
+                shape: m.shape.clone(),
+            }
+        })
+        .collect())
 }

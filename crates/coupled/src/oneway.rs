@@ -144,7 +144,10 @@ impl OneWaySystem {
 
     /// The same system with further stiffness entries (row, col, value) in its linear part (the tilt of the
     /// static reactions): the cargo assembly, the bases and the vessel are kept.
-    pub(crate) fn with_stiffness(mut self, extra: &[(usize, usize, f64)]) -> Result<Self, VesselError> {
+    pub(crate) fn with_stiffness(
+        mut self,
+        extra: &[(usize, usize, f64)],
+    ) -> Result<Self, VesselError> {
         self.triplets[0].extend_from_slice(extra);
         self.linear = linear_part(self.n(), &self.triplets)?;
         Ok(self)

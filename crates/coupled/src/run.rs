@@ -347,267 +347,271 @@ fn beam_result(
     }
 }
 
-impl CoupledModel {
-    fn settings(&self) -> HbmSettings {
-        let a = &self.tables.analysis;
-        let mut s = HbmSettings::new(a.harmonics.max(1));
-        if let Some(n) = a.samples {
-            s.samples = n;
+fn settings(model: &CoupledModel) -> HbmSettings {
+    let a = &model.tables.analysis;
+    let mut s = HbmSettings::new(a.harmonics.max(1));
+    if let Some(n) = a.samples {
+        s.samples = n;
+    }
+    if let Some(t) = a.tolerance {
+        s.newton.tolerance = t;
+    }
+    if let Some(m) = a.max_iterations {
+        s.newton.max_iterations = m;
+    }
+    s
+}
+
+/// The linear part of the scenario's system and its imposed DOFs.
+pub(crate) fn linear_part(model: &CoupledModel) -> (Arc<dyn LinearPart>, Vec<usize>) {
+    match &model.system {
+        ModelSystem::TwoWay(v) => (Arc::new(v.linear.clone()), v.fixed.clone()),
+        ModelSystem::OneWay(o) => (Arc::new(o.linear.clone()), o.imposed.clone()),
+    }
+}
+
+/// The loads and imposed motions of the sea state (`omega`, wave `amplitude` m).
+pub(crate) fn loads(model: &CoupledModel, omega: f64, amplitude: f64) -> Result<Loads> {
+    loads_at(
+        &model.system,
+        &model.static_load,
+        settings(model).harmonics,
+        omega,
+        amplitude,
+    )
+}
+
+/// The harmonic balance problem at wave frequency `omega` for a wave of `amplitude` metres.
+pub fn problem(model: &CoupledModel, omega: f64, amplitude: f64) -> Result<HbmProblem> {
+    let loads = loads(model, omega, amplitude)?;
+    let (linear, _) = linear_part(model);
+    HbmProblem::new(
+        linear,
+        model.elements.clone(),
+        &loads.excitation(),
+        settings(model),
+    )
+    .map_err(|e| VesselError::input("analysis", e.to_string()))
+}
+
+/// The harmonic balance problem whose wave load (two-way) or deck motion (one-way) is evaluated at every
+/// frequency, for waves of `amplitude` m (harmonics k >= 1 scale with the problem's lambda on top).
+/// `omega` checks the sizes once.
+pub fn varying_problem(model: &CoupledModel, omega: f64, amplitude: f64) -> Result<HbmProblem> {
+    let (linear, imposed) = linear_part(model);
+    let source = SeaState {
+        system: match &model.system {
+            ModelSystem::TwoWay(v) => ModelSystem::TwoWay(v.clone()),
+            ModelSystem::OneWay(o) => ModelSystem::OneWay(o.clone()),
+        },
+        static_load: model.static_load.clone(),
+        harmonics: settings(model).harmonics,
+        amplitude,
+    };
+    HbmProblem::with_source(
+        linear,
+        model.elements.clone(),
+        &imposed,
+        Arc::new(source),
+        omega,
+        settings(model),
+    )
+    .map_err(|e| VesselError::input("analysis", e.to_string()))
+}
+
+/// The static state with contact over all DOFs of the system (harmonic 0 at zero wave amplitude).
+pub fn static_coefficients(model: &CoupledModel, omega: f64) -> Result<Vec<f64>> {
+    check_sea_state(omega, 0.0)?;
+    let loads = loads(model, omega, 0.0)?;
+    let (linear, imposed) = linear_part(model);
+    let n = linear.n_dof();
+    if model.elements.is_empty() {
+        let solver = LinearSolver::new(linear.as_ref(), &imposed)
+            .map_err(|e| VesselError::solve("linear part", e))?;
+        let coef = linear_response(linear.as_ref(), &solver, &loads, omega)?;
+        return Ok(coef[..n].to_vec());
+    }
+    let p = problem(model, omega, 0.0)?;
+    let mut fd = p.frequency_data(omega).map_err(hbm_error(omega))?;
+    Ok(static_state(&p, &mut fd, omega)?.coefficients[..n].to_vec())
+}
+
+/// The response at one sea state (`omega` rad/s, wave `amplitude` m). The static state (gravity,
+/// buoyancy, pretension, clearances, contact) is solved first and starts the periodic solve.
+pub fn run(model: &CoupledModel, omega: f64, amplitude: f64) -> Result<RunResult> {
+    run_with(model, omega, amplitude, false)
+}
+
+/// As [`Self::run`], with Hill stability of the nonlinear solution when `stability` is set.
+pub fn run_with(
+    model: &CoupledModel,
+    omega: f64,
+    amplitude: f64,
+    stability: bool,
+) -> Result<RunResult> {
+    check_sea_state(omega, amplitude)?;
+    let loads = loads(model, omega, amplitude)?;
+    if model.elements.is_empty() {
+        let (linear, imposed) = linear_part(model);
+        let solver = LinearSolver::new(linear.as_ref(), &imposed)
+            .map_err(|e| VesselError::solve("linear part", e))?;
+        let coef = linear_response(linear.as_ref(), &solver, &loads, omega)?;
+        let stat = coef[..linear.n_dof()].to_vec();
+        return summarize(model, omega, amplitude, &coef, &stat, &loads, None, None);
+    }
+    let p = problem(model, omega, amplitude)?;
+    let err = hbm_error(omega);
+    // One set of frequency data (factorisations, receptances) serves the static and the periodic
+    // solve; the engine's amplitude homotopy is the fallback when Newton from the static state fails.
+    let mut fd = p.frequency_data(omega).map_err(&err)?;
+    let st = static_state(&p, &mut fd, omega)?;
+    let stat = st.coefficients[..p.n_dof()].to_vec();
+    let sol = match p.solve_with(&mut fd, 1.0, Some(&st.unknowns)) {
+        Ok(s) => s,
+        Err(_) => p.solve(omega, 1.0, None).map_err(&err)?,
+    };
+    let mut verdict = None;
+    let mut exponents = None;
+    if stability {
+        let red = ReducedModel::new(&p, omega, omega, &ReductionSettings::default())
+            .map_err(|e| VesselError::solve("stability basis", e))?;
+        let st = red
+            .stability(&p, omega, &sol.unknowns, 1.0)
+            .map_err(|e| VesselError::solve(format!("stability at {omega} rad/s"), e))?;
+        // No exponent found means no verdict (never a silent "stable").
+        if !st.exponents.is_empty() && st.critical.0.is_finite() {
+            verdict = Some((st.stable, st.critical));
+            exponents = Some(st.exponents.clone());
         }
-        if let Some(t) = a.tolerance {
-            s.newton.tolerance = t;
-        }
-        if let Some(m) = a.max_iterations {
-            s.newton.max_iterations = m;
-        }
-        s
     }
+    let mut r = summarize(
+        model,
+        omega,
+        amplitude,
+        &sol.coefficients,
+        &stat,
+        &loads,
+        Some(sol.newton),
+        verdict,
+    )?;
+    r.floquet_exponents = exponents;
+    Ok(r)
+}
 
-    /// The linear part of the scenario's system and its imposed DOFs.
-    pub(crate) fn linear_part(&self) -> (Arc<dyn LinearPart>, Vec<usize>) {
-        match &self.system {
-            ModelSystem::TwoWay(v) => (Arc::new(v.linear.clone()), v.fixed.clone()),
-            ModelSystem::OneWay(o) => (Arc::new(o.linear.clone()), o.imposed.clone()),
-        }
-    }
-
-    /// The loads and imposed motions of the sea state (`omega`, wave `amplitude` m).
-    pub(crate) fn loads(&self, omega: f64, amplitude: f64) -> Result<Loads> {
-        loads_at(
-            &self.system,
-            &self.static_load,
-            self.settings().harmonics,
-            omega,
-            amplitude,
-        )
-    }
-
-    /// The harmonic balance problem at wave frequency `omega` for a wave of `amplitude` metres.
-    pub fn problem(&self, omega: f64, amplitude: f64) -> Result<HbmProblem> {
-        let loads = self.loads(omega, amplitude)?;
-        let (linear, _) = self.linear_part();
-        HbmProblem::new(
-            linear,
-            self.elements.clone(),
-            &loads.excitation(),
-            self.settings(),
-        )
-        .map_err(|e| VesselError::input("analysis", e.to_string()))
-    }
-
-    /// The harmonic balance problem whose wave load (two-way) or deck motion (one-way) is evaluated at every
-    /// frequency, for waves of `amplitude` m (harmonics k >= 1 scale with the problem's lambda on top).
-    /// `omega` checks the sizes once.
-    pub fn varying_problem(&self, omega: f64, amplitude: f64) -> Result<HbmProblem> {
-        let (linear, imposed) = self.linear_part();
-        let source = SeaState {
-            system: match &self.system {
-                ModelSystem::TwoWay(v) => ModelSystem::TwoWay(v.clone()),
-                ModelSystem::OneWay(o) => ModelSystem::OneWay(o.clone()),
-            },
-            static_load: self.static_load.clone(),
-            harmonics: self.settings().harmonics,
-            amplitude,
-        };
-        HbmProblem::with_source(
-            linear,
-            self.elements.clone(),
-            &imposed,
-            Arc::new(source),
-            omega,
-            self.settings(),
-        )
-        .map_err(|e| VesselError::input("analysis", e.to_string()))
-    }
-
-    /// The static state with contact over all DOFs of the system (harmonic 0 at zero wave amplitude).
-    pub fn static_coefficients(&self, omega: f64) -> Result<Vec<f64>> {
-        check_sea_state(omega, 0.0)?;
-        let loads = self.loads(omega, 0.0)?;
-        let (linear, imposed) = self.linear_part();
-        let n = linear.n_dof();
-        if self.elements.is_empty() {
-            let solver = LinearSolver::new(linear.as_ref(), &imposed)
-                .map_err(|e| VesselError::solve("linear part", e))?;
-            let coef = linear_response(linear.as_ref(), &solver, &loads, omega)?;
-            return Ok(coef[..n].to_vec());
-        }
-        let p = self.problem(omega, 0.0)?;
-        let mut fd = p.frequency_data(omega).map_err(hbm_error(omega))?;
-        Ok(static_state(&p, &mut fd, omega)?.coefficients[..n].to_vec())
-    }
-
-    /// The response at one sea state (`omega` rad/s, wave `amplitude` m). The static state (gravity,
-    /// buoyancy, pretension, clearances, contact) is solved first and starts the periodic solve.
-    pub fn run(&self, omega: f64, amplitude: f64) -> Result<RunResult> {
-        self.run_with(omega, amplitude, false)
-    }
-
-    /// As [`Self::run`], with Hill stability of the nonlinear solution when `stability` is set.
-    pub fn run_with(&self, omega: f64, amplitude: f64, stability: bool) -> Result<RunResult> {
-        check_sea_state(omega, amplitude)?;
-        let loads = self.loads(omega, amplitude)?;
-        if self.elements.is_empty() {
-            let (linear, imposed) = self.linear_part();
-            let solver = LinearSolver::new(linear.as_ref(), &imposed)
-                .map_err(|e| VesselError::solve("linear part", e))?;
-            let coef = linear_response(linear.as_ref(), &solver, &loads, omega)?;
-            let stat = coef[..linear.n_dof()].to_vec();
-            return self.summarize(omega, amplitude, &coef, &stat, &loads, None, None);
-        }
-        let p = self.problem(omega, amplitude)?;
-        let err = hbm_error(omega);
-        // One set of frequency data (factorisations, receptances) serves the static and the periodic
-        // solve; the engine's amplitude homotopy is the fallback when Newton from the static state fails.
-        let mut fd = p.frequency_data(omega).map_err(&err)?;
-        let st = static_state(&p, &mut fd, omega)?;
-        let stat = st.coefficients[..p.n_dof()].to_vec();
-        let sol = match p.solve_with(&mut fd, 1.0, Some(&st.unknowns)) {
-            Ok(s) => s,
-            Err(_) => p.solve(omega, 1.0, None).map_err(&err)?,
-        };
-        let mut verdict = None;
-        let mut exponents = None;
-        if stability {
-            let red = ReducedModel::new(&p, omega, omega, &ReductionSettings::default())
-                .map_err(|e| VesselError::solve("stability basis", e))?;
-            let st = red
-                .stability(&p, omega, &sol.unknowns, 1.0)
-                .map_err(|e| VesselError::solve(format!("stability at {omega} rad/s"), e))?;
-            // No exponent found means no verdict (never a silent "stable").
-            if !st.exponents.is_empty() && st.critical.0.is_finite() {
-                verdict = Some((st.stable, st.critical));
-                exponents = Some(st.exponents.clone());
+/// The summaries of a solution with DOF coefficients `coef` and static coefficients `stat`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn summarize(
+    model: &CoupledModel,
+    omega: f64,
+    amplitude: f64,
+    coef: &[f64],
+    stat: &[f64],
+    loads: &Loads,
+    newton: Option<NewtonReport>,
+    verdict: Option<(bool, (f64, f64))>,
+) -> Result<RunResult> {
+    let h = settings(model).harmonics;
+    let n = stat.len();
+    let linear = model.elements.is_empty();
+    let table = basis_table(h, fine_samples(h));
+    let nb = 2 * h + 1;
+    let tmat = Mat::<f64>::from_fn(table.len() / nb, nb, |j, b| table[j * nb + b]);
+    let static_forces = |contacts: &[Contact]| {
+        contacts
+            .iter()
+            .map(|c| {
+                let g = c.coordinate(|i| stat[i]);
+                (c.name.clone(), c.force(g, 0.0, linear) / c.count as f64)
+            })
+            .collect()
+    };
+    let static_saddles = static_forces(&model.saddles);
+    let static_stoppers = static_forces(&model.stoppers);
+    // The hull: the coupled system's own DOFs (two-way) or the hull that moved the bases (one-way).
+    let hull_coef: Option<(&Vessel, Vec<f64>)> = match (&model.system, &loads.hull) {
+        (ModelSystem::TwoWay(v), _) => Some((v.as_ref(), coef.to_vec())),
+        (ModelSystem::OneWay(o), Some((sw, q1))) => {
+            let v = o
+                .vessel
+                .as_ref()
+                .expect("hull motion comes from the vessel");
+            let nv = sw.len();
+            let mut c = vec![0.0; nv * (2 * h + 1)];
+            for i in 0..nv {
+                c[i] = sw[i];
+                c[nv + i] = q1[i].re;
+                c[2 * nv + i] = -q1[i].im;
             }
+            Some((v, c))
         }
-        let mut r = self.summarize(
-            omega,
-            amplitude,
-            &sol.coefficients,
-            &stat,
-            &loads,
-            Some(sol.newton),
-            verdict,
-        )?;
-        r.floquet_exponents = exponents;
-        Ok(r)
+        _ => None,
+    };
+    let (mut heave_cos, mut heave_sin, mut pitch_cos, mut pitch_sin, mut hull) =
+        (vec![], vec![], vec![], vec![], None);
+    if let Some((v, hc)) = &hull_coef {
+        let nv = v.assembly.dofs.len();
+        let node = v
+            .assembly
+            .dofs
+            .node_at(v.hull, v.settings.origin)
+            .expect("reference node");
+        let w_ref = v.assembly.dofs.index(v.hull, node, Dof::W);
+        let t_ref = v.assembly.dofs.index(v.hull, node, Dof::Theta);
+        (heave_cos, heave_sin) = dof_series(hc, nv, h, w_ref);
+        let (tc, ts) = dof_series(hc, nv, h, t_ref);
+        pitch_cos = tc.into_iter().map(pitch_from_theta).collect();
+        pitch_sin = ts.into_iter().map(pitch_from_theta).collect();
+        let mut b = beam_result(&v.assembly, v.hull, hc, nv, h, 1.0, &tmat);
+        b.max_abs_moment_at -= v.settings.origin;
+        b.x.iter_mut().for_each(|x| *x -= v.settings.origin);
+        hull = Some(b);
     }
-
-    /// The summaries of a solution with DOF coefficients `coef` and static coefficients `stat`.
-    #[allow(clippy::too_many_arguments)]
-    pub(crate) fn summarize(
-        &self,
-        omega: f64,
-        amplitude: f64,
-        coef: &[f64],
-        stat: &[f64],
-        loads: &Loads,
-        newton: Option<NewtonReport>,
-        verdict: Option<(bool, (f64, f64))>,
-    ) -> Result<RunResult> {
-        let h = self.settings().harmonics;
-        let n = stat.len();
-        let linear = self.elements.is_empty();
-        let table = basis_table(h, fine_samples(h));
-        let nb = 2 * h + 1;
-        let tmat = Mat::<f64>::from_fn(table.len() / nb, nb, |j, b| table[j * nb + b]);
-        let static_forces = |contacts: &[Contact]| {
-            contacts
-                .iter()
-                .map(|c| {
-                    let g = c.coordinate(|i| stat[i]);
-                    (c.name.clone(), c.force(g, 0.0, linear) / c.count as f64)
-                })
-                .collect()
-        };
-        let static_saddles = static_forces(&self.saddles);
-        let static_stoppers = static_forces(&self.stoppers);
-        // The hull: the coupled system's own DOFs (two-way) or the hull that moved the bases (one-way).
-        let hull_coef: Option<(&Vessel, Vec<f64>)> = match (&self.system, &loads.hull) {
-            (ModelSystem::TwoWay(v), _) => Some((v.as_ref(), coef.to_vec())),
-            (ModelSystem::OneWay(o), Some((sw, q1))) => {
-                let v = o
-                    .vessel
-                    .as_ref()
-                    .expect("hull motion comes from the vessel");
-                let nv = sw.len();
-                let mut c = vec![0.0; nv * (2 * h + 1)];
-                for i in 0..nv {
-                    c[i] = sw[i];
-                    c[nv + i] = q1[i].re;
-                    c[2 * nv + i] = -q1[i].im;
-                }
-                Some((v, c))
-            }
-            _ => None,
-        };
-        let (mut heave_cos, mut heave_sin, mut pitch_cos, mut pitch_sin, mut hull) =
-            (vec![], vec![], vec![], vec![], None);
-        if let Some((v, hc)) = &hull_coef {
-            let nv = v.assembly.dofs.len();
-            let node = v
-                .assembly
-                .dofs
-                .node_at(v.hull, v.settings.origin)
-                .expect("reference node");
-            let w_ref = v.assembly.dofs.index(v.hull, node, Dof::W);
-            let t_ref = v.assembly.dofs.index(v.hull, node, Dof::Theta);
-            (heave_cos, heave_sin) = dof_series(hc, nv, h, w_ref);
-            let (tc, ts) = dof_series(hc, nv, h, t_ref);
-            pitch_cos = tc.into_iter().map(pitch_from_theta).collect();
-            pitch_sin = ts.into_iter().map(pitch_from_theta).collect();
-            let mut b = beam_result(&v.assembly, v.hull, hc, nv, h, 1.0, &tmat);
-            b.max_abs_moment_at -= v.settings.origin;
-            b.x.iter_mut().for_each(|x| *x -= v.settings.origin);
-            hull = Some(b);
-        }
-        let cargo_asm = self.cargo_assembly();
-        Ok(RunResult {
-            loading: self.vessel().map(|v| v.loading.clone()),
-            omega,
-            amplitude,
-            harmonics: h,
-            linear,
-            one_way: matches!(self.system, ModelSystem::OneWay(_)),
-            static_saddles,
-            static_stoppers,
-            stoppers: self
-                .stoppers
-                .iter()
-                .map(|c| contact_result(c, coef, n, h, omega, linear, &table))
-                .collect(),
-            saddles: self
-                .saddles
-                .iter()
-                .map(|c| contact_result(c, coef, n, h, omega, linear, &table))
-                .collect(),
-            lashings: self
-                .lashings
-                .iter()
-                .map(|c| contact_result(c, coef, n, h, omega, linear, &table))
-                .collect(),
-            heave_cos,
-            heave_sin,
-            pitch_cos,
-            pitch_sin,
-            cargo: self
-                .cargo
-                .iter()
-                .map(|c| {
-                    let b = cargo_asm.dofs.beam_index(&c.beam).expect("cargo beam");
-                    beam_result(cargo_asm, b, coef, n, h, c.count as f64, &tmat)
-                })
-                .collect(),
-            hull,
-            stable: verdict.map(|v| v.0),
-            critical_exponent: verdict.map(|v| v.1),
-            newton,
-            converged: true,
-            samples: self.settings().samples,
-            floquet_exponents: None,
-            coefficients: coef.to_vec(),
-        })
-    }
+    let cargo_asm = model.cargo_assembly();
+    Ok(RunResult {
+        loading: model.vessel().map(|v| v.loading.clone()),
+        omega,
+        amplitude,
+        harmonics: h,
+        linear,
+        one_way: matches!(model.system, ModelSystem::OneWay(_)),
+        static_saddles,
+        static_stoppers,
+        stoppers: model
+            .stoppers
+            .iter()
+            .map(|c| contact_result(c, coef, n, h, omega, linear, &table))
+            .collect(),
+        saddles: model
+            .saddles
+            .iter()
+            .map(|c| contact_result(c, coef, n, h, omega, linear, &table))
+            .collect(),
+        lashings: model
+            .lashings
+            .iter()
+            .map(|c| contact_result(c, coef, n, h, omega, linear, &table))
+            .collect(),
+        heave_cos,
+        heave_sin,
+        pitch_cos,
+        pitch_sin,
+        cargo: model
+            .cargo
+            .iter()
+            .map(|c| {
+                let b = cargo_asm.dofs.beam_index(&c.beam).expect("cargo beam");
+                beam_result(cargo_asm, b, coef, n, h, c.count as f64, &tmat)
+            })
+            .collect(),
+        hull,
+        stable: verdict.map(|v| v.0),
+        critical_exponent: verdict.map(|v| v.1),
+        newton,
+        converged: true,
+        samples: settings(model).samples,
+        floquet_exponents: None,
+        coefficients: coef.to_vec(),
+    })
 }
 
 pub(crate) fn check_sea_state(omega: f64, amplitude: f64) -> Result<()> {

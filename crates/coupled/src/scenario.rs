@@ -446,12 +446,10 @@ impl Scenario {
                     "[[deck_motion]] drives the one-way mode only",
                 ))
             }
-            (Mode::OneWay, None) if t.deck_motion.is_empty() => {
-                return Err(input(
-                    "mode",
-                    "\"one-way\" needs a [vessel] table or [[deck_motion]] to move the saddle bases",
-                ))
-            }
+            (Mode::OneWay, None) if t.deck_motion.is_empty() => return Err(input(
+                "mode",
+                "\"one-way\" needs a [vessel] table or [[deck_motion]] to move the saddle bases",
+            )),
             (_, None) => None,
             (_, Some(vf)) => Some(vf),
         };
@@ -539,12 +537,16 @@ impl ScenarioTables {
                         "a stopper's deck motion is axial (m, +x forward): leave dof out",
                     ));
                 }
-                let s = self.stopper.iter().position(|s| &s.name == name).ok_or_else(|| {
-                    input(
-                        f("stopper"),
-                        format!("'{name}' is not a stopper of the scenario"),
-                    )
-                })?;
+                let s = self
+                    .stopper
+                    .iter()
+                    .position(|s| &s.name == name)
+                    .ok_or_else(|| {
+                        input(
+                            f("stopper"),
+                            format!("'{name}' is not a stopper of the scenario"),
+                        )
+                    })?;
                 DeckMotionTarget::Stopper(s)
             }
             (Some(_), Some(_)) => {
@@ -553,12 +555,10 @@ impl ScenarioTables {
                     "give either saddle (a saddle or lashing) or stopper, not both",
                 ))
             }
-            (None, None) => {
-                return Err(input(
-                    f("saddle"),
-                    "missing: the saddle, lashing (saddle = NAME) or stopper (stopper = NAME) it moves",
-                ))
-            }
+            (None, None) => return Err(input(
+                f("saddle"),
+                "missing: the saddle, lashing (saddle = NAME) or stopper (stopper = NAME) it moves",
+            )),
         };
         let harmonics = self.analysis.harmonics.max(1);
         if dm.harmonic > harmonics {
@@ -831,4 +831,3 @@ fn check_saddle(sd: &SaddleFile, f: &str) -> Result<()> {
     }
     Ok(())
 }
-

@@ -7,9 +7,12 @@
 //! excitation changes with omega. In an amplitude sweep the engine's amplitude scale lambda is the wave
 //! amplitude in metres.
 
-use crate::scenario::{ScenarioTables, SweepParameter};
 use crate::assembly::CoupledModel;
-use crate::run::{check_sea_state, hbm_error, linear_response, static_state, RunResult};
+use crate::run::{
+    check_sea_state, hbm_error, linear_part, linear_response, loads, problem, static_state,
+    summarize, varying_problem, RunResult,
+};
+use crate::scenario::{ScenarioTables, SweepParameter};
 use shipcargo_hbm::linear::LinearSolver;
 use shipcargo_hbm::{
     continue_branch_from, Bifurcation, Branch, ContinuationSettings, Parameter, Progress,
@@ -168,217 +171,218 @@ impl SweepResult {
     }
 }
 
-impl CoupledModel {
-    /// Sweep the scenario. `progress` is called after every point; returning false stops the sweep (its
-    /// points so far are returned, with the termination "cancelled").
-    pub fn sweep(
-        &self,
-        s: &SweepSettings,
-        progress: &mut dyn FnMut(&SweepProgress) -> bool,
-    ) -> Result<SweepResult> {
-        s.validate()?;
-        let t0 = Instant::now();
-        if self.elements.is_empty() {
-            return self.linear_sweep(s, progress, t0);
-        }
-        let (omega0, lambda0) = match s.parameter {
-            SweepParameter::Omega => (s.from, 1.0),
-            SweepParameter::Amplitude => (s.omega, s.from),
+/// Sweep the scenario. `progress` is called after every point; returning false stops the sweep (its
+/// points so far are returned, with the termination "cancelled").
+pub fn sweep(
+    model: &CoupledModel,
+    s: &SweepSettings,
+    progress: &mut dyn FnMut(&SweepProgress) -> bool,
+) -> Result<SweepResult> {
+    s.validate()?;
+    let t0 = Instant::now();
+    if model.elements.is_empty() {
+        return linear_sweep(model, s, progress, t0);
+    }
+    let (omega0, lambda0) = match s.parameter {
+        SweepParameter::Omega => (s.from, 1.0),
+        SweepParameter::Amplitude => (s.omega, s.from),
+    };
+    // Frequency sweeps evaluate the sea state along the branch; at fixed omega the excitation is
+    // fixed and lambda is the wave amplitude in metres.
+    let problem = match s.parameter {
+        SweepParameter::Omega => varying_problem(model, omega0, s.amplitude)?,
+        SweepParameter::Amplitude => problem(model, omega0, 1.0)?,
+    };
+    let err = hbm_error(omega0);
+    // The first point from the static state with contact, as a single run does.
+    let mut fd = problem.frequency_data(omega0).map_err(&err)?;
+    let st = static_state(&problem, &mut fd, omega0)?;
+    let stat = st.coefficients[..problem.n_dof()].to_vec();
+    let first = match problem.solve_with(&mut fd, lambda0, Some(&st.unknowns)) {
+        Ok(x) => x,
+        Err(_) => problem.solve(omega0, lambda0, None).map_err(&err)?,
+    };
+    drop(fd);
+    let settings = ContinuationSettings {
+        parameter: match s.parameter {
+            SweepParameter::Omega => Parameter::Frequency,
+            SweepParameter::Amplitude => Parameter::Amplitude,
+        },
+        from: s.from,
+        to: s.to,
+        step: s.step,
+        step_max: s.step_max,
+        max_points: s.max_points.unwrap_or(5000),
+        omega: (s.parameter == SweepParameter::Amplitude).then_some(s.omega),
+        lambda: 1.0,
+        stability: s.stability,
+        ..Default::default()
+    };
+    let wave = |omega: f64, lambda: f64| match s.parameter {
+        SweepParameter::Omega => (omega, s.amplitude),
+        SweepParameter::Amplitude => (omega, lambda),
+    };
+    let branch: Branch = continue_branch_from(
+        &problem,
+        &settings,
+        Some(&first.unknowns),
+        &mut |p: &Progress| {
+            let (omega, amplitude) = wave(p.point.omega, p.point.lambda);
+            progress(&SweepProgress {
+                index: p.index,
+                fraction: p.fraction,
+                omega,
+                amplitude,
+            })
+        },
+    )
+    .map_err(&err)?;
+    let mut points = Vec::with_capacity(branch.points.len());
+    for pt in &branch.points {
+        let (omega, amplitude) = wave(pt.omega, pt.lambda);
+        let loads = loads(model, omega, amplitude)?;
+        let verdict = match (&pt.stable, &pt.floquet_exponents) {
+            (Some(stable), Some(ex)) if !ex.is_empty() => {
+                let crit = ex
+                    .iter()
+                    .copied()
+                    .max_by(|a, b| a.0.total_cmp(&b.0))
+                    .expect("non-empty");
+                Some((*stable, crit))
+            }
+            _ => None,
         };
-        // Frequency sweeps evaluate the sea state along the branch; at fixed omega the excitation is
-        // fixed and lambda is the wave amplitude in metres.
-        let problem = match s.parameter {
-            SweepParameter::Omega => self.varying_problem(omega0, s.amplitude)?,
-            SweepParameter::Amplitude => self.problem(omega0, 1.0)?,
+        let newton = shipcargo_hbm::NewtonReport {
+            iterations: pt.newton_iterations,
+            residual_norm: pt.residual_norm,
+            last_step_norm: 0.0,
         };
-        let err = hbm_error(omega0);
-        // The first point from the static state with contact, as a single run does.
-        let mut fd = problem.frequency_data(omega0).map_err(&err)?;
-        let st = static_state(&problem, &mut fd, omega0)?;
-        let stat = st.coefficients[..problem.n_dof()].to_vec();
-        let first = match problem.solve_with(&mut fd, lambda0, Some(&st.unknowns)) {
-            Ok(x) => x,
-            Err(_) => problem.solve(omega0, lambda0, None).map_err(&err)?,
-        };
-        drop(fd);
-        let settings = ContinuationSettings {
-            parameter: match s.parameter {
-                SweepParameter::Omega => Parameter::Frequency,
-                SweepParameter::Amplitude => Parameter::Amplitude,
-            },
-            from: s.from,
-            to: s.to,
-            step: s.step,
-            step_max: s.step_max,
-            max_points: s.max_points.unwrap_or(5000),
-            omega: (s.parameter == SweepParameter::Amplitude).then_some(s.omega),
-            lambda: 1.0,
-            stability: s.stability,
-            ..Default::default()
-        };
-        let wave = |omega: f64, lambda: f64| match s.parameter {
-            SweepParameter::Omega => (omega, s.amplitude),
-            SweepParameter::Amplitude => (omega, lambda),
-        };
-        let branch: Branch = continue_branch_from(
-            &problem,
-            &settings,
-            Some(&first.unknowns),
-            &mut |p: &Progress| {
-                let (omega, amplitude) = wave(p.point.omega, p.point.lambda);
-                progress(&SweepProgress {
-                    index: p.index,
-                    fraction: p.fraction,
+        let mut r = summarize(
+            model,
+            omega,
+            amplitude,
+            &pt.coefficients,
+            &stat,
+            &loads,
+            Some(newton),
+            verdict,
+        )?;
+        r.floquet_exponents = pt.floquet_exponents.clone().filter(|e| !e.is_empty());
+        points.push(r);
+    }
+    let at = |index: usize, omega: f64, lambda: f64| {
+        let (omega, amplitude) = wave(omega, lambda);
+        (index, omega, amplitude)
+    };
+    Ok(SweepResult {
+        parameter: s.parameter,
+        folds: branch
+            .folds
+            .iter()
+            .map(|f| {
+                let (index, omega, amplitude) = at(f.index, f.omega, f.lambda);
+                SweepFold {
+                    index,
                     omega,
                     amplitude,
-                })
-            },
-        )
-        .map_err(&err)?;
-        let mut points = Vec::with_capacity(branch.points.len());
-        for pt in &branch.points {
-            let (omega, amplitude) = wave(pt.omega, pt.lambda);
-            let loads = self.loads(omega, amplitude)?;
-            let verdict = match (&pt.stable, &pt.floquet_exponents) {
-                (Some(stable), Some(ex)) if !ex.is_empty() => {
-                    let crit = ex
-                        .iter()
-                        .copied()
-                        .max_by(|a, b| a.0.total_cmp(&b.0))
-                        .expect("non-empty");
-                    Some((*stable, crit))
                 }
-                _ => None,
-            };
-            let newton = shipcargo_hbm::NewtonReport {
-                iterations: pt.newton_iterations,
-                residual_norm: pt.residual_norm,
-                last_step_norm: 0.0,
-            };
-            let mut r = self.summarize(
-                omega,
-                amplitude,
-                &pt.coefficients,
-                &stat,
-                &loads,
-                Some(newton),
-                verdict,
-            )?;
-            r.floquet_exponents = pt.floquet_exponents.clone().filter(|e| !e.is_empty());
-            points.push(r);
-        }
-        let at = |index: usize, omega: f64, lambda: f64| {
-            let (omega, amplitude) = wave(omega, lambda);
-            (index, omega, amplitude)
-        };
-        Ok(SweepResult {
-            parameter: s.parameter,
-            folds: branch
-                .folds
-                .iter()
-                .map(|f| {
-                    let (index, omega, amplitude) = at(f.index, f.omega, f.lambda);
-                    SweepFold {
-                        index,
-                        omega,
-                        amplitude,
-                    }
-                })
-                .collect(),
-            stability_changes: branch
-                .stability_changes
-                .iter()
-                .map(|c| {
-                    let (index, omega, amplitude) = at(c.index, c.omega, c.lambda);
-                    SweepStabilityChange {
-                        index,
-                        omega,
-                        amplitude,
-                        kind: bifurcation_name(c.kind).into(),
-                        becomes_stable: c.becomes_stable,
-                    }
-                })
-                .collect(),
-            termination: branch.termination.message(),
-            stability_note: branch.stability_note.clone(),
-            floquet_exponents: branch
-                .points
-                .iter()
-                .map(|p| p.floquet_exponents.clone())
-                .collect(),
-            steps: branch.points.iter().map(|p| p.step).collect(),
-            settings: *s,
-            wall_time_s: t0.elapsed().as_secs_f64(),
-            newton_iterations: branch.total_newton_iterations,
-            timings: Some(branch.timings),
-            points,
-        })
-    }
+            })
+            .collect(),
+        stability_changes: branch
+            .stability_changes
+            .iter()
+            .map(|c| {
+                let (index, omega, amplitude) = at(c.index, c.omega, c.lambda);
+                SweepStabilityChange {
+                    index,
+                    omega,
+                    amplitude,
+                    kind: bifurcation_name(c.kind).into(),
+                    becomes_stable: c.becomes_stable,
+                }
+            })
+            .collect(),
+        termination: branch.termination.message(),
+        stability_note: branch.stability_note.clone(),
+        floquet_exponents: branch
+            .points
+            .iter()
+            .map(|p| p.floquet_exponents.clone())
+            .collect(),
+        steps: branch.points.iter().map(|p| p.step).collect(),
+        settings: *s,
+        wall_time_s: t0.elapsed().as_secs_f64(),
+        newton_iterations: branch.total_newton_iterations,
+        timings: Some(branch.timings),
+        points,
+    })
+}
 
-    /// The linear variant: one direct solve per grid point (the response is unique; no folds).
-    fn linear_sweep(
-        &self,
-        s: &SweepSettings,
-        progress: &mut dyn FnMut(&SweepProgress) -> bool,
-        t0: Instant,
-    ) -> Result<SweepResult> {
-        let (linear, imposed) = self.linear_part();
-        let solver = LinearSolver::new(linear.as_ref(), &imposed)
-            .map_err(|e| VesselError::solve("linear part", e))?;
-        let m = s.steps();
-        let max = s.max_points.unwrap_or(usize::MAX);
-        let mut points = Vec::new();
-        let mut termination = None;
-        let mut stat: Option<Vec<f64>> = None;
-        for i in 0..=m {
-            if i >= max {
-                termination = Some(format!(
-                    "stopped at sweep.max_points = {max} before reaching the end"
-                ));
-                break;
-            }
-            let p = if i == m {
-                s.to
-            } else {
-                s.from + (s.to - s.from) * i as f64 * s.step / (s.to - s.from).abs()
-            };
-            let (omega, amplitude) = match s.parameter {
-                SweepParameter::Omega => (p, s.amplitude),
-                SweepParameter::Amplitude => (s.omega, p),
-            };
-            let loads = self.loads(omega, amplitude)?;
-            let coef = linear_response(linear.as_ref(), &solver, &loads, omega)?;
-            let st = stat.get_or_insert_with(|| coef[..linear.n_dof()].to_vec());
-            points.push(self.summarize(omega, amplitude, &coef, st, &loads, None, None)?);
-            let go = progress(&SweepProgress {
-                index: i,
-                fraction: i as f64 / m.max(1) as f64,
-                omega,
-                amplitude,
-            });
-            if !go {
-                termination = Some("cancelled".into());
-                break;
-            }
+/// The linear variant: one direct solve per grid point (the response is unique; no folds).
+fn linear_sweep(
+    model: &CoupledModel,
+    s: &SweepSettings,
+    progress: &mut dyn FnMut(&SweepProgress) -> bool,
+    t0: Instant,
+) -> Result<SweepResult> {
+    let (linear, imposed) = linear_part(model);
+    let solver = LinearSolver::new(linear.as_ref(), &imposed)
+        .map_err(|e| VesselError::solve("linear part", e))?;
+    let m = s.steps();
+    let max = s.max_points.unwrap_or(usize::MAX);
+    let mut points = Vec::new();
+    let mut termination = None;
+    let mut stat: Option<Vec<f64>> = None;
+    for i in 0..=m {
+        if i >= max {
+            termination = Some(format!(
+                "stopped at sweep.max_points = {max} before reaching the end"
+            ));
+            break;
         }
-        let n = points.len();
-        Ok(SweepResult {
-            parameter: s.parameter,
-            points,
-            folds: Vec::new(),
-            stability_changes: Vec::new(),
-            termination,
-            stability_note: s.stability.then(|| {
-                "the linear variant has no stability verdict (its response is unique)".into()
-            }),
-            floquet_exponents: vec![None; n],
-            steps: (0..n).map(|i| if i == 0 { 0.0 } else { s.step }).collect(),
-            settings: *s,
-            wall_time_s: t0.elapsed().as_secs_f64(),
-            newton_iterations: 0,
-            timings: None,
-        })
+        let p = if i == m {
+            s.to
+        } else {
+            s.from + (s.to - s.from) * i as f64 * s.step / (s.to - s.from).abs()
+        };
+        let (omega, amplitude) = match s.parameter {
+            SweepParameter::Omega => (p, s.amplitude),
+            SweepParameter::Amplitude => (s.omega, p),
+        };
+        let loads = loads(model, omega, amplitude)?;
+        let coef = linear_response(linear.as_ref(), &solver, &loads, omega)?;
+        let st = stat.get_or_insert_with(|| coef[..linear.n_dof()].to_vec());
+        points.push(summarize(
+            model, omega, amplitude, &coef, st, &loads, None, None,
+        )?);
+        let go = progress(&SweepProgress {
+            index: i,
+            fraction: i as f64 / m.max(1) as f64,
+            omega,
+            amplitude,
+        });
+        if !go {
+            termination = Some("cancelled".into());
+            break;
+        }
     }
+    let n = points.len();
+    Ok(SweepResult {
+        parameter: s.parameter,
+        points,
+        folds: Vec::new(),
+        stability_changes: Vec::new(),
+        termination,
+        stability_note: s
+            .stability
+            .then(|| "the linear variant has no stability verdict (its response is unique)".into()),
+        floquet_exponents: vec![None; n],
+        steps: (0..n).map(|i| if i == 0 { 0.0 } else { s.step }).collect(),
+        settings: *s,
+        wall_time_s: t0.elapsed().as_secs_f64(),
+        newton_iterations: 0,
+        timings: None,
+    })
 }
 
 fn bifurcation_name(b: Bifurcation) -> &'static str {

@@ -50,7 +50,7 @@ fn the_base_case_counts_its_four_piles_once_at_their_place_in_both_modes() {
 fn run_json_reports_the_loading_condition() {
     let path = root().join("data/scenarios/base-case.toml");
     let m = CoupledModel::from_path_with(&path, None, Some(true)).unwrap();
-    let r = m.run(0.6, 1.0).unwrap();
+    let r = shipcargo_coupled::run(&m, 0.6, 1.0).unwrap();
     let j = shipcargo_coupled::output::summary_json(&r);
     let l = &j["loading"];
     for k in [

@@ -147,7 +147,7 @@ fn open_saddle_transmits_no_force_under_rayleigh_damping() {
     let dir = tempfile::tempdir().unwrap();
     let (amplitude, c) = (2.5, 2e6);
     let model = box_scenario(dir.path(), amplitude, &format!("damping = {c}"), "");
-    let r = model.run(OMEGA, amplitude).unwrap();
+    let r = shipcargo_coupled::run(&model, OMEGA, amplitude).unwrap();
     let s = &model.saddles[1];
     let asm = &model.vessel().unwrap().assembly;
     let entry = |a: &shipcargo_beam::SparseMatrix, i: usize, j: usize| {
@@ -285,7 +285,7 @@ fn against_newmark(s2_extra: &str, tables: &str) -> (f64, f64) {
     let dir = tempfile::tempdir().unwrap();
     let amplitude = 2.5;
     let model = box_scenario(dir.path(), amplitude, s2_extra, tables);
-    let r = model.run(OMEGA, amplitude).unwrap();
+    let r = shipcargo_coupled::run(&model, OMEGA, amplitude).unwrap();
     for s in r.saddles.iter().chain(&r.stoppers) {
         println!(
             "HBM {}: F {:.4} .. {:.4} MN, open {:.3}",

@@ -21,7 +21,7 @@ fn heaving_deck_accelerates_the_cargo_as_a_rigid_body() {
     std::fs::write(&p, body).unwrap();
     let m = CoupledModel::from_path(&p).unwrap();
     let omega = 0.6;
-    let r = m.run(omega, 1.0).unwrap();
+    let r = shipcargo_coupled::run(&m, omega, 1.0).unwrap();
     let total: C64 = r
         .saddles
         .iter()
@@ -62,13 +62,11 @@ fn one_way_vs_two_way(tables: &str, of: fn(&RunResult) -> &[ContactResult]) -> V
         let p = dir.path().join("s.toml");
         std::fs::write(&p, body).unwrap();
         let two = CoupledModel::from_path_with(&p, None, Some(true))
-            .unwrap()
-            .run(0.6, 1.0)
+            .and_then(|m| shipcargo_coupled::run(&m, 0.6, 1.0))
             .unwrap();
         let one =
             CoupledModel::from_path_with(&p, Some(shipcargo_coupled::Mode::OneWay), Some(true))
-                .unwrap()
-                .run(0.6, 1.0)
+                .and_then(|m| shipcargo_coupled::run(&m, 0.6, 1.0))
                 .unwrap();
         let mut d: f64 = 0.0;
         let mut scale: f64 = 0.0;
@@ -165,8 +163,7 @@ fn saddle_node_limits_and_balance_in_both_modes() {
     for mode in [Mode::OneWay, Mode::TwoWay] {
         let run = |p: &Path| {
             CoupledModel::from_path_with(p, Some(mode), None)
-                .unwrap()
-                .run(0.6, 3.0)
+                .and_then(|m| shipcargo_coupled::run(&m, 0.6, 3.0))
                 .unwrap()
         };
         let (a, b, c) = (run(&plain), run(&rigid), run(&heavy));

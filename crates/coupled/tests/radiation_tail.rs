@@ -67,7 +67,8 @@ fn jumps(runs: &[RunResult; 6], f: fn(&RunResult) -> Vec<f64>, d: f64) -> (f64, 
 
 /// The runs at w0 + j d, j = -3, -2, -1, 1, 2, 3.
 fn runs_around(m: &CoupledModel, w0: f64, d: f64, amplitude: f64) -> [RunResult; 6] {
-    [-3.0, -2.0, -1.0, 1.0, 2.0, 3.0].map(|j| m.run(w0 + j * d, amplitude).unwrap())
+    [-3.0, -2.0, -1.0, 1.0, 2.0, 3.0]
+        .map(|j| shipcargo_coupled::run(&m, w0 + j * d, amplitude).unwrap())
 }
 
 #[test]
@@ -81,7 +82,7 @@ fn saddle_forces_have_no_jump_where_harmonic_3_leaves_the_radiation_table() {
     let amplitude = [1.5, 3.0, 4.5, 6.0]
         .into_iter()
         .find(|&a| {
-            let r = m.run(w_cross, a).unwrap();
+            let r = shipcargo_coupled::run(&m, w_cross, a).unwrap();
             r.saddles.iter().any(|s| s.open_fraction > 0.0)
         })
         .expect("a saddle lifts off at w_n / 3");
@@ -136,7 +137,14 @@ fn hill_block_zero_sees_the_wet_hull_and_dense_and_reduced_hill_agree() {
     use shipcargo_hbm::{stability, Formulation, LinearPart, ReducedModel, ReductionSettings};
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/scenarios/base-case.toml");
     let mut s = Scenario::from_path(&p).unwrap();
-    for b in s.text.model.get_mut("beam").unwrap().as_array_mut().unwrap() {
+    for b in s
+        .text
+        .model
+        .get_mut("beam")
+        .unwrap()
+        .as_array_mut()
+        .unwrap()
+    {
         b.as_table_mut()
             .unwrap()
             .insert("element_size".into(), toml::Value::Float(8.0));
@@ -162,8 +170,8 @@ fn hill_block_zero_sees_the_wet_hull_and_dense_and_reduced_hill_agree() {
     println!("block 0: sum of M + A(w/2) entries {sum0:.4e}, dry {sum_dry:.4e}");
     assert!(sum0 > 1.5 * sum_dry);
     for (omega, amplitude) in [(0.7, 4.5), (1.2, 3.0)] {
-        let r = m.run(omega, amplitude).unwrap();
-        let p = m.problem(omega, amplitude).unwrap();
+        let r = shipcargo_coupled::run(&m, omega, amplitude).unwrap();
+        let p = shipcargo_coupled::problem(&m, omega, amplitude).unwrap();
         let x = p.unknowns_from_coefficients(&r.coefficients);
         let full = p.with_formulation(Formulation::Full).unwrap();
         let mut fd = p.frequency_data(omega).unwrap();

@@ -105,7 +105,7 @@ fn static_trim_loads_the_aft_stopper_with_the_weight_times_the_angle() {
         );
     }
     let m = scenario(LINEAR_STOPPERS, &motion, "");
-    let r = m.run(0.8, 0.0).unwrap();
+    let r = shipcargo_coupled::run(&m, 0.8, 0.0).unwrap();
     let w = pile_mass() * G;
     let f = r.static_stoppers[0].1;
     let expected = w * trim;
@@ -138,7 +138,7 @@ fn harmonic_pitch_and_surge_against_the_rigid_pile_oscillator() {
     }
     motion += &format!("[[deck_motion]]\nstopper = \"aft\"\nsin = {surge}\n");
     let m = scenario(LINEAR_STOPPERS, &motion, "");
-    let r = m.run(omega, 1.0).unwrap();
+    let r = shipcargo_coupled::run(&m, omega, 1.0).unwrap();
     // reference: complex amplitudes q = qc - i qs; the pile pitches with the bases (theta_c = Theta cos)
     let (mass, k, zc) = (pile_mass(), 2e8, -4.0);
     let w = mass * G;
@@ -207,7 +207,7 @@ ballast = "auto"
     let z = 12.0;
     let mut worst: f64 = 0.0;
     for omega in [0.4, 0.6, 0.8] {
-        let r = m.run(omega, 1.0).unwrap();
+        let r = shipcargo_coupled::run(&m, omega, 1.0).unwrap();
         let n = r.coefficients.len() / (2 * r.harmonics + 1);
         let c = &r.coefficients;
         let theta = C::new(c[n + theta_dof], -c[2 * n + theta_dof]);
@@ -250,9 +250,9 @@ fn deck_motion_errors_name_the_entry() {
         ),
     ];
     for (motion, field, message) in cases {
-        // (with stoppers the first static solve already moves the bases)
+        // (checked with the scenario, before it is assembled)
         let text = build(LINEAR_STOPPERS, motion, "")
-            .and_then(|m| m.run(0.8, 1.0))
+            .and_then(|m| shipcargo_coupled::run(&m, 0.8, 1.0))
             .unwrap_err()
             .to_string();
         assert!(
@@ -261,12 +261,12 @@ fn deck_motion_errors_name_the_entry() {
         );
     }
     // a rotation of a base that does not rotate: a cargo without stoppers and saddles without k_theta
-    let e = scenario(
+    let e = build(
         "",
         "[[deck_motion]]\nsaddle = \"S2\"\ndof = \"theta\"\ncos = 0.01\n",
         "",
     )
-    .run(0.8, 1.0)
+    .and_then(|m| shipcargo_coupled::run(&m, 0.8, 1.0))
     .unwrap_err()
     .to_string();
     assert!(

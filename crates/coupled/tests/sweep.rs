@@ -56,7 +56,7 @@ fn frequency_sweep_points_solve_their_own_sea_state() {
     // 4.5 m waves lift the cargo off the middle saddle around the hull's largest bending
     let mut st = settings(SweepParameter::Omega, 0.4, 1.0, 0.02);
     st.amplitude = 4.5;
-    let s = m.sweep(&st, &mut |_| true).unwrap();
+    let s = shipcargo_coupled::sweep(&m, &st, &mut |_| true).unwrap();
     assert!(s.complete(), "{:?}", s.termination);
     assert!(s.points.len() > 10);
     let lift = s
@@ -79,7 +79,7 @@ fn frequency_sweep_points_solve_their_own_sea_state() {
     let mut worst = 0.0f64;
     for i in [1, s.points.len() / 3, most_open, s.points.len() - 1] {
         let p = &s.points[i];
-        let single = m.run(p.omega, p.amplitude).unwrap();
+        let single = shipcargo_coupled::run(&m, p.omega, p.amplitude).unwrap();
         let d = difference(p, &single);
         println!(
             "omega {:.4}: F2 {:.4}..{:.4} MN, open {:.3}; vs single run {d:.2e}",
@@ -100,12 +100,12 @@ fn frequency_sweep_points_solve_their_own_sea_state() {
 #[test]
 fn amplitude_sweep_ends_on_the_single_run_and_starts_static() {
     let m = base_case(false);
-    let s = m
-        .sweep(
-            &settings(SweepParameter::Amplitude, 0.0, 3.0, 0.25),
-            &mut |_| true,
-        )
-        .unwrap();
+    let s = shipcargo_coupled::sweep(
+        &m,
+        &settings(SweepParameter::Amplitude, 0.0, 3.0, 0.25),
+        &mut |_| true,
+    )
+    .unwrap();
     assert!(s.complete(), "{:?}", s.termination);
     let first = &s.points[0];
     assert_eq!(first.amplitude, 0.0);
@@ -119,7 +119,7 @@ fn amplitude_sweep_ends_on_the_single_run_and_starts_static() {
     }
     let last = s.points.last().unwrap();
     assert!((last.amplitude - 3.0).abs() < 1e-12);
-    let single = m.run(0.6, 3.0).unwrap();
+    let single = shipcargo_coupled::run(&m, 0.6, 3.0).unwrap();
     let d = difference(last, &single);
     println!(
         "amplitude 3 m: sweep end vs single run {d:.2e}; {} points",
@@ -137,8 +137,8 @@ fn linear_sweep_equals_the_nonlinear_one_while_contacts_stay_closed() {
     // 0.5 m waves: every saddle stays in compression over the sweep
     let mut st = settings(SweepParameter::Omega, 0.3, 1.2, 0.05);
     st.amplitude = 0.5;
-    let nl = base_case(false).sweep(&st, &mut |_| true).unwrap();
-    let lin = base_case(true).sweep(&st, &mut |_| true).unwrap();
+    let nl = shipcargo_coupled::sweep(&base_case(false), &st, &mut |_| true).unwrap();
+    let lin = shipcargo_coupled::sweep(&base_case(true), &st, &mut |_| true).unwrap();
     assert!(nl.complete() && lin.complete());
     assert!(nl
         .points
@@ -148,7 +148,7 @@ fn linear_sweep_equals_the_nonlinear_one_while_contacts_stay_closed() {
     let m = base_case(false);
     let mut worst = 0.0f64;
     for p in lin.points.iter().step_by(6) {
-        let single = m.run(p.omega, p.amplitude).unwrap();
+        let single = shipcargo_coupled::run(&m, p.omega, p.amplitude).unwrap();
         worst = worst.max(difference(p, &single));
     }
     println!("linear sweep vs nonlinear runs, contacts closed: {worst:.2e}");
@@ -340,7 +340,7 @@ fn unstable_orbits_past_the_fold_are_left_by_newmark_and_stable_ones_kept() {
     st.amplitude = 1.0;
     st.stability = true;
     st.max_points = Some(60);
-    let s = m.sweep(&st, &mut |_| true).unwrap();
+    let s = shipcargo_coupled::sweep(&m, &st, &mut |_| true).unwrap();
     // lift-off makes the resonance soften: the branch turns back at a fold
     assert_eq!(s.folds.len(), 1, "{:?}", s.folds);
     let fold = &s.folds[0];
@@ -355,7 +355,7 @@ fn unstable_orbits_past_the_fold_are_left_by_newmark_and_stable_ones_kept() {
     assert!(s.points[0].stable == Some(true));
 
     // the stable orbit at the start of the sweep: Newmark stays on it
-    let stable = m.run(s.points[0].omega, 1.0).unwrap();
+    let stable = shipcargo_coupled::run(&m, s.points[0].omega, 1.0).unwrap();
     let kept = newmark_departure(&m, &stable, 8);
     println!(
         "stable orbit at {:.3} rad/s: departure per period {kept:.3?}",
@@ -406,8 +406,8 @@ fn reduced_hill_matches_dense_hill_on_the_one_way_model() {
     // one far below the pile's modes (no copy of an exponent in the strip |Im| <= w/2: the reduced method
     // falls back to all eigenvalues of its small pencil)
     for (omega, expect_stable) in [(38.0, true), (40.834, false), (1.5, true)] {
-        let r = m.run(omega, 1.0).unwrap();
-        let p = m.problem(omega, 1.0).unwrap();
+        let r = shipcargo_coupled::run(&m, omega, 1.0).unwrap();
+        let p = shipcargo_coupled::problem(&m, omega, 1.0).unwrap();
         let x = p.unknowns_from_coefficients(&r.coefficients);
         let full = p.with_formulation(Formulation::Full).unwrap();
         let mut fd = p.frequency_data(omega).unwrap();

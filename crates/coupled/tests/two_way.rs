@@ -74,7 +74,7 @@ fn static_saddle_forces_carry_the_cargo_weight() {
     let dir = tempfile::tempdir().unwrap();
     for linear in [false, true] {
         let m = scenario(dir.path(), if linear { "linear = true" } else { "" }, "");
-        let r = m.run(0.6, 0.0).unwrap();
+        let r = shipcargo_coupled::run(&m, 0.6, 0.0).unwrap();
         let total: f64 = r.static_saddles.iter().map(|(_, f)| f * 4.0).sum();
         println!(
             "linear = {linear}: static {:?}, sum {total:.6e} vs weight {:.6e}",
@@ -106,10 +106,8 @@ fn closed_contacts_give_the_linear_variant() {
     // 2 cm waves: every saddle stays in contact, so the contact corrections vanish and the harmonic balance
     // of the nonlinear model reproduces the direct solve of the linear variant.
     let dir = tempfile::tempdir().unwrap();
-    let nl = scenario(dir.path(), "", "").run(0.6, 0.02).unwrap();
-    let li = scenario(dir.path(), "linear = true", "")
-        .run(0.6, 0.02)
-        .unwrap();
+    let nl = shipcargo_coupled::run(&scenario(dir.path(), "", ""), 0.6, 0.02).unwrap();
+    let li = shipcargo_coupled::run(&scenario(dir.path(), "linear = true", ""), 0.6, 0.02).unwrap();
     assert!(nl.saddles.iter().all(|s| s.open_fraction == 0.0));
     let scale = li.coefficients.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     let n = li.coefficients.len();
@@ -139,10 +137,8 @@ fn steep_waves_lift_the_cargo_off_the_middle_saddle() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(6.0);
-    let nl = scenario(dir.path(), "", "").run(0.65, amp).unwrap();
-    let li = scenario(dir.path(), "linear = true", "")
-        .run(0.65, amp)
-        .unwrap();
+    let nl = shipcargo_coupled::run(&scenario(dir.path(), "", ""), 0.65, amp).unwrap();
+    let li = shipcargo_coupled::run(&scenario(dir.path(), "linear = true", ""), 0.65, amp).unwrap();
     for (a, b) in nl.saddles.iter().zip(&li.saddles) {
         println!(
             "{}: nonlinear F {:.3} .. {:.3} MN, open {:.3}, gap max {:.2} mm | linear F {:.3} .. {:.3} MN",
@@ -164,7 +160,7 @@ fn steep_waves_lift_the_cargo_off_the_middle_saddle() {
 fn coupled_modes_share_energy_between_hull_and_cargo() {
     let dir = tempfile::tempdir().unwrap();
     let m = scenario(dir.path(), "", "");
-    let modes = m.modes(8, shipcargo_vessel::ModeKind::Dry).unwrap();
+    let modes = shipcargo_coupled::modes(&m, 8, shipcargo_vessel::ModeKind::Dry).unwrap();
     for md in &modes {
         println!(
             "mode {}: {:.4} rad/s, hull energy {:.3}",
@@ -202,7 +198,7 @@ fn a_vanishing_cargo_leaves_the_hull_alone() {
     let p = dir.path().join("tiny.toml");
     std::fs::write(&p, body).unwrap();
     let m = CoupledModel::from_path(&p).unwrap();
-    let run = m.run(0.6, 2.0).unwrap();
+    let run = shipcargo_coupled::run(&m, 0.6, 2.0).unwrap();
     let hull = shipcargo_vessel::Vessel::from_path(
         &Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("../../data/examples/vessel/reference-vessel.toml"),
@@ -229,12 +225,10 @@ fn four_separate_piles_equal_the_lumped_four() {
     // `count = 4` on one beam against four identical beams on identical saddles: the same system.
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/scenarios");
     let lumped = CoupledModel::from_path(&root.join("base-case.toml"))
-        .unwrap()
-        .run(0.6, 3.0)
+        .and_then(|m| shipcargo_coupled::run(&m, 0.6, 3.0))
         .unwrap();
     let four = CoupledModel::from_path(&root.join("base-case-four-piles.toml"))
-        .unwrap()
-        .run(0.6, 3.0)
+        .and_then(|m| shipcargo_coupled::run(&m, 0.6, 3.0))
         .unwrap();
     assert_eq!(four.saddles.len(), 4 * lumped.saddles.len());
     for (i, s) in four.saddles.iter().enumerate() {

@@ -6,11 +6,11 @@ use crate::vessel::{column, mode_kind, vessel_error};
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use shipcargo_coupled::scenario::SweepParameter;
 use shipcargo_coupled::output::{
     solution_record, summary_json, sweep_csv, sweep_json, sweep_record, sweep_tables,
 };
 use shipcargo_coupled::records::{modes_record, run_record, sweep_labelled, ScenarioSource};
+use shipcargo_coupled::scenario::SweepParameter;
 use shipcargo_coupled::{CoupledModel, Mode, RunResult, SweepResult, SweepSettings};
 use std::sync::Arc;
 
@@ -91,7 +91,7 @@ impl PyScenario {
     fn run(&self, py: Python<'_>, omega: f64, amplitude: f64, stability: bool) -> PyResult<PyRun> {
         let m = self.model.clone();
         let result = py
-            .detach(|| m.run_with(omega, amplitude, stability))
+            .detach(|| shipcargo_coupled::run_with(&m, omega, amplitude, stability))
             .map_err(vessel_error)?;
         Ok(PyRun {
             model: self.model.clone(),
@@ -152,7 +152,7 @@ impl PyScenario {
                     d.set_item("fraction", p.fraction)
                 })
             };
-            m.sweep(&settings, &mut cb)
+            shipcargo_coupled::sweep(&m, &settings, &mut cb)
         });
         if let Some(e) = raised {
             return Err(e);
@@ -187,7 +187,9 @@ impl PyScenario {
         }
         let kind = mode_kind(dry, omega)?;
         let m = self.model.clone();
-        let modes = py.detach(|| m.modes(n, kind)).map_err(vessel_error)?;
+        let modes = py
+            .detach(|| shipcargo_coupled::modes(&m, n, kind))
+            .map_err(vessel_error)?;
         if let Some(p) = &out {
             let added = match (dry, omega) {
                 (true, _) => "dry (no added mass)".to_string(),

@@ -31,7 +31,7 @@ fn main() {
         let t = Instant::now();
         let mut iters = 0;
         for _ in 0..n {
-            let r = m.run(0.6, 3.0).unwrap();
+            let r = shipcargo_coupled::run(&m, 0.6, 3.0).unwrap();
             iters = r.newton.as_ref().map_or(0, |nw| nw.iterations);
         }
         let solve = t.elapsed().as_secs_f64() / n as f64;

@@ -359,7 +359,8 @@ impl DesignSearch {
                 .unwrap_or(0);
             let (mut f, mut sig) = (0.0f64, 0.0f64);
             for ss in &self.sea_states {
-                let r = m.run(ss.omega, ss.amplitude).map_err(|e| e.to_string())?;
+                let r = shipcargo_coupled::run(&m, ss.omega, ss.amplitude)
+                    .map_err(|e| e.to_string())?;
                 for sd in &r.saddles {
                     f = f.max(sd.force_max);
                 }

@@ -300,8 +300,7 @@ pub fn run_case(study: &Study, case: &Case) -> CaseRecord {
                     .tables
                     .waves
                     .ok_or("the scenario has no [waves] (omega, amplitude)")?;
-                let r = m
-                    .run_with(w.omega, w.amplitude, run.stability)
+                let r = shipcargo_coupled::run_with(&m, w.omega, w.amplitude, run.stability)
                     .map_err(|e| e.to_string())?;
                 let mut out = maxima(std::slice::from_ref(&r));
                 kept_run(&run.keep, &r, &mut out);
@@ -311,7 +310,8 @@ pub fn run_case(study: &Study, case: &Case) -> CaseRecord {
                 let mut st = SweepSettings::from_tables(&m.tables)
                     .ok_or("the scenario has no [sweep] (from, to, step)")?;
                 st.stability = run.stability;
-                let sw = m.sweep(&st, &mut |_| true).map_err(|e| e.to_string())?;
+                let sw =
+                    shipcargo_coupled::sweep(&m, &st, &mut |_| true).map_err(|e| e.to_string())?;
                 if let Some(t) = &sw.termination {
                     return Err(format!("sweep stopped early: {t}"));
                 }
@@ -374,8 +374,7 @@ pub fn run_case(study: &Study, case: &Case) -> CaseRecord {
                 } else {
                     shipcargo_vessel::ModeKind::SelfConsistent
                 };
-                let modes = m
-                    .modes(run.modes.unwrap_or(10), kind)
+                let modes = shipcargo_coupled::modes(&m, run.modes.unwrap_or(10), kind)
                     .map_err(|e| e.to_string())?;
                 let mut r = BTreeMap::new();
                 r.insert(
