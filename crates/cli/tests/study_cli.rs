@@ -3,46 +3,20 @@
 //! refused before any case runs; a failing case is recorded and the study goes on.
 
 mod common;
+#[path = "../../coupled/tests/fixtures/pile.rs"]
+mod pile;
 use common::{root, run};
+use pile::pile_group;
 use std::path::Path;
 
-const PILE: &str = r#"
-mode = "one-way"
+/// The base case's pile group (4 m elements, no k_z or k_theta, a dashpot on every saddle) on one-way
+/// bases, the middle one heaving against the outer two.
+fn pile() -> String {
+    format!(
+        r#"mode = "one-way"
 gravity = 9.81
-rayleigh = { alpha = 0.0, beta = 1e-4 }
-[[beam]]
-name = "pile"
-length = 74.0
-element_size = 4.0
-material = { youngs_modulus = 205e9, poisson = 0.3, density = 7850 }
-section = { kind = "tube", diameter = 8.0, thickness = 0.08 }
-
-[[cargo]]
-beam = "pile"
-position = 48.5
-count = 4
-
-[[saddle]]
-name = "S1"
-cargo = "pile"
-at = 14.8
-stiffness = 1.1e9
-damping = 2e6
-
-[[saddle]]
-name = "S2"
-cargo = "pile"
-at = 37.0
-stiffness = 1.1e9
-damping = 2e6
-
-[[saddle]]
-name = "S3"
-cargo = "pile"
-at = 59.2
-stiffness = 1.1e9
-damping = 2e6
-
+rayleigh = {{ alpha = 0.0, beta = 1e-4 }}
+{}
 [[deck_motion]]
 saddle = "S1"
 cos = 0.002
@@ -59,10 +33,13 @@ amplitude = 1.0
 
 [analysis]
 harmonics = 8
-"#;
+"#,
+        pile_group(4.0, false, "damping = 2e6")
+    )
+}
 
 fn write(dir: &Path, grid: &str) -> std::path::PathBuf {
-    std::fs::write(dir.join("pile.toml"), PILE).unwrap();
+    std::fs::write(dir.join("pile.toml"), pile()).unwrap();
     let p = dir.join("study.toml");
     std::fs::write(&p, format!("base = \"pile.toml\"\n{grid}")).unwrap();
     p
@@ -160,7 +137,7 @@ fn study_cases_equal_direct_runs_and_a_killed_study_resumes_to_the_same_file() {
     assert_eq!(p["saddle.S2.gap"], 0.001);
     let k = p["saddle.S2.stiffness"].as_f64().unwrap();
     assert!((k / 1.1e9 - 1.0).abs() < 1e-12, "{k}");
-    let edited = PILE
+    let edited = pile()
         .replacen(
             "at = 37.0\nstiffness = 1.1e9",
             &format!("at = 37.0\nstiffness = {k:e}\ngap = 0.001"),
@@ -624,7 +601,7 @@ print(json.dumps([g["saddle_force_cos"][()].tolist(), g["saddle_force_sin"][()].
     let v: Vec<Vec<Vec<f64>>> = serde_json::from_str(&python(&py)).unwrap();
     std::fs::write(
         dir.path().join("direct.toml"),
-        PILE.replacen(
+        pile().replacen(
             "at = 37.0\nstiffness = 1.1e9",
             "at = 37.0\nstiffness = 1.1e9\ngap = 0.002",
             1,

@@ -1,6 +1,13 @@
-//! The two-way coupled model: hull and cargo beams in one linear part, the sea-fastening as linear springs
-//! plus nonlinear corrections, gravity, buoyancy and pretension in the 0th harmonic, the wave load in the
-//! first (docs/coupled.md).
+//! The assembled scenario: hull and cargo beams in one linear part (two-way) or the cargo on imposed deck
+//! bases (one-way, oneway.rs), the sea-fastening as linear springs plus nonlinear corrections, gravity,
+//! buoyancy and pretension in the 0th harmonic, the wave load in the first (docs/coupled.md).
+//!
+//! The sea-fastening's linear terms (saddle contact spring with k_z, k_theta, dashpot, the saddle's own
+//! node on its supports, lashings, stoppers, the surge hold) are written once, by [`sea_fastening`], between
+//! [`Point`]s: a beam point (cargo or saddle node) and a deck point. The deck side then decides what a deck
+//! point is: two-way the hull beam's point there (the terms become links of the beam model), one-way the
+//! imposed base DOFs (the terms become entries of the cargo system). The contacts' laws and nonlinear
+//! corrections are likewise written once ([`Contact`]), given the DOFs of either side.
 //!
 //! Every contact element (unilateral or regularised saddle, tension-only lashing) enters the linear part
 //! closed, as its linear spring k; the nonlinear element carries only the difference f(u) - k u, which

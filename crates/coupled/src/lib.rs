@@ -2,9 +2,12 @@
 //! saddles, lashings and stoppers as linear springs with nonlinear contact corrections, solved at a sea state by
 //! harmonic balance (two-way), and the linear variant (every contact a linear spring, tension allowed).
 //!
-//! Two-way, one-way (oneway.rs) and their linear variants at one sea state with the static contact state
-//! (run.rs), sweeps in wave frequency or amplitude by pseudo-arclength continuation (sweep.rs), and
-//! coupled modes (modes.rs). Equations: docs/coupled.md.
+//! The definition, the assembled system and the analyses are separate: [`scenario`] reads and validates a
+//! scenario file ([`Scenario`]), [`assembly`] builds its linear system and contacts ([`CoupledModel`]:
+//! two-way, or one-way with the cargo on imposed bases, [`oneway`]), and the analyses are functions of the
+//! assembled system: [`run()`] at one sea state with the static contact state, [`sweep()`] in wave
+//! frequency or amplitude by pseudo-arclength continuation, [`modes()`] the coupled eigenfrequencies.
+//! Records and summaries: [`records`], [`output`]. Equations: docs/coupled.md.
 
 // `!(x > 0.0)` is how a check that also rejects NaN reads most plainly.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]

@@ -1,16 +1,17 @@
 //! The loaded ship of the base case: the cargo counted once, at its place, in both modes, and the ballast
 //! that balances it (closed-form pile mass, the station table's own integrals).
 
-mod common;
-
-use common::root;
 use shipcargo_coupled::{CoupledModel, Mode};
 
 const G: f64 = 9.81;
 
+fn base_case() -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/scenarios/base-case.toml")
+}
+
 #[test]
 fn the_base_case_counts_its_four_piles_once_at_their_place_in_both_modes() {
-    let path = root().join("data/scenarios/base-case.toml");
+    let path = base_case();
     // four 74 m tubes, D 8 m, t 80 mm, steel 7850 kg/m^3, their middle at 44.5 + 37 m on the hull beam
     let area = std::f64::consts::PI / 4.0 * (8.0f64.powi(2) - 7.84f64.powi(2));
     let piles = 4.0 * 7850.0 * area * 74.0 * G;
@@ -48,7 +49,7 @@ fn the_base_case_counts_its_four_piles_once_at_their_place_in_both_modes() {
 
 #[test]
 fn run_json_reports_the_loading_condition() {
-    let path = root().join("data/scenarios/base-case.toml");
+    let path = base_case();
     let m = CoupledModel::from_path_with(&path, None, Some(true)).unwrap();
     let r = shipcargo_coupled::run(&m, 0.6, 1.0).unwrap();
     let j = shipcargo_coupled::output::summary_json(&r);

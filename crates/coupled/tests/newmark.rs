@@ -3,12 +3,15 @@
 //! three saddles, waves steep enough to open the middle saddle. Newmark starts on the HBM orbit and must
 //! stay on it (the orbit is stable and the time integration is an independent solution of the equations).
 
+use newmark_fixture::{dense_system, orbit_start};
 use num_complex::Complex64 as C64;
 use shipcargo_coupled::CoupledModel;
-use shipcargo_hbm::faer::Mat;
-use shipcargo_hbm::newmark::{HarmonicLoad, NewmarkSystem};
+use shipcargo_hbm::newmark::HarmonicLoad;
 use shipcargo_hbm::LinearPart;
 use std::path::Path;
+
+#[path = "fixtures/newmark.rs"]
+mod newmark_fixture;
 
 const RHO: f64 = 1025.0;
 const G: f64 = 9.81;
@@ -306,40 +309,13 @@ fn against_newmark(s2_extra: &str, tables: &str) -> (f64, f64) {
     let n = lin.n_dof();
     let free: Vec<usize> = (0..n).filter(|i| !vessel.fixed.contains(i)).collect();
     let local: Vec<Option<usize>> = (0..n).map(|i| free.iter().position(|&f| f == i)).collect();
-    let nf = free.len();
     let (mv, dv) = lin.harmonic_mass_damping(1, OMEGA);
-    let kv = lin.stiffness_values();
-    let (mut mm, mut dm, mut km) = (
-        Mat::<f64>::zeros(nf, nf),
-        Mat::<f64>::zeros(nf, nf),
-        Mat::<f64>::zeros(nf, nf),
+    let sys = dense_system(
+        lin.pattern(),
+        (&mv, &dv, lin.stiffness_values()),
+        &free,
+        &model.elements,
     );
-    let pat = lin.pattern();
-    for j in 0..n {
-        for p in pat.col_ptr()[j]..pat.col_ptr()[j + 1] {
-            let i = pat.row_idx()[p];
-            if let (Some(a), Some(b)) = (local[i], local[j]) {
-                mm[(a, b)] += mv[p];
-                dm[(a, b)] += dv[p];
-                km[(a, b)] += kv[p];
-            }
-        }
-    }
-    let elements = model
-        .elements
-        .iter()
-        .map(|e| {
-            let mut e = e.clone();
-            e.direction = free.iter().map(|&i| e.direction[i]).collect();
-            e
-        })
-        .collect();
-    let sys = NewmarkSystem {
-        mass: mm,
-        damping: dm,
-        stiffness: km,
-        elements,
-    };
     let wave = vessel.wave_load(OMEGA).unwrap();
     let load = HarmonicLoad {
         omega: OMEGA,
@@ -355,18 +331,7 @@ fn against_newmark(s2_extra: &str, tables: &str) -> (f64, f64) {
     // Start on the HBM orbit at t = 0.
     let h = r.harmonics;
     let c = &r.coefficients;
-    let q0: Vec<f64> = free
-        .iter()
-        .map(|&i| c[i] + (1..=h).map(|k| c[(2 * k - 1) * n + i]).sum::<f64>())
-        .collect();
-    let v0: Vec<f64> = free
-        .iter()
-        .map(|&i| {
-            (1..=h)
-                .map(|k| k as f64 * OMEGA * c[(2 * k) * n + i])
-                .sum::<f64>()
-        })
-        .collect();
+    let (q0, v0) = orbit_start(c, n, h, OMEGA, &free);
     let steps = 2048;
     let periods = 6;
     let dt = std::f64::consts::TAU / OMEGA / steps as f64;

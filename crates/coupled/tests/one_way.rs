@@ -1,7 +1,7 @@
 //! One-way mode: bases moved by [[deck_motion]] (no vessel) against rigid-body dynamics, and one-way against
 //! two-way on a hull that is made stiffer and stiffer.
 
-use common::{root, stiffened, PILE};
+use common::{pile, root, stiffened};
 use num_complex::Complex64 as C64;
 use shipcargo_coupled::{ContactResult, CoupledModel, RunResult};
 use std::path::Path;
@@ -13,7 +13,7 @@ fn heaving_deck_accelerates_the_cargo_as_a_rigid_body() {
     // Every base heaves by Z cos(w t): far below the pile's first mode the saddles carry m w^2 Z in total.
     let dir = tempfile::tempdir().unwrap();
     let z = 0.5;
-    let mut body = format!("mode = \"one-way\"\n{PILE}");
+    let mut body = format!("mode = \"one-way\"\n{}", pile());
     for s in ["S1", "S2", "S3"] {
         body += &format!("\n[[deck_motion]]\nsaddle = \"{s}\"\ncos = {z}\n");
     }
@@ -52,7 +52,8 @@ fn one_way_vs_two_way(tables: &str, of: fn(&RunResult) -> &[ContactResult]) -> V
     for factor in [1.0, 30.0, 1000.0] {
         let st = stiffened(dir.path(), factor);
         let body = format!(
-            "{PILE}\n{tables}\n[vessel]\nstations = {:?}\nhydro = {:?}\nballast = \"auto\"\n",
+            "{}\n{tables}\n[vessel]\nstations = {:?}\nhydro = {:?}\nballast = \"auto\"\n",
+            pile(),
             st.display().to_string(),
             root()
                 .join("data/reference-vessel/mc_like")

@@ -7,7 +7,7 @@
 //! the pile, axially rigid, is a mass m on the stopper spring k: m u'' + k (u - z_c theta_c - U) = -W Theta;
 //! on a near-rigid ship (two-way) the stopper force is the cargo-securing estimate m (a_x + g theta).
 
-use common::{root, stiffened, PILE};
+use common::{pile, root, stiffened};
 use num_complex::Complex64 as C;
 use shipcargo_beam::Dof;
 use shipcargo_coupled::{CoupledModel, RunResult};
@@ -173,7 +173,7 @@ fn stiff_ship_stopper_force_is_mass_times_axial_acceleration_plus_weight_times_p
     let (d, t, len) = (8.0f64, 0.08f64, 74.0);
     let text = format!(
         r#"linear = true
-{PILE}
+{pile}
 [[stopper]]
 name = "aft"
 cargo = "pile"
@@ -188,6 +188,7 @@ stations = {st:?}
 hydro = {hydro:?}
 ballast = "auto"
 "#,
+        pile = pile(),
         st = st.display().to_string(),
         hydro = root()
             .join("data/reference-vessel/mc_like")

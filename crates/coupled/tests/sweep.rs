@@ -3,13 +3,19 @@
 //! one-way vibro-impact resonance with a fold whose unstable orbits Newmark leaves while it keeps the
 //! stable ones.
 
+use newmark_fixture::{dense_system, orbit_start};
 use num_complex::Complex64 as C64;
+use pile::pile_group;
 use shipcargo_coupled::scenario::SweepParameter;
 use shipcargo_coupled::{CoupledModel, ModelSystem, RunResult, SweepSettings};
-use shipcargo_hbm::faer::Mat;
-use shipcargo_hbm::newmark::{HarmonicLoad, NewmarkSystem};
+use shipcargo_hbm::newmark::HarmonicLoad;
 use shipcargo_hbm::LinearPart;
 use std::path::Path;
+
+#[path = "fixtures/newmark.rs"]
+mod newmark_fixture;
+#[path = "fixtures/pile.rs"]
+mod pile;
 
 fn base_case(linear: bool) -> CoupledModel {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/scenarios/base-case.toml");
@@ -157,60 +163,18 @@ fn linear_sweep_equals_the_nonlinear_one_while_contacts_stay_closed() {
     assert!((lin.points.last().unwrap().omega - 1.2).abs() < 1e-12);
 }
 
-const PILE: &str = r#"
-mode = "one-way"
-gravity = 9.81
-rayleigh = { alpha = 0.0, beta = 1e-4 }
-[[beam]]
-name = "pile"
-length = 74.0
-element_size = 4.0
-material = { youngs_modulus = 205e9, poisson = 0.3, density = 7850 }
-section = { kind = "tube", diameter = 8.0, thickness = 0.08 }
-
-[[cargo]]
-beam = "pile"
-position = 48.5
-count = 4
-
-[[saddle]]
-name = "S1"
-cargo = "pile"
-at = 14.8
-stiffness = 1.1e9
-damping = 2e6
-linear_stiffness = 6.5e3
-rotational_stiffness = 1.46e6
-
-[[saddle]]
-name = "S2"
-cargo = "pile"
-at = 37.0
-stiffness = 1.1e9
-damping = 2e6
-
-[[saddle]]
-name = "S3"
-cargo = "pile"
-at = 59.2
-stiffness = 1.1e9
-damping = 2e6
-linear_stiffness = 6.5e3
-rotational_stiffness = 1.46e6
-
-[[deck_motion]]
-saddle = "S1"
-cos = 0.002
-[[deck_motion]]
-saddle = "S2"
-cos = 0.002
-[[deck_motion]]
-saddle = "S3"
-cos = 0.002
-
-[analysis]
-harmonics = 8
-"#;
+/// The pile group on one-way bases heaving 2 mm in phase, every saddle with a dashpot: a vibro-impact
+/// resonance.
+fn pile() -> String {
+    let deck: String = ["S1", "S2", "S3"]
+        .iter()
+        .map(|s| format!("[[deck_motion]]\nsaddle = \"{s}\"\ncos = 0.002\n"))
+        .collect();
+    format!(
+        "mode = \"one-way\"\ngravity = 9.81\nrayleigh = {{ alpha = 0.0, beta = 1e-4 }}\n{}\n{deck}\n[analysis]\nharmonics = 8\n",
+        pile_group(4.0, true, "damping = 2e6")
+    )
+}
 
 /// Newmark on the one-way cargo model: the imposed deck DOFs become free DOFs on stiff penalty springs
 /// driven by k_p w_deck(t) (plus a small mass so that M is regular), an independent way of imposing the base
@@ -232,22 +196,8 @@ fn newmark_departure(m: &CoupledModel, r: &RunResult, periods: usize) -> Vec<f64
     let (mv, dv) = lin.mass_damping_at(1, omega).unwrap();
     let mut z0 = vec![C64::new(0.0, 0.0); lin.pattern().row_idx().len()];
     lin.values(0, omega, &mut z0);
-    let (mut mm, mut dm, mut km) = (
-        Mat::<f64>::zeros(nf, nf),
-        Mat::<f64>::zeros(nf, nf),
-        Mat::<f64>::zeros(nf, nf),
-    );
-    let pat = lin.pattern();
-    for j in 0..n {
-        for p in pat.col_ptr()[j]..pat.col_ptr()[j + 1] {
-            let i = pat.row_idx()[p];
-            if let (Some(a), Some(b)) = (local[i], local[j]) {
-                mm[(a, b)] += mv[p];
-                dm[(a, b)] += dv[p];
-                km[(a, b)] += z0[p].re;
-            }
-        }
-    }
+    let kv: Vec<f64> = z0.iter().map(|z| z.re).collect();
+    let mut sys = dense_system(lin.pattern(), (&mv, &dv, &kv), &keep, &m.elements);
     let k_penalty = 1e16;
     let m_small = 1e3;
     let h = r.harmonics;
@@ -257,29 +207,14 @@ fn newmark_departure(m: &CoupledModel, r: &RunResult, periods: usize) -> Vec<f64
     let mut sin1 = vec![0.0; nf];
     for &b in &bases {
         let l = local[b].unwrap();
-        km[(l, l)] += k_penalty;
-        mm[(l, l)] += m_small;
+        sys.stiffness[(l, l)] += k_penalty;
+        sys.mass[(l, l)] += m_small;
         // w(t) = W0 + Wc cos + Ws sin (the deck motion is harmonic 0 and 1 only)
         mean[l] += k_penalty * c[b];
         let dyn_k = k_penalty - m_small * omega * omega;
         cos1[l] += dyn_k * c[n + b];
         sin1[l] += dyn_k * c[2 * n + b];
     }
-    let elements = m
-        .elements
-        .iter()
-        .map(|e| {
-            let mut e = e.clone();
-            e.direction = keep.iter().map(|&i| e.direction[i]).collect();
-            e
-        })
-        .collect();
-    let sys = NewmarkSystem {
-        mass: mm,
-        damping: dm,
-        stiffness: km,
-        elements,
-    };
     let load = HarmonicLoad {
         omega,
         mean,
@@ -293,15 +228,7 @@ fn newmark_departure(m: &CoupledModel, r: &RunResult, periods: usize) -> Vec<f64
             })
             .sum::<f64>()
     };
-    let q0: Vec<f64> = keep.iter().map(|&i| at(i, 0.0)).collect();
-    let v0: Vec<f64> = keep
-        .iter()
-        .map(|&i| {
-            (1..=h)
-                .map(|k| k as f64 * omega * c[2 * k * n + i])
-                .sum::<f64>()
-        })
-        .collect();
+    let (q0, v0) = orbit_start(c, n, h, omega, &keep);
     let steps = 512;
     let dt = std::f64::consts::TAU / omega / steps as f64;
     let coords: Vec<(usize, usize)> = m.saddles.iter().map(|s| (s.cargo_w, s.hull_w)).collect();
@@ -334,7 +261,7 @@ fn newmark_departure(m: &CoupledModel, r: &RunResult, periods: usize) -> Vec<f64
 fn unstable_orbits_past_the_fold_are_left_by_newmark_and_stable_ones_kept() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("pile.toml");
-    std::fs::write(&path, PILE).unwrap();
+    std::fs::write(&path, pile()).unwrap();
     let m = CoupledModel::from_path(&path).unwrap();
     let mut st = settings(SweepParameter::Omega, 38.0, 46.0, 0.25);
     st.amplitude = 1.0;
@@ -400,7 +327,7 @@ fn reduced_hill_matches_dense_hill_on_the_one_way_model() {
     use shipcargo_hbm::{stability, Formulation, ReducedModel, ReductionSettings};
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("pile.toml");
-    std::fs::write(&path, PILE).unwrap();
+    std::fs::write(&path, pile()).unwrap();
     let m = CoupledModel::from_path(&path).unwrap();
     // all saddles closed (stable), an orbit with the outer saddles lifting off (unstable), and a quasi-static
     // one far below the pile's modes (no copy of an exponent in the strip |Im| <= w/2: the reduced method

@@ -2,62 +2,30 @@
 //! static equilibrium, the nonlinear model against its linear variant while every contact stays closed, and
 //! lift-off at 3 m waves.
 
+use pile::pile_group;
 use shipcargo_coupled::CoupledModel;
 use std::path::Path;
+
+#[path = "fixtures/pile.rs"]
+mod pile;
 
 fn scenario(dir: &Path, extra_top: &str, saddle_extra: &str) -> CoupledModel {
     let r = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/reference-vessel");
     let body = format!(
         r#"gravity = 9.81
 {extra_top}
-
-[[beam]]
-name = "pile"
-length = 74.0
-element_size = 1.0
-material = {{ youngs_modulus = 205e9, poisson = 0.3, density = 7850 }}
-section = {{ kind = "tube", diameter = 8.0, thickness = 0.08 }}
-
+{pile}
 [vessel]
 stations = {st:?}
 hydro = {db:?}
 ballast = "auto"
-
-[[cargo]]
-beam = "pile"
-position = 48.5
-count = 4
-
-[[saddle]]
-name = "S1"
-cargo = "pile"
-at = 14.8
-stiffness = 1.1e9
-linear_stiffness = 6.5e3
-rotational_stiffness = 1.46e6
-{saddle_extra}
-
-[[saddle]]
-name = "S2"
-cargo = "pile"
-at = 37.0
-stiffness = 1.1e9
-{saddle_extra}
-
-[[saddle]]
-name = "S3"
-cargo = "pile"
-at = 59.2
-stiffness = 1.1e9
-linear_stiffness = 6.5e3
-rotational_stiffness = 1.46e6
-{saddle_extra}
 
 [analysis]
 harmonics = 10
 "#,
         st = r.join("stations.csv").display().to_string(),
         db = r.join("mc_like").display().to_string(),
+        pile = pile_group(1.0, true, saddle_extra),
     );
     let p = dir.join("s.toml");
     std::fs::write(&p, body).unwrap();

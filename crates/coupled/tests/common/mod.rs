@@ -1,49 +1,18 @@
 //! Helpers shared by the integration tests.
-#![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
 
-/// The base case's pile group: four 74 m piles lumped (count = 4) on three saddles (thesis Table 6.2), no
-/// vessel: the tests add one, or deck motion.
-pub const PILE: &str = r#"
-gravity = 9.81
-[[beam]]
-name = "pile"
-length = 74.0
-element_size = 1.0
-material = { youngs_modulus = 205e9, poisson = 0.3, density = 7850 }
-section = { kind = "tube", diameter = 8.0, thickness = 0.08 }
+#[path = "../fixtures/pile.rs"]
+mod pile_group;
 
-[[cargo]]
-beam = "pile"
-position = 48.5
-count = 4
-
-[[saddle]]
-name = "S1"
-cargo = "pile"
-at = 14.8
-stiffness = 1.1e9
-linear_stiffness = 6.5e3
-rotational_stiffness = 1.46e6
-
-[[saddle]]
-name = "S2"
-cargo = "pile"
-at = 37.0
-stiffness = 1.1e9
-
-[[saddle]]
-name = "S3"
-cargo = "pile"
-at = 59.2
-stiffness = 1.1e9
-linear_stiffness = 6.5e3
-rotational_stiffness = 1.46e6
-
-[analysis]
-harmonics = 8
-"#;
+/// The base case's pile group on its three saddles (1 m elements, the outer saddles' k_z and k_theta, H = 8),
+/// no vessel: the tests add one, or deck motion.
+pub fn pile() -> String {
+    format!(
+        "gravity = 9.81\n{}\n[analysis]\nharmonics = 8\n",
+        pile_group::pile_group(1.0, true, "")
+    )
+}
 
 /// The repository root.
 pub fn root() -> PathBuf {
