@@ -68,7 +68,7 @@ fn jumps(runs: &[RunResult; 6], f: fn(&RunResult) -> Vec<f64>, d: f64) -> (f64, 
 /// The runs at w0 + j d, j = -3, -2, -1, 1, 2, 3.
 fn runs_around(m: &CoupledModel, w0: f64, d: f64, amplitude: f64) -> [RunResult; 6] {
     [-3.0, -2.0, -1.0, 1.0, 2.0, 3.0]
-        .map(|j| shipcargo_coupled::run(&m, w0 + j * d, amplitude).unwrap())
+        .map(|j| shipcargo_coupled::run(m, w0 + j * d, amplitude).unwrap())
 }
 
 #[test]
