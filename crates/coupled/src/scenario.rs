@@ -831,3 +831,23 @@ fn check_saddle(sd: &SaddleFile, f: &str) -> Result<()> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scenario_keys_are_the_tables_fields_and_none_is_the_beam_models() {
+        // serde lists the fields of the tables when a key is unknown
+        let e = toml::from_str::<ScenarioTables>("wavse = 1")
+            .unwrap_err()
+            .to_string();
+        let listed = e.matches('`').count() / 2 - 1;
+        assert_eq!(listed, SCENARIO_KEYS.len(), "{e}");
+        for k in SCENARIO_KEYS {
+            assert!(e.contains(&format!("`{k}`")), "{k}: {e}");
+            assert!(!shipcargo_vessel::config::MODEL_KEYS.contains(k), "{k}");
+            assert_ne!(*k, "vessel");
+        }
+    }
+}
