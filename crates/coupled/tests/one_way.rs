@@ -1,7 +1,7 @@
 //! One-way mode: bases moved by [[deck_motion]] (no vessel) against rigid-body dynamics, and one-way against
 //! two-way on a hull that is made stiffer and stiffer.
 
-use common::{root, stiffened, PILE};
+use common::{pile, root, stiffened};
 use num_complex::Complex64 as C64;
 use shipcargo_coupled::{ContactResult, CoupledModel, RunResult};
 use std::path::Path;
@@ -13,7 +13,7 @@ fn heaving_deck_accelerates_the_cargo_as_a_rigid_body() {
     // Every base heaves by Z cos(w t): far below the pile's first mode the saddles carry m w^2 Z in total.
     let dir = tempfile::tempdir().unwrap();
     let z = 0.5;
-    let mut body = format!("mode = \"one-way\"\n{PILE}");
+    let mut body = format!("mode = \"one-way\"\n{}", pile());
     for s in ["S1", "S2", "S3"] {
         body += &format!("\n[[deck_motion]]\nsaddle = \"{s}\"\ncos = {z}\n");
     }
@@ -21,7 +21,7 @@ fn heaving_deck_accelerates_the_cargo_as_a_rigid_body() {
     std::fs::write(&p, body).unwrap();
     let m = CoupledModel::from_path(&p).unwrap();
     let omega = 0.6;
-    let r = m.run(omega, 1.0).unwrap();
+    let r = shipcargo_coupled::run(&m, omega, 1.0).unwrap();
     let total: C64 = r
         .saddles
         .iter()
@@ -52,7 +52,8 @@ fn one_way_vs_two_way(tables: &str, of: fn(&RunResult) -> &[ContactResult]) -> V
     for factor in [1.0, 30.0, 1000.0] {
         let st = stiffened(dir.path(), factor);
         let body = format!(
-            "{PILE}\n{tables}\n[vessel]\nstations = {:?}\nhydro = {:?}\nballast = \"auto\"\n",
+            "{}\n{tables}\n[vessel]\nstations = {:?}\nhydro = {:?}\nballast = \"auto\"\n",
+            pile(),
             st.display().to_string(),
             root()
                 .join("data/reference-vessel/mc_like")
@@ -62,13 +63,11 @@ fn one_way_vs_two_way(tables: &str, of: fn(&RunResult) -> &[ContactResult]) -> V
         let p = dir.path().join("s.toml");
         std::fs::write(&p, body).unwrap();
         let two = CoupledModel::from_path_with(&p, None, Some(true))
-            .unwrap()
-            .run(0.6, 1.0)
+            .and_then(|m| shipcargo_coupled::run(&m, 0.6, 1.0))
             .unwrap();
         let one =
             CoupledModel::from_path_with(&p, Some(shipcargo_coupled::Mode::OneWay), Some(true))
-                .unwrap()
-                .run(0.6, 1.0)
+                .and_then(|m| shipcargo_coupled::run(&m, 0.6, 1.0))
                 .unwrap();
         let mut d: f64 = 0.0;
         let mut scale: f64 = 0.0;
@@ -157,7 +156,7 @@ fn base_with_s2(dir: &Path, extra: &str) -> std::path::PathBuf {
 /// (k_support d0 = items (F0 + m g)) and the deck reactions grow by the saddles' weight.
 #[test]
 fn saddle_node_limits_and_balance_in_both_modes() {
-    use shipcargo_coupled::config::Mode;
+    use shipcargo_coupled::scenario::Mode;
     let dir = tempfile::tempdir().unwrap();
     let plain = base_with_s2(dir.path(), "");
     let rigid = base_with_s2(dir.path(), "mass = 0.0\nsupport_stiffness = 1e15");
@@ -165,8 +164,7 @@ fn saddle_node_limits_and_balance_in_both_modes() {
     for mode in [Mode::OneWay, Mode::TwoWay] {
         let run = |p: &Path| {
             CoupledModel::from_path_with(p, Some(mode), None)
-                .unwrap()
-                .run(0.6, 3.0)
+                .and_then(|m| shipcargo_coupled::run(&m, 0.6, 3.0))
                 .unwrap()
         };
         let (a, b, c) = (run(&plain), run(&rigid), run(&heavy));

@@ -17,9 +17,9 @@ fn main() {
     // solving it (static state, then Newton from it at the sea state)
     for mode in ["one-way", "two-way"] {
         let m_of = if mode == "one-way" {
-            shipcargo_coupled::config::Mode::OneWay
+            shipcargo_coupled::scenario::Mode::OneWay
         } else {
-            shipcargo_coupled::config::Mode::TwoWay
+            shipcargo_coupled::scenario::Mode::TwoWay
         };
         let m = shipcargo_coupled::CoupledModel::from_path_with(&base, Some(m_of), None).unwrap();
         let n = 20;
@@ -31,7 +31,7 @@ fn main() {
         let t = Instant::now();
         let mut iters = 0;
         for _ in 0..n {
-            let r = m.run(0.6, 3.0).unwrap();
+            let r = shipcargo_coupled::run(&m, 0.6, 3.0).unwrap();
             iters = r.newton.as_ref().map_or(0, |nw| nw.iterations);
         }
         let solve = t.elapsed().as_secs_f64() / n as f64;
