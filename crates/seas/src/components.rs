@@ -24,7 +24,7 @@
 
 use crate::error::SeaError;
 use crate::spectrum::Spectrum;
-use crate::table::read_columns;
+use crate::table::{increasing, non_negative, read_records};
 use num_complex::Complex64;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -106,6 +106,14 @@ pub const MAX_COMPONENTS: usize = 2_000_000;
 
 /// Relative tolerance on frequency differences when deciding whether a set is equally spaced.
 const SPACING_TOLERANCE: f64 = 1e-6;
+
+/// One row of a components CSV.
+#[derive(serde::Deserialize)]
+struct ComponentRow {
+    omega_rad_s: f64,
+    amplitude_m: f64,
+    phase_rad: f64,
+}
 
 impl Components {
     /// Validates and builds a component set (omega > 0 strictly increasing, a >= 0, all finite).
@@ -195,42 +203,28 @@ impl Components {
     /// Reads a components CSV with the columns `omega_rad_s, amplitude_m, phase_rad` (header row, other
     /// columns ignored, rows in increasing frequency).
     pub fn read_csv(path: &Path) -> Result<Self, SeaError> {
-        let shown = path.display().to_string();
-        let rows = read_columns(path, &["omega_rad_s", "amplitude_m", "phase_rad"])?;
+        let (shown, rows) = read_records(
+            path,
+            ["omega_rad_s", "amplitude_m", "phase_rad"],
+            |r: &ComponentRow| [r.omega_rad_s, r.amplitude_m, r.phase_rad],
+        )?;
         let mut omega = Vec::with_capacity(rows.len());
         let mut amplitude = Vec::with_capacity(rows.len());
         let mut phase = Vec::with_capacity(rows.len());
-        for row in &rows {
-            let (w, a, p) = (row.values[0], row.values[1], row.values[2]);
-            if w <= 0.0 {
+        for (line, r) in rows {
+            if r.omega_rad_s <= 0.0 {
                 return Err(SeaError::NotPositiveInFile {
                     path: shown,
-                    line: row.line,
+                    line,
                     column: "omega_rad_s",
-                    value: w,
+                    value: r.omega_rad_s,
                 });
             }
-            if a < 0.0 {
-                return Err(SeaError::Negative {
-                    path: shown,
-                    line: row.line,
-                    column: "amplitude_m",
-                    value: a,
-                });
-            }
-            if let Some(&previous) = omega.last() {
-                if w <= previous {
-                    return Err(SeaError::NotIncreasing {
-                        path: shown,
-                        line: row.line,
-                        value: w,
-                        previous,
-                    });
-                }
-            }
-            omega.push(w);
-            amplitude.push(a);
-            phase.push(p);
+            non_negative(&shown, line, "amplitude_m", r.amplitude_m)?;
+            increasing(&shown, line, r.omega_rad_s, omega.last())?;
+            omega.push(r.omega_rad_s);
+            amplitude.push(r.amplitude_m);
+            phase.push(r.phase_rad);
         }
         if omega.is_empty() {
             return Err(SeaError::TooFew {

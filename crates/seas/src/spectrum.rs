@@ -23,7 +23,7 @@
 //! over its linear pieces.
 
 use crate::error::SeaError;
-use crate::table::read_columns;
+use crate::table::{increasing, non_negative, read_records};
 use std::path::Path;
 
 /// Default JONSWAP peak enhancement factor: the mean value of the JONSWAP measurements (Hasselmann et al.
@@ -39,6 +39,13 @@ pub struct TabulatedSpectrum {
     density: Vec<f64>,
 }
 
+/// One row of a tabulated-spectrum CSV.
+#[derive(serde::Deserialize)]
+struct SpectrumRow {
+    omega_rad_s: f64,
+    s_m2_s: f64,
+}
+
 impl TabulatedSpectrum {
     /// Validates the table (at least two points, omega >= 0 strictly increasing, S >= 0, all finite).
     pub fn new(omega: Vec<f64>, density: Vec<f64>) -> Result<Self, SeaError> {
@@ -48,40 +55,17 @@ impl TabulatedSpectrum {
 
     /// Reads a CSV with the columns `omega_rad_s, s_m2_s` (header row; other columns ignored).
     pub fn read_csv(path: &Path) -> Result<Self, SeaError> {
-        let shown = path.display().to_string();
-        let rows = read_columns(path, &["omega_rad_s", "s_m2_s"])?;
+        let (shown, rows) = read_records(path, ["omega_rad_s", "s_m2_s"], |r: &SpectrumRow| {
+            [r.omega_rad_s, r.s_m2_s]
+        })?;
         let mut omega = Vec::with_capacity(rows.len());
         let mut density = Vec::with_capacity(rows.len());
-        for row in &rows {
-            let (w, s) = (row.values[0], row.values[1]);
-            if w < 0.0 {
-                return Err(SeaError::Negative {
-                    path: shown,
-                    line: row.line,
-                    column: "omega_rad_s",
-                    value: w,
-                });
-            }
-            if s < 0.0 {
-                return Err(SeaError::Negative {
-                    path: shown,
-                    line: row.line,
-                    column: "s_m2_s",
-                    value: s,
-                });
-            }
-            if let Some(&previous) = omega.last() {
-                if w <= previous {
-                    return Err(SeaError::NotIncreasing {
-                        path: shown,
-                        line: row.line,
-                        value: w,
-                        previous,
-                    });
-                }
-            }
-            omega.push(w);
-            density.push(s);
+        for (line, r) in rows {
+            non_negative(&shown, line, "omega_rad_s", r.omega_rad_s)?;
+            non_negative(&shown, line, "s_m2_s", r.s_m2_s)?;
+            increasing(&shown, line, r.omega_rad_s, omega.last())?;
+            omega.push(r.omega_rad_s);
+            density.push(r.s_m2_s);
         }
         if omega.len() < 2 {
             return Err(SeaError::TooFew {

@@ -1,78 +1,97 @@
-//! Reading numeric CSV columns by header name (the `csv` crate), with errors that name file, line and column.
+//! Reading the sea-state CSV files (tabulated spectra, components) with the project's table reader
+//! (`shipcargo-tabular`): fixed numeric columns by header name as serde records, errors that name file, line,
+//! column and value.
 
 use crate::error::SeaError;
+use serde::de::DeserializeOwned;
+use shipcargo_tabular::{Dialect, Table};
 use std::path::Path;
 
-/// One data row: its 1-based line number in the file and the requested columns' values, in request order.
-pub(crate) struct Row {
-    pub line: u64,
-    pub values: Vec<f64>,
-}
+/// RFC 4180 quoting, every row as wide as the header; headers and cells are trimmed, blank lines and lines
+/// starting with `#` are skipped, columns other than the record's are ignored.
+const DIALECT: Dialect = Dialect {
+    delimiters: b",",
+    quoting: true,
+    flexible: false,
+    lowercase_header: false,
+};
 
-/// Reads the named columns of a CSV file with a header row; other columns are ignored. Headers and cells are
-/// trimmed; blank lines and lines starting with `#` are skipped.
-pub(crate) fn read_columns(path: &Path, columns: &[&'static str]) -> Result<Vec<Row>, SeaError> {
+/// Reads the records `T` of `path`, whose fields are `columns`; `values` gives a record's numbers in the order
+/// of `columns` for the finiteness check. Returns the shown path and the records with their line numbers.
+pub(crate) fn read_records<T: DeserializeOwned, const N: usize>(
+    path: &Path,
+    columns: [&'static str; N],
+    values: impl Fn(&T) -> [f64; N],
+) -> Result<(String, Vec<(u64, T)>), SeaError> {
     let shown = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| SeaError::Io {
         path: shown.clone(),
         message: e.to_string(),
     })?;
-    parse_columns(&text, &shown, columns)
-}
-
-pub(crate) fn parse_columns(
-    text: &str,
-    shown: &str,
-    columns: &[&'static str],
-) -> Result<Vec<Row>, SeaError> {
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .flexible(false)
-        .from_reader(text.as_bytes());
-    let headers = reader
-        .headers()
-        .map_err(|e| SeaError::Csv {
-            path: shown.to_string(),
-            message: e.to_string(),
-        })?
-        .clone();
-    let mut index = Vec::with_capacity(columns.len());
-    for &column in columns {
-        let found = headers.iter().position(|h| h == column);
-        match found {
-            Some(i) => index.push(i),
-            None => {
-                return Err(SeaError::MissingColumn {
-                    path: shown.to_string(),
-                    column,
-                })
+    let table = Table::parse(&text, &DIALECT).map_err(|e| SeaError::Csv {
+        path: shown.clone(),
+        message: e.to_string(),
+    })?;
+    let header = table.header.as_ref();
+    for column in columns {
+        if header.and_then(|h| h.position(column)).is_none() {
+            return Err(SeaError::MissingColumn {
+                path: shown,
+                column,
+            });
+        }
+    }
+    let bad = |line: u64, column: &str, value: &str| SeaError::BadNumber {
+        path: shown.clone(),
+        line,
+        column: columns.into_iter().find(|c| *c == column).unwrap_or(""),
+        value: value.to_string(),
+    };
+    let mut records = Vec::with_capacity(table.rows.len());
+    for record in table.records::<T>() {
+        let (row, record) = record.map_err(|e| bad(e.line, &e.column, &e.value))?;
+        for (column, v) in columns.into_iter().zip(values(&record)) {
+            if !v.is_finite() {
+                return Err(bad(row.line, column, table.cell(row, column)));
             }
         }
+        records.push((row.line, record));
     }
-    let mut rows = Vec::new();
-    for record in reader.records() {
-        let record = record.map_err(|e| SeaError::Csv {
-            path: shown.to_string(),
-            message: e.to_string(),
-        })?;
-        let line = record.position().map_or(0, |p| p.line());
-        let mut values = Vec::with_capacity(columns.len());
-        for (&i, &column) in index.iter().zip(columns) {
-            let cell = record.get(i).unwrap_or("");
-            let value: f64 = cell
-                .parse()
-                .ok()
-                .filter(|v: &f64| v.is_finite())
-                .ok_or_else(|| SeaError::BadNumber {
-                    path: shown.to_string(),
-                    line,
-                    column,
-                    value: cell.to_string(),
-                })?;
-            values.push(value);
-        }
-        rows.push(Row { line, values });
+    Ok((shown, records))
+}
+
+/// `value` of `column` on `line` must be >= 0.
+pub(crate) fn non_negative(
+    path: &str,
+    line: u64,
+    column: &'static str,
+    value: f64,
+) -> Result<(), SeaError> {
+    if value < 0.0 {
+        return Err(SeaError::Negative {
+            path: path.to_string(),
+            line,
+            column,
+            value,
+        });
     }
-    Ok(rows)
+    Ok(())
+}
+
+/// The frequency `value` on `line` must exceed the previous row's.
+pub(crate) fn increasing(
+    path: &str,
+    line: u64,
+    value: f64,
+    previous: Option<&f64>,
+) -> Result<(), SeaError> {
+    match previous {
+        Some(&previous) if value <= previous => Err(SeaError::NotIncreasing {
+            path: path.to_string(),
+            line,
+            value,
+            previous,
+        }),
+        _ => Ok(()),
+    }
 }

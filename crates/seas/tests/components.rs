@@ -252,3 +252,32 @@ fn record_statistics_match_the_spectrum() {
     println!("upcrossings {count} vs {expected:.1}");
     assert!((count / expected - 1.0).abs() < 0.05);
 }
+
+#[test]
+fn csv_errors_name_the_line_after_comments_and_blank_lines() {
+    let dir = std::env::temp_dir().join(format!("seas-components-lines-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("c.csv");
+    std::fs::write(
+        &path,
+        "# waves\n\nomega_rad_s, amplitude_m, phase_rad, note\n# first row\n0.5, 0.1, 0, a\n\n0.6, NaN, 1, b\n",
+    )
+    .unwrap();
+    let err = Components::read_csv(&path).unwrap_err();
+    assert!(
+        matches!(&err, SeaError::BadNumber { column: "amplitude_m", line: 7, value, .. } if value == "NaN"),
+        "{err}"
+    );
+    std::fs::write(
+        &path,
+        "omega_rad_s,amplitude_m,phase_rad\n# sorted\n0.6,0.1,0\n\n0.5,0.1,0\n",
+    )
+    .unwrap();
+    let err = Components::read_csv(&path).unwrap_err();
+    assert!(
+        err.to_string()
+            .ends_with("line 5: omega_rad_s = 0.5 does not increase (previous 0.6)"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
