@@ -42,6 +42,7 @@
 //! than 1/k, so short waves on a coarse station table are integrated accurately.
 
 use num_complex::Complex64;
+use shipcargo_tabular::{finite, Dialect, NumberError, Table};
 use thiserror::Error;
 
 use crate::waves::WaterDepth;
@@ -76,6 +77,12 @@ pub enum PressureError {
         k: f64,
     },
 }
+
+/// Comma-separated, no quoting, case-insensitive column names.
+const STATION_DIALECT: Dialect = Dialect {
+    lowercase_header: true,
+    ..Dialect::PLAIN
+};
 
 /// A station table (data/reference-vessel/stations.csv format, docs/hydro-distributions.md): x forward from
 /// the database reference point, waterplane breadth and local draught, and optional structural columns.
@@ -195,48 +202,40 @@ impl StationTable {
             line,
             problem,
         };
-        let mut header: Option<(usize, Vec<String>)> = None;
-        let mut rows: Vec<(usize, Vec<f64>)> = Vec::new();
-        for (i, raw) in text.lines().enumerate() {
-            let line = raw.trim();
-            if line.is_empty() || line.starts_with('#') {
-                continue;
+        let table = Table::parse(text, &STATION_DIALECT).map_err(|e| perr(1, e.to_string()))?;
+        let h = table
+            .header
+            .as_ref()
+            .ok_or_else(|| perr(1, "no header line (x_m,breadth_m,draught_m,...)".into()))?;
+        let mut rows: Vec<(usize, Vec<f64>)> = Vec::with_capacity(table.rows.len());
+        for row in &table.rows {
+            let line = row.line as usize;
+            if row.len() != h.len() {
+                return Err(perr(
+                    line,
+                    format!("{} fields, the header has {}", row.len(), h.len()),
+                ));
             }
-            let fields: Vec<&str> = line.split(',').map(|s| s.trim()).collect();
-            match &header {
-                None => {
-                    header = Some((
-                        i + 1,
-                        fields.iter().map(|s| s.to_ascii_lowercase()).collect(),
-                    ))
-                }
-                Some((_, h)) => {
-                    if fields.len() != h.len() {
-                        return Err(perr(
-                            i + 1,
-                            format!("{} fields, the header has {}", fields.len(), h.len()),
-                        ));
-                    }
-                    let mut vals = Vec::with_capacity(fields.len());
-                    for (c, f) in fields.iter().enumerate() {
-                        let v: f64 = f.parse().map_err(|_| {
-                            perr(i + 1, format!("column '{}': '{}' is not a number", h[c], f))
-                        })?;
-                        if !v.is_finite() {
-                            return Err(perr(
-                                i + 1,
-                                format!("column '{}': value {} is not finite", h[c], f),
-                            ));
-                        }
-                        vals.push(v);
-                    }
-                    rows.push((i + 1, vals));
-                }
+            let mut vals = Vec::with_capacity(row.len());
+            for (name, f) in h.names().iter().zip(row.fields()) {
+                vals.push(finite(f).map_err(|e| {
+                    perr(
+                        line,
+                        match e {
+                            NumberError::NotANumber => {
+                                format!("column '{name}': '{f}' is not a number")
+                            }
+                            NumberError::NotFinite(_) => {
+                                format!("column '{name}': value {f} is not finite")
+                            }
+                        },
+                    )
+                })?);
             }
+            rows.push((line, vals));
         }
-        let (hline, h) =
-            header.ok_or_else(|| perr(1, "no header line (x_m,breadth_m,draught_m,...)".into()))?;
-        let col = |name: &str| h.iter().position(|c| c == name);
+        let hline = h.line as usize;
+        let col = |name: &str| h.position(name);
         let need = |name: &str| {
             col(name).ok_or_else(|| perr(hline, format!("required column '{name}' missing")))
         };

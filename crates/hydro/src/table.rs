@@ -27,6 +27,7 @@ use crate::database::{dof_index, HydroDatabase, Matrix6, Provenance, WaveRespons
 use crate::error::{HydroError, Result};
 use crate::text::{inconsistent, number, parse_err};
 use num_complex::Complex64;
+use shipcargo_tabular::{Dialect, Row, Table as CsvTable};
 use std::collections::{BTreeMap, BTreeSet};
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
@@ -117,62 +118,51 @@ pub enum Content {
     },
 }
 
-fn split_csv(line: &str) -> Vec<&str> {
-    line.split([',', ';', '\t']).map(|s| s.trim()).collect()
-}
+/// Separators `,`, `;` or tab (one line may mix them), no quoting, case-insensitive column names.
+const DIALECT: Dialect = Dialect {
+    delimiters: b",;\t",
+    quoting: false,
+    flexible: true,
+    lowercase_header: true,
+};
 
 /// omega (None = a limit), is-zero-limit, first line, matrix, (i, j) entries.
 type FrequencyBlock = (Option<f64>, bool, usize, Matrix6, BTreeSet<(usize, usize)>);
 
-/// Parses one CSV table (see the module docs). `file` names the source in messages.
-pub fn parse_table(text: &str, file: &str) -> Result<Table> {
-    let mut header: BTreeMap<String, (String, usize)> = BTreeMap::new();
-    let mut columns: Option<(Vec<String>, usize)> = None;
-    let mut data: Vec<(usize, Vec<&str>)> = vec![];
-    for (k, raw) in text.lines().enumerate() {
-        let line = k + 1;
-        let t = raw.trim();
-        if t.is_empty() {
-            continue;
-        }
-        if let Some(rest) = t.strip_prefix('#') {
-            if let Some((key, value)) = rest.split_once(':') {
+/// The `# key: value` lines above the column line: lower-case key -> (value, line).
+struct HeaderKeys(BTreeMap<String, (String, usize)>);
+
+impl HeaderKeys {
+    fn read(csv: &CsvTable, file: &str) -> Result<Self> {
+        let mut keys = BTreeMap::new();
+        for comment in csv.comments_before_header() {
+            let line = comment.line as usize;
+            if let Some((key, value)) = comment.text.split_once(':') {
                 // Text after two spaces and '(' is a comment in the examples: "lead   (lead: ...)".
                 let value = value.split("  (").next().unwrap_or("").trim().to_string();
                 let key = key.trim().to_ascii_lowercase();
-                if columns.is_none() && !key.contains(' ') {
-                    if header.contains_key(&key) {
+                if !key.contains(' ') {
+                    if keys.contains_key(&key) {
                         return Err(parse_err(
                             file,
                             line,
                             format!("header key '{key}' given twice"),
                         ));
                     }
-                    header.insert(key, (value, line));
+                    keys.insert(key, (value, line));
                 }
             }
-            continue;
         }
-        if columns.is_none() {
-            columns = Some((
-                split_csv(t)
-                    .iter()
-                    .map(|c| c.to_ascii_lowercase())
-                    .collect(),
-                line,
-            ));
-        } else {
-            data.push((line, split_csv(t)));
-        }
+        Ok(Self(keys))
     }
-    let get = |key: &str| header.get(key).map(|(v, l)| (v.as_str(), *l));
-    let (qtext, qline) = get("quantity").ok_or_else(|| {
-        inconsistent(file, "missing '# quantity: ...' header line (added_mass, damping, hydrostatic, mass, excitation, froude_krylov, diffraction, rao)".into())
-    })?;
-    let quantity = Quantity::parse(qtext)
-        .ok_or_else(|| parse_err(file, qline, format!("unknown quantity '{qtext}'")))?;
-    let header_number = |key: &str| -> Result<Option<f64>> {
-        match get(key) {
+
+    fn get(&self, key: &str) -> Option<(&str, usize)> {
+        self.0.get(key).map(|(v, l)| (v.as_str(), *l))
+    }
+
+    /// An optional positive number.
+    fn positive(&self, file: &str, key: &str) -> Result<Option<f64>> {
+        match self.get(key) {
             None => Ok(None),
             Some((v, l)) => {
                 let x = number(file, l, key, v)?;
@@ -182,67 +172,70 @@ pub fn parse_table(text: &str, file: &str) -> Result<Table> {
                 Ok(Some(x))
             }
         }
-    };
-    let rho = header_number("rho")?;
-    let g = header_number("g")?;
-    let depth = match get("depth") {
-        None => None,
-        Some((v, l)) => {
-            let lv = v.to_ascii_lowercase();
-            if lv == "inf" || lv == "infinite" || lv == "deep" {
-                Some(None)
-            } else {
-                let d = number(file, l, "depth", v)?;
-                if d <= 0.0 {
+    }
+
+    /// `Some(None)` = stated infinite.
+    fn depth(&self, file: &str) -> Result<Option<Option<f64>>> {
+        Ok(match self.get("depth") {
+            None => None,
+            Some((v, l)) => {
+                let lv = v.to_ascii_lowercase();
+                if lv == "inf" || lv == "infinite" || lv == "deep" {
+                    Some(None)
+                } else {
+                    let d = number(file, l, "depth", v)?;
+                    if d <= 0.0 {
+                        return Err(parse_err(
+                            file,
+                            l,
+                            format!("depth = {d} must be positive or 'infinite'"),
+                        ));
+                    }
+                    Some(Some(d))
+                }
+            }
+        })
+    }
+
+    fn reference_point(&self, file: &str) -> Result<Option<[f64; 3]>> {
+        Ok(match self.get("reference_point") {
+            None => None,
+            Some((v, l)) => {
+                let parts: Vec<&str> = v.split([' ', ',']).filter(|s| !s.is_empty()).collect();
+                if parts.len() != 3 {
                     return Err(parse_err(
                         file,
                         l,
-                        format!("depth = {d} must be positive or 'infinite'"),
+                        format!("reference_point needs 3 numbers, got '{v}'"),
                     ));
                 }
-                Some(Some(d))
+                let mut p = [0.0; 3];
+                for (k, s) in parts.iter().enumerate() {
+                    p[k] = number(file, l, "reference_point", s)?;
+                }
+                Some(p)
             }
-        }
-    };
-    let reference_point = match get("reference_point") {
-        None => None,
-        Some((v, l)) => {
-            let parts: Vec<&str> = v.split([' ', ',']).filter(|s| !s.is_empty()).collect();
-            if parts.len() != 3 {
-                return Err(parse_err(
-                    file,
-                    l,
-                    format!("reference_point needs 3 numbers, got '{v}'"),
-                ));
-            }
-            let mut p = [0.0; 3];
-            for (k, s) in parts.iter().enumerate() {
-                p[k] = number(file, l, "reference_point", s)?;
-            }
-            Some(p)
-        }
-    };
-    let (cols, col_line) =
-        columns.ok_or_else(|| inconsistent(file, "no column header line".into()))?;
-    if data.is_empty() {
-        return Err(inconsistent(file, "no data rows".into()));
+        })
     }
-    for (line, row) in &data {
-        if row.len() != cols.len() {
-            return Err(parse_err(
-                file,
-                *line,
-                format!(
-                    "expected {} columns ({}), found {}",
-                    cols.len(),
-                    cols.join(","),
-                    row.len()
-                ),
-            ));
-        }
-    }
-    let freq_column = |name: &str, line: usize| -> Result<FrequencyColumn> {
-        let declared = get("frequency").map(|(v, _)| v.to_ascii_lowercase());
+}
+
+/// What the content readers share: the file, its header keys, its columns and its rows.
+struct Body<'a> {
+    file: &'a str,
+    keys: &'a HeaderKeys,
+    quantity: Quantity,
+    cols: &'a [String],
+    col_line: usize,
+    rows: &'a [Row],
+}
+
+impl Body<'_> {
+    fn freq_column(&self) -> Result<FrequencyColumn> {
+        let (file, name, line) = (self.file, self.cols[0].as_str(), self.col_line);
+        let declared = self
+            .keys
+            .get("frequency")
+            .map(|(v, _)| v.to_ascii_lowercase());
         let from_col = match name {
             "omega" => FrequencyColumn::Omega,
             "period" => FrequencyColumn::Period,
@@ -271,339 +264,412 @@ pub fn parse_table(text: &str, file: &str) -> Result<Table> {
             }
         }
         Ok(from_col)
-    };
-    // Frequency value -> omega (finite), or the limit markers 0 / inf (added mass only).
-    let to_omega =
-        |fc: FrequencyColumn, line: usize, text: &str, allow_limits: bool| -> Result<Option<f64>> {
-            let lt = text.to_ascii_lowercase();
-            let is_inf = lt == "inf" || lt == "infinity";
-            let v = if is_inf {
-                f64::INFINITY
-            } else {
-                number(file, line, "frequency", text)?
-            };
-            let omega = match fc {
-                FrequencyColumn::Omega => v,
-                FrequencyColumn::Hertz => 2.0 * PI * v,
-                FrequencyColumn::Period => {
-                    if v == 0.0 {
-                        f64::INFINITY
-                    } else if is_inf {
-                        0.0
-                    } else {
-                        2.0 * PI / v
-                    }
+    }
+
+    /// Frequency value -> omega (finite), or the limit markers 0 / inf (added mass only).
+    fn to_omega(
+        &self,
+        fc: FrequencyColumn,
+        line: usize,
+        text: &str,
+        allow_limits: bool,
+    ) -> Result<Option<f64>> {
+        let file = self.file;
+        let lt = text.to_ascii_lowercase();
+        let is_inf = lt == "inf" || lt == "infinity";
+        let v = if is_inf {
+            f64::INFINITY
+        } else {
+            number(file, line, "frequency", text)?
+        };
+        let omega = match fc {
+            FrequencyColumn::Omega => v,
+            FrequencyColumn::Hertz => 2.0 * PI * v,
+            FrequencyColumn::Period => {
+                if v == 0.0 {
+                    f64::INFINITY
+                } else if is_inf {
+                    0.0
+                } else {
+                    2.0 * PI / v
                 }
-            };
-            if omega < 0.0 {
-                return Err(parse_err(file, line, format!("negative frequency {text}")));
             }
-            if omega == 0.0 || omega.is_infinite() {
-                if allow_limits {
-                    return Ok(None);
-                }
-                return Err(parse_err(
-                    file,
-                    line,
-                    format!(
+        };
+        if omega < 0.0 {
+            return Err(parse_err(file, line, format!("negative frequency {text}")));
+        }
+        if omega == 0.0 || omega.is_infinite() {
+            if allow_limits {
+                return Ok(None);
+            }
+            return Err(parse_err(
+                file,
+                line,
+                format!(
                     "frequency {text} is a zero/infinite limit, allowed only in added_mass tables"
                 ),
-                ));
-            }
-            Ok(Some(omega))
-        };
-    let dof = |line: usize, text: &str, what: &str| -> Result<usize> {
+            ));
+        }
+        Ok(Some(omega))
+    }
+
+    fn dof(&self, line: usize, text: &str, what: &str) -> Result<usize> {
         dof_index(text).ok_or_else(|| {
             parse_err(
-                file,
+                self.file,
                 line,
                 format!("{what}: '{text}' is not a DOF (surge..yaw or 1..6)"),
             )
         })
-    };
-    let expect_cols = |want: &[&str]| -> Result<()> {
-        let got: Vec<&str> = cols.iter().map(|s| s.as_str()).collect();
+    }
+
+    fn expect_cols(&self, want: &[&str]) -> Result<()> {
+        let got: Vec<&str> = self.cols.iter().map(|s| s.as_str()).collect();
         if got[..] != want[..] {
             return Err(parse_err(
-                file,
-                col_line,
+                self.file,
+                self.col_line,
                 format!(
                     "{} table needs columns '{}', found '{}'",
-                    quantity.name(),
+                    self.quantity.name(),
                     want.join(","),
                     got.join(",")
                 ),
             ));
         }
         Ok(())
-    };
-    let content = match quantity {
-        Quantity::Hydrostatic | Quantity::Mass => {
-            expect_cols(&["i", "j", "value"])?;
-            let mut m = [[0.0; 6]; 6];
-            let mut seen = BTreeSet::new();
-            for (line, row) in &data {
-                let i = dof(*line, row[0], "i")?;
-                let j = dof(*line, row[1], "j")?;
-                if !seen.insert((i, j)) {
-                    return Err(parse_err(
-                        file,
-                        *line,
-                        format!("({}, {}) given twice", DOF_NAMES[i], DOF_NAMES[j]),
-                    ));
-                }
-                m[i][j] = number(file, *line, "value", row[2])?;
-            }
-            Content::Constant(m)
-        }
-        Quantity::AddedMass | Quantity::Damping => {
-            let fc = freq_column(&cols[0], col_line)?;
-            expect_cols(&[cols[0].as_str(), "i", "j", "value"])?;
-            let mut per: Vec<FrequencyBlock> = vec![];
-            let mut dofs = [false; 6];
-            for (line, row) in &data {
-                let lt = row[0].to_ascii_lowercase();
-                let w = to_omega(fc, *line, row[0], quantity == Quantity::AddedMass)?;
-                // Limits: which one? omega 0 (or period inf) vs omega inf (or period 0).
-                let zero_limit = w.is_none()
-                    && match fc {
-                        FrequencyColumn::Period => lt == "inf" || lt == "infinity",
-                        _ => lt != "inf" && lt != "infinity",
-                    };
-                let i = dof(*line, row[1], "i")?;
-                let j = dof(*line, row[2], "j")?;
-                let v = number(file, *line, "value", row[3])?;
-                let pos = per.iter().position(|(pw, pz, ..)| match (pw, w) {
-                    (Some(a), Some(b)) => (a - b).abs() <= 1e-9 * a.abs(),
-                    (None, None) => *pz == zero_limit,
-                    _ => false,
-                });
-                let k = match pos {
-                    Some(k) => k,
-                    None => {
-                        per.push((w, zero_limit, *line, [[0.0; 6]; 6], BTreeSet::new()));
-                        per.len() - 1
-                    }
-                };
-                if !per[k].4.insert((i, j)) {
-                    return Err(parse_err(
-                        file,
-                        *line,
-                        format!(
-                            "({}, {}) given twice for frequency {}",
-                            DOF_NAMES[i], DOF_NAMES[j], row[0]
-                        ),
-                    ));
-                }
-                per[k].3[i][j] = v;
-                dofs[i] = true;
-                dofs[j] = true;
-            }
-            let mut zero = None;
-            let mut infinite = None;
-            let mut regular = vec![];
-            for (w, z, line, m, pairs) in per {
-                match w {
-                    Some(w) => regular.push((w, line, m, pairs)),
-                    None if z => zero = Some(m),
-                    None => infinite = Some(m),
-                }
-            }
-            if regular.is_empty() {
-                return Err(inconsistent(file, "no finite, non-zero frequency".into()));
-            }
-            check_monotonic_rows(
-                file,
-                &regular.iter().map(|r| (r.0, r.1)).collect::<Vec<_>>(),
-            )?;
-            let reference = regular[0].3.clone();
-            for (w, line, _, pairs) in &regular {
-                if let Some(p) = reference.symmetric_difference(pairs).next() {
-                    return Err(inconsistent(
-                        file,
-                        format!(
-                            "frequency {w:.6} rad/s (first row at line {line}) does not have the same (i, j) entries as \
-                             the first frequency: ({}, {}) differs (missing DOF or frequency rows)",
-                            DOF_NAMES[p.0], DOF_NAMES[p.1]
-                        ),
-                    ));
-                }
-            }
-            regular.sort_by(|a, b| a.0.total_cmp(&b.0));
-            Content::Frequency {
-                omega: regular.iter().map(|r| r.0).collect(),
-                matrices: regular.iter().map(|r| r.2).collect(),
-                dofs,
-                zero,
-                infinite,
-            }
-        }
-        Quantity::Excitation | Quantity::FroudeKrylov | Quantity::Diffraction | Quantity::Rao => {
-            let fc = freq_column(&cols[0], col_line)?;
-            let polar = cols.len() == 5 && cols[3] == "amplitude" && cols[4] == "phase";
-            let cartesian = cols.len() == 5 && cols[3] == "re" && cols[4] == "im";
-            if !(polar || cartesian) || cols[1] != "heading" || cols[2] != "dof" {
+    }
+
+    /// `hydrostatic`, `mass`: `i,j,value`.
+    fn constant(&self) -> Result<Content> {
+        let file = self.file;
+        self.expect_cols(&["i", "j", "value"])?;
+        let mut m = [[0.0; 6]; 6];
+        let mut seen = BTreeSet::new();
+        for row in self.rows {
+            let line = row.line as usize;
+            let i = self.dof(line, row.get(0), "i")?;
+            let j = self.dof(line, row.get(1), "j")?;
+            if !seen.insert((i, j)) {
                 return Err(parse_err(
                     file,
-                    col_line,
+                    line,
+                    format!("({}, {}) given twice", DOF_NAMES[i], DOF_NAMES[j]),
+                ));
+            }
+            m[i][j] = number(file, line, "value", row.get(2))?;
+        }
+        Ok(Content::Constant(m))
+    }
+
+    /// `added_mass`, `damping`: `<freq>,i,j,value`.
+    fn frequency(&self) -> Result<Content> {
+        let (file, quantity) = (self.file, self.quantity);
+        let fc = self.freq_column()?;
+        self.expect_cols(&[self.cols[0].as_str(), "i", "j", "value"])?;
+        let mut per: Vec<FrequencyBlock> = vec![];
+        let mut dofs = [false; 6];
+        for row in self.rows {
+            let line = row.line as usize;
+            let lt = row.get(0).to_ascii_lowercase();
+            let w = self.to_omega(fc, line, row.get(0), quantity == Quantity::AddedMass)?;
+            // Limits: which one? omega 0 (or period inf) vs omega inf (or period 0).
+            let zero_limit = w.is_none()
+                && match fc {
+                    FrequencyColumn::Period => lt == "inf" || lt == "infinity",
+                    _ => lt != "inf" && lt != "infinity",
+                };
+            let i = self.dof(line, row.get(1), "i")?;
+            let j = self.dof(line, row.get(2), "j")?;
+            let v = number(file, line, "value", row.get(3))?;
+            let pos = per.iter().position(|(pw, pz, ..)| match (pw, w) {
+                (Some(a), Some(b)) => (a - b).abs() <= 1e-9 * a.abs(),
+                (None, None) => *pz == zero_limit,
+                _ => false,
+            });
+            let k = match pos {
+                Some(k) => k,
+                None => {
+                    per.push((w, zero_limit, line, [[0.0; 6]; 6], BTreeSet::new()));
+                    per.len() - 1
+                }
+            };
+            if !per[k].4.insert((i, j)) {
+                return Err(parse_err(
+                    file,
+                    line,
                     format!(
-                        "{} table needs columns '<freq>,heading,dof,amplitude,phase' or '<freq>,heading,dof,re,im', \
-                         found '{}'",
-                        quantity.name(),
-                        cols.join(",")
+                        "({}, {}) given twice for frequency {}",
+                        DOF_NAMES[i],
+                        DOF_NAMES[j],
+                        row.get(0)
                     ),
                 ));
             }
-            let angle_unit = match get("phase_unit").map(|(v, l)| (v.to_ascii_lowercase(), l)) {
-                None => {
+            per[k].3[i][j] = v;
+            dofs[i] = true;
+            dofs[j] = true;
+        }
+        let mut zero = None;
+        let mut infinite = None;
+        let mut regular = vec![];
+        for (w, z, line, m, pairs) in per {
+            match w {
+                Some(w) => regular.push((w, line, m, pairs)),
+                None if z => zero = Some(m),
+                None => infinite = Some(m),
+            }
+        }
+        if regular.is_empty() {
+            return Err(inconsistent(file, "no finite, non-zero frequency".into()));
+        }
+        check_monotonic_rows(
+            file,
+            &regular.iter().map(|r| (r.0, r.1)).collect::<Vec<_>>(),
+        )?;
+        let reference = regular[0].3.clone();
+        for (w, line, _, pairs) in &regular {
+            if let Some(p) = reference.symmetric_difference(pairs).next() {
+                return Err(inconsistent(
+                    file,
+                    format!(
+                        "frequency {w:.6} rad/s (first row at line {line}) does not have the same (i, j) entries as \
+                         the first frequency: ({}, {}) differs (missing DOF or frequency rows)",
+                        DOF_NAMES[p.0], DOF_NAMES[p.1]
+                    ),
+                ));
+            }
+        }
+        regular.sort_by(|a, b| a.0.total_cmp(&b.0));
+        Ok(Content::Frequency {
+            omega: regular.iter().map(|r| r.0).collect(),
+            matrices: regular.iter().map(|r| r.2).collect(),
+            dofs,
+            zero,
+            infinite,
+        })
+    }
+
+    /// `excitation`, `froude_krylov`, `diffraction`, `rao`: `<freq>,heading,dof,amplitude,phase` or
+    /// `<freq>,heading,dof,re,im`.
+    fn wave(&self) -> Result<Content> {
+        let (file, quantity, cols) = (self.file, self.quantity, self.cols);
+        let get = |key: &str| self.keys.get(key);
+        let fc = self.freq_column()?;
+        let polar = cols.len() == 5 && cols[3] == "amplitude" && cols[4] == "phase";
+        let cartesian = cols.len() == 5 && cols[3] == "re" && cols[4] == "im";
+        if !(polar || cartesian) || cols[1] != "heading" || cols[2] != "dof" {
+            return Err(parse_err(
+                file,
+                self.col_line,
+                format!(
+                    "{} table needs columns '<freq>,heading,dof,amplitude,phase' or '<freq>,heading,dof,re,im', \
+                     found '{}'",
+                    quantity.name(),
+                    cols.join(",")
+                ),
+            ));
+        }
+        let angle_unit = match get("phase_unit").map(|(v, l)| (v.to_ascii_lowercase(), l)) {
+            None => {
+                return Err(inconsistent(
+                    file,
+                    "missing '# phase_unit: deg|rad' (also used for headings)".into(),
+                ))
+            }
+            Some((u, _)) if u == "deg" || u == "degree" || u == "degrees" => PI / 180.0,
+            Some((u, _)) if u == "rad" || u == "radian" || u == "radians" => 1.0,
+            Some((u, l)) => {
+                return Err(parse_err(
+                    file,
+                    l,
+                    format!("phase_unit '{u}' must be deg or rad"),
+                ))
+            }
+        };
+        let (phase_conv, time_conv) = if polar {
+            let (v, l) = get("phase_convention").ok_or_else(|| {
+                inconsistent(
+                    file,
+                    "missing '# phase_convention: lead|lag' for amplitude/phase columns".into(),
+                )
+            })?;
+            let c = PhaseConvention::parse(v).ok_or_else(|| {
+                parse_err(
+                    file,
+                    l,
+                    format!("phase_convention '{v}' must be lead or lag"),
+                )
+            })?;
+            (Some(c), None)
+        } else {
+            let (v, l) = get("time_convention").ok_or_else(|| {
+                inconsistent(
+                    file,
+                    "missing '# time_convention: exp(+iwt)|exp(-iwt)' for re/im columns".into(),
+                )
+            })?;
+            let c = TimeConvention::parse(v).ok_or_else(|| {
+                parse_err(
+                    file,
+                    l,
+                    format!("time_convention '{v}' must be exp(+iwt) or exp(-iwt)"),
+                )
+            })?;
+            (None, Some(c))
+        };
+        // heading bits -> omega bits -> dof -> value
+        let mut cells: BTreeMap<u64, BTreeMap<u64, BTreeMap<usize, Complex64>>> = BTreeMap::new();
+        // Per heading, the distinct frequencies in file order (for the monotonic check).
+        let mut runs: BTreeMap<u64, Vec<(f64, usize)>> = BTreeMap::new();
+        let mut dofs = [false; 6];
+        for row in self.rows {
+            let line = row.line as usize;
+            let w = self
+                .to_omega(fc, line, row.get(0), false)?
+                .expect("limits rejected");
+            let h = number(file, line, "heading", row.get(1))? * angle_unit;
+            let h = if h == 0.0 { 0.0 } else { h };
+            let run = runs.entry(h.to_bits()).or_default();
+            if run.last().map(|f| f.0) != Some(w) {
+                run.push((w, line));
+            }
+            let d = self.dof(line, row.get(2), "dof")?;
+            let a = number(file, line, cols[3].as_str(), row.get(3))?;
+            let b = number(file, line, cols[4].as_str(), row.get(4))?;
+            let value = match (phase_conv, time_conv) {
+                (Some(pc), _) => {
+                    if a < 0.0 {
+                        return Err(parse_err(file, line, format!("amplitude {a} is negative")));
+                    }
+                    from_amplitude_phase(a, b * angle_unit, pc)
+                }
+                (_, Some(tc)) => to_project(Complex64::new(a, b), tc),
+                _ => unreachable!(),
+            };
+            let slot = cells
+                .entry(h.to_bits())
+                .or_default()
+                .entry(w.to_bits())
+                .or_default();
+            if slot.insert(d, value).is_some() {
+                return Err(parse_err(
+                    file,
+                    line,
+                    format!(
+                        "{} at heading {} and frequency {} given twice",
+                        DOF_NAMES[d],
+                        row.get(1),
+                        row.get(0)
+                    ),
+                ));
+            }
+            dofs[d] = true;
+        }
+        for run in runs.values() {
+            check_monotonic_rows(file, run)?;
+        }
+        let mut headings: Vec<f64> = cells.keys().map(|k| f64::from_bits(*k)).collect();
+        headings.sort_by(|a, b| a.total_cmp(b));
+        let mut omegas: Vec<f64> = cells
+            .values()
+            .flat_map(|m| m.keys().copied())
+            .collect::<BTreeSet<u64>>()
+            .into_iter()
+            .map(f64::from_bits)
+            .collect();
+        omegas.sort_by(|a, b| a.total_cmp(b));
+        omegas.dedup();
+        let mut values = vec![];
+        for h in &headings {
+            let per_w = &cells[&h.to_bits()];
+            let mut row = vec![];
+            for w in &omegas {
+                let Some(cell) = per_w.get(&w.to_bits()) else {
                     return Err(inconsistent(
                         file,
-                        "missing '# phase_unit: deg|rad' (also used for headings)".into(),
-                    ))
-                }
-                Some((u, _)) if u == "deg" || u == "degree" || u == "degrees" => PI / 180.0,
-                Some((u, _)) if u == "rad" || u == "radian" || u == "radians" => 1.0,
-                Some((u, l)) => {
-                    return Err(parse_err(
-                        file,
-                        l,
-                        format!("phase_unit '{u}' must be deg or rad"),
-                    ))
-                }
-            };
-            let (phase_conv, time_conv) = if polar {
-                let (v, l) = get("phase_convention").ok_or_else(|| {
-                    inconsistent(
-                        file,
-                        "missing '# phase_convention: lead|lag' for amplitude/phase columns".into(),
-                    )
-                })?;
-                let c = PhaseConvention::parse(v).ok_or_else(|| {
-                    parse_err(
-                        file,
-                        l,
-                        format!("phase_convention '{v}' must be lead or lag"),
-                    )
-                })?;
-                (Some(c), None)
-            } else {
-                let (v, l) = get("time_convention").ok_or_else(|| {
-                    inconsistent(
-                        file,
-                        "missing '# time_convention: exp(+iwt)|exp(-iwt)' for re/im columns".into(),
-                    )
-                })?;
-                let c = TimeConvention::parse(v).ok_or_else(|| {
-                    parse_err(
-                        file,
-                        l,
-                        format!("time_convention '{v}' must be exp(+iwt) or exp(-iwt)"),
-                    )
-                })?;
-                (None, Some(c))
-            };
-            // heading bits -> omega bits -> dof -> value
-            let mut cells: BTreeMap<u64, BTreeMap<u64, BTreeMap<usize, Complex64>>> =
-                BTreeMap::new();
-            // Per heading, the distinct frequencies in file order (for the monotonic check).
-            let mut runs: BTreeMap<u64, Vec<(f64, usize)>> = BTreeMap::new();
-            let mut dofs = [false; 6];
-            for (line, row) in &data {
-                let w = to_omega(fc, *line, row[0], false)?.expect("limits rejected");
-                let h = number(file, *line, "heading", row[1])? * angle_unit;
-                let h = if h == 0.0 { 0.0 } else { h };
-                let run = runs.entry(h.to_bits()).or_default();
-                if run.last().map(|f| f.0) != Some(w) {
-                    run.push((w, *line));
-                }
-                let d = dof(*line, row[2], "dof")?;
-                let a = number(file, *line, cols[3].as_str(), row[3])?;
-                let b = number(file, *line, cols[4].as_str(), row[4])?;
-                let value = match (phase_conv, time_conv) {
-                    (Some(pc), _) => {
-                        if a < 0.0 {
-                            return Err(parse_err(
-                                file,
-                                *line,
-                                format!("amplitude {a} is negative"),
-                            ));
-                        }
-                        from_amplitude_phase(a, b * angle_unit, pc)
-                    }
-                    (_, Some(tc)) => to_project(Complex64::new(a, b), tc),
-                    _ => unreachable!(),
-                };
-                let slot = cells
-                    .entry(h.to_bits())
-                    .or_default()
-                    .entry(w.to_bits())
-                    .or_default();
-                if slot.insert(d, value).is_some() {
-                    return Err(parse_err(
-                        file,
-                        *line,
                         format!(
-                            "{} at heading {} and frequency {} given twice",
-                            DOF_NAMES[d], row[1], row[0]
+                            "heading {} has no rows for omega {w:.6} rad/s (missing frequency)",
+                            h / angle_unit
                         ),
                     ));
-                }
-                dofs[d] = true;
-            }
-            for run in runs.values() {
-                check_monotonic_rows(file, run)?;
-            }
-            let mut headings: Vec<f64> = cells.keys().map(|k| f64::from_bits(*k)).collect();
-            headings.sort_by(|a, b| a.total_cmp(b));
-            let mut omegas: Vec<f64> = cells
-                .values()
-                .flat_map(|m| m.keys().copied())
-                .collect::<BTreeSet<u64>>()
-                .into_iter()
-                .map(f64::from_bits)
-                .collect();
-            omegas.sort_by(|a, b| a.total_cmp(b));
-            omegas.dedup();
-            let mut values = vec![];
-            for h in &headings {
-                let per_w = &cells[&h.to_bits()];
-                let mut row = vec![];
-                for w in &omegas {
-                    let Some(cell) = per_w.get(&w.to_bits()) else {
-                        return Err(inconsistent(
-                            file,
-                            format!(
-                                "heading {} has no rows for omega {w:.6} rad/s (missing frequency)",
-                                h / angle_unit
+                };
+                let mut v = [Complex64::new(0.0, 0.0); 6];
+                for d in 0..6 {
+                    match cell.get(&d) {
+                        Some(c) => v[d] = *c,
+                        None if dofs[d] => {
+                            return Err(inconsistent(
+                                file,
+                                format!(
+                                "heading {}, omega {w:.6} rad/s lacks DOF {} that other rows have",
+                                h / angle_unit,
+                                DOF_NAMES[d]
                             ),
-                        ));
-                    };
-                    let mut v = [Complex64::new(0.0, 0.0); 6];
-                    for d in 0..6 {
-                        match cell.get(&d) {
-                            Some(c) => v[d] = *c,
-                            None if dofs[d] => {
-                                return Err(inconsistent(
-                                    file,
-                                    format!(
-                                        "heading {}, omega {w:.6} rad/s lacks DOF {} that other rows have",
-                                        h / angle_unit,
-                                        DOF_NAMES[d]
-                                    ),
-                                ))
-                            }
-                            None => {}
+                            ))
                         }
+                        None => {}
                     }
-                    row.push(v);
                 }
-                values.push(row);
+                row.push(v);
             }
-            Content::Wave {
-                omega: omegas,
-                heading: headings,
-                response: WaveResponse { dofs, values },
-            }
+            values.push(row);
+        }
+        Ok(Content::Wave {
+            omega: omegas,
+            heading: headings,
+            response: WaveResponse { dofs, values },
+        })
+    }
+}
+
+/// Parses one CSV table (see the module docs). `file` names the source in messages.
+pub fn parse_table(text: &str, file: &str) -> Result<Table> {
+    let csv = CsvTable::parse(text, &DIALECT).map_err(|e| inconsistent(file, e.to_string()))?;
+    let keys = HeaderKeys::read(&csv, file)?;
+    let (qtext, qline) = keys.get("quantity").ok_or_else(|| {
+        inconsistent(file, "missing '# quantity: ...' header line (added_mass, damping, hydrostatic, mass, excitation, froude_krylov, diffraction, rao)".into())
+    })?;
+    let quantity = Quantity::parse(qtext)
+        .ok_or_else(|| parse_err(file, qline, format!("unknown quantity '{qtext}'")))?;
+    let rho = keys.positive(file, "rho")?;
+    let g = keys.positive(file, "g")?;
+    let depth = keys.depth(file)?;
+    let reference_point = keys.reference_point(file)?;
+    let header = csv
+        .header
+        .as_ref()
+        .ok_or_else(|| inconsistent(file, "no column header line".into()))?;
+    if csv.rows.is_empty() {
+        return Err(inconsistent(file, "no data rows".into()));
+    }
+    for row in &csv.rows {
+        if row.len() != header.len() {
+            return Err(parse_err(
+                file,
+                row.line as usize,
+                format!(
+                    "expected {} columns ({}), found {}",
+                    header.len(),
+                    header.join(","),
+                    row.len()
+                ),
+            ));
+        }
+    }
+    let body = Body {
+        file,
+        keys: &keys,
+        quantity,
+        cols: header.names(),
+        col_line: header.line as usize,
+        rows: &csv.rows,
+    };
+    let content = match quantity {
+        Quantity::Hydrostatic | Quantity::Mass => body.constant()?,
+        Quantity::AddedMass | Quantity::Damping => body.frequency()?,
+        Quantity::Excitation | Quantity::FroudeKrylov | Quantity::Diffraction | Quantity::Rao => {
+            body.wave()?
         }
     };
     Ok(Table {
@@ -613,7 +679,7 @@ pub fn parse_table(text: &str, file: &str) -> Result<Table> {
         g,
         depth,
         reference_point,
-        source: get("source").map(|(v, _)| v.to_string()),
+        source: keys.get("source").map(|(v, _)| v.to_string()),
         content,
     })
 }

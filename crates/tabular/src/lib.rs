@@ -19,7 +19,7 @@ use serde::de::DeserializeOwned;
 /// How a family of files is written.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Dialect {
-    /// Field separators; one line may mix them.
+    /// Field separators; one line may mix them. Lines are trimmed before they are split.
     pub delimiters: &'static [u8],
     /// `"` quotes a field (RFC 4180); otherwise it is an ordinary character.
     pub quoting: bool,
@@ -154,18 +154,31 @@ impl Table {
             })
             .collect();
         // The csv crate takes one delimiter: the others are mapped onto it byte for byte, so byte offsets and
-        // line numbers stay those of `text`.
+        // line numbers stay those of `text`. A line is trimmed before it is split: a separator in the white
+        // space around it (a tab) becomes a space, not an empty field.
         let (first, others) = dialect
             .delimiters
             .split_first()
             .expect("a dialect has at least one delimiter");
-        let bytes: std::borrow::Cow<[u8]> = if others.is_empty() {
+        let bytes: std::borrow::Cow<[u8]> = if others.is_empty() && !first.is_ascii_whitespace() {
             text.as_bytes().into()
         } else {
-            text.bytes()
-                .map(|b| if others.contains(&b) { *first } else { b })
-                .collect::<Vec<u8>>()
-                .into()
+            let mut out = Vec::with_capacity(text.len());
+            for line in text.split_inclusive('\n') {
+                let body = line.trim_start();
+                let lead = line.len() - body.len();
+                let body_len = body.trim_end().len();
+                for (k, &b) in line.as_bytes().iter().enumerate() {
+                    let inside = k >= lead && k < lead + body_len;
+                    out.push(match b {
+                        b'\n' | b'\r' => b,
+                        _ if !inside && dialect.delimiters.contains(&b) => b' ',
+                        _ if inside && others.contains(&b) => *first,
+                        _ => b,
+                    });
+                }
+            }
+            out.into()
         };
         let mut reader = csv::ReaderBuilder::new()
             .has_headers(false)
@@ -318,7 +331,7 @@ mod tests {
     #[test]
     fn comments_blank_lines_and_line_numbers() {
         let text =
-            "# quantity: mass\n\n  # indented; comment\nI;J,Value\n\n1,1\t5\r\n   \n2,\"2\",x,\n";
+            "# quantity: mass\n\n  # indented; comment\nI;J,Value\n\n1,1\t5\r\n   \n2,\"2\",x,\n\t3;3\t3 \t\n";
         let t = Table::parse(text, &HYDRO).unwrap();
         assert_eq!(
             t.comments,
@@ -338,7 +351,7 @@ mod tests {
             (h.line, h.names()),
             (4, &["i", "j", "value"].map(String::from)[..])
         );
-        assert_eq!(t.rows.len(), 2);
+        assert_eq!(t.rows.len(), 3);
         assert_eq!(t.rows[0].line, 6);
         assert_eq!(t.rows[0].fields().collect::<Vec<_>>(), ["1", "1", "5"]);
         assert_eq!(t.rows[1].line, 8);
@@ -346,6 +359,8 @@ mod tests {
             t.rows[1].fields().collect::<Vec<_>>(),
             ["2", "\"2\"", "x", ""]
         );
+        // A tab around a line is white space, not an empty field.
+        assert_eq!(t.rows[2].fields().collect::<Vec<_>>(), ["3", "3", "3"]);
         assert_eq!(t.comments_before_header().count(), 2);
     }
 
