@@ -5,6 +5,7 @@
 use crate::distribution::Distribution;
 use crate::error::{Result, VesselError};
 use num_complex::Complex64 as C64;
+use shipcargo_tabular::{finite, Dialect, NumberError, Table as CsvTable};
 
 /// Where the values of one frequency sit along the hull.
 #[derive(Debug, Clone, PartialEq)]
@@ -119,93 +120,93 @@ impl SectionTable {
     /// Parses the CSV text; `source` names it in errors (`file line N: ...`).
     pub fn from_csv_str(text: &str, source: &str) -> Result<Self> {
         let at = |line: usize, m: String| VesselError::input(format!("{source} line {line}"), m);
+        let csv = CsvTable::parse(text, &Dialect::PLAIN)
+            .map_err(|e| VesselError::input(source, e.to_string()))?;
+        // '# convention:' comments anywhere in the file, the last one wins; an unknown one is reported in
+        // file order with the header and row errors (`earlier`).
         let mut convention: Option<bool> = None; // Some(true): exp(+iwt)
-        let mut header: Option<(usize, Vec<String>)> = None;
+        let mut bad_convention: Option<(usize, String)> = None;
+        for c in &csv.comments {
+            if let Some(v) = c.text.trim().strip_prefix("convention:") {
+                let v: String = v.chars().filter(|c| !c.is_whitespace()).collect();
+                convention = Some(match v.as_str() {
+                    "exp(+iwt)" | "exp(iwt)" => true,
+                    "exp(-iwt)" => false,
+                    other => {
+                        let m = format!("convention '{other}': expected exp(+iwt) or exp(-iwt)");
+                        bad_convention = Some((c.line as usize, m));
+                        break;
+                    }
+                });
+            }
+        }
+        let earlier = |line: u64| match &bad_convention {
+            Some((l, m)) if (*l as u64) < line => Err(at(*l, m.clone())),
+            _ => Ok(()),
+        };
         let mut rows = Vec::new();
         let mut cols: Option<Columns> = None;
-        for (n, raw) in text.lines().enumerate() {
-            let line = n + 1;
-            let l = raw.trim();
-            if l.is_empty() {
-                continue;
-            }
-            if let Some(c) = l.strip_prefix('#') {
-                let c = c.trim();
-                if let Some(v) = c.strip_prefix("convention:") {
-                    let v: String = v.chars().filter(|c| !c.is_whitespace()).collect();
-                    convention = Some(match v.as_str() {
-                        "exp(+iwt)" | "exp(iwt)" => true,
-                        "exp(-iwt)" => false,
-                        other => {
+        if let Some(header) = &csv.header {
+            earlier(header.line)?;
+            let c = cols.insert(Columns::find(header.names(), source)?);
+            let ncol = header.len();
+            for row in &csv.rows {
+                earlier(row.line)?;
+                let line = row.line as usize;
+                if row.len() != ncol {
+                    return Err(at(
+                        line,
+                        format!("{} fields, the header has {ncol}", row.len()),
+                    ));
+                }
+                let num = |i: usize| -> Result<f64> {
+                    let name = &header.names()[i];
+                    finite(row.get(i)).map_err(|e| match e {
+                        NumberError::NotANumber => {
+                            at(line, format!("{name} = '{}' is not a number", row.get(i)))
+                        }
+                        NumberError::NotFinite(v) => {
+                            at(line, format!("{name} = {v} is not finite"))
+                        }
+                    })
+                };
+                let x = match c.x {
+                    XCols::Points(i) => {
+                        let x = num(i)?;
+                        (x, x)
+                    }
+                    XCols::Strips(i, j) => {
+                        let (a, b) = (num(i)?, num(j)?);
+                        if !(b > a) {
                             return Err(at(
                                 line,
-                                format!("convention '{other}': expected exp(+iwt) or exp(-iwt)"),
-                            ))
+                                format!("x_to_m = {b} must be greater than x_from_m = {a}"),
+                            ));
                         }
-                    });
-                }
-                continue;
-            }
-            let fields: Vec<&str> = l.split(',').map(str::trim).collect();
-            match &cols {
-                None => {
-                    let names: Vec<String> = fields.iter().map(|s| s.to_string()).collect();
-                    cols = Some(Columns::find(&names, source)?);
-                    header = Some((line, names));
-                }
-                Some(c) => {
-                    let ncol = header.as_ref().map_or(0, |h| h.1.len());
-                    if fields.len() != ncol {
-                        return Err(at(
-                            line,
-                            format!("{} fields, the header has {ncol}", fields.len()),
-                        ));
+                        (a, b)
                     }
-                    let num = |i: usize| -> Result<f64> {
-                        let name = &header.as_ref().expect("header").1[i];
-                        let v: f64 = fields[i].parse().map_err(|_| {
-                            at(line, format!("{name} = '{}' is not a number", fields[i]))
-                        })?;
-                        if !v.is_finite() {
-                            return Err(at(line, format!("{name} = {v} is not finite")));
-                        }
-                        Ok(v)
-                    };
-                    let x = match c.x {
-                        XCols::Points(i) => {
-                            let x = num(i)?;
-                            (x, x)
-                        }
-                        XCols::Strips(i, j) => {
-                            let (a, b) = (num(i)?, num(j)?);
-                            if !(b > a) {
-                                return Err(at(
-                                    line,
-                                    format!("x_to_m = {b} must be greater than x_from_m = {a}"),
-                                ));
-                            }
-                            (a, b)
-                        }
-                    };
-                    let omega = num(c.omega)?;
-                    if !(omega > 0.0) {
-                        return Err(at(line, format!("omega_rad_s = {omega} must be > 0")));
-                    }
-                    rows.push(Row {
-                        line,
-                        omega,
-                        heading: c.heading.map(num).transpose()?.map(f64::to_radians),
-                        x,
-                        a: num(c.a33)?,
-                        b: num(c.b33)?,
-                        c: c.c33.map(num).transpose()?,
-                        f: match c.f3 {
-                            Some((i, j)) => Some(C64::new(num(i)?, num(j)?)),
-                            None => None,
-                        },
-                    });
+                };
+                let omega = num(c.omega)?;
+                if !(omega > 0.0) {
+                    return Err(at(line, format!("omega_rad_s = {omega} must be > 0")));
                 }
+                rows.push(Row {
+                    line,
+                    omega,
+                    heading: c.heading.map(num).transpose()?.map(f64::to_radians),
+                    x,
+                    a: num(c.a33)?,
+                    b: num(c.b33)?,
+                    c: c.c33.map(num).transpose()?,
+                    f: match c.f3 {
+                        Some((i, j)) => Some(C64::new(num(i)?, num(j)?)),
+                        None => None,
+                    },
+                });
             }
+        }
+        if let Some((l, m)) = bad_convention {
+            return Err(at(l, m));
         }
         let cols = cols.ok_or_else(|| VesselError::input(source, "no header line"))?;
         if rows.is_empty() {
@@ -239,6 +240,18 @@ impl SectionTable {
             g
         };
         let first = group(omegas[0], headings[0]);
+        if first.is_empty() {
+            // The first row's heading is missing at the lowest frequency: there is no layout to compare with.
+            return Err(at(
+                rows[0].line,
+                format!(
+                    "heading_deg = {} has no rows at the lowest frequency omega_rad_s = {}: every frequency needs \
+                     the same headings",
+                    headings[0].map_or(0.0, f64::to_degrees),
+                    omegas[0]
+                ),
+            ));
+        }
         let layout = match cols.x {
             XCols::Points(_) => Layout::Points(first.iter().map(|r| r.x.0).collect()),
             XCols::Strips(..) => Layout::Strips(first.iter().map(|r| r.x).collect()),
@@ -573,5 +586,19 @@ mod tests {
         )
         .unwrap_err();
         assert!(e.to_string().contains("convention"), "{e}");
+    }
+
+    #[test]
+    fn a_heading_missing_at_the_lowest_frequency_is_bad_input() {
+        let text = "omega_rad_s,x_m,heading_deg,a33_kg_per_m,b33_n_s_per_m2\n\
+            1.0,0,0,1,1\n1.0,1,0,1,1\n0.5,0,180,1,1\n0.5,1,180,1,1\n";
+        let e = SectionTable::from_csv_str(text, "t").unwrap_err();
+        assert!(e.is_input());
+        assert!(
+            e.to_string().contains(
+                "t line 2: heading_deg = 0 has no rows at the lowest frequency omega_rad_s = 0.5"
+            ),
+            "{e}"
+        );
     }
 }
