@@ -6,6 +6,7 @@ use crate::run::{BeamResult, ContactResult, RunResult};
 use crate::sweep::SweepResult;
 use serde_json::{json, Value};
 use shipcargo_hbm::FourierBasis;
+use shipcargo_hbm::Harmonics;
 use shipcargo_store::ndarray::{Array1, Array2, Array3};
 use shipcargo_store::num_complex::Complex64;
 use shipcargo_store::{
@@ -78,7 +79,7 @@ pub fn loading_json(l: &shipcargo_vessel::LoadingCondition) -> Value {
 /// max_t |q_i(t)| over a period per DOF row of (n, 2H+1) coefficients, sampled 16 times per period of the
 /// highest harmonic by inverse FFT.
 pub(crate) fn peaks(coef: &Array2<f64>, h: usize) -> Array1<f64> {
-    let nb = 2 * h + 1;
+    let nb = Harmonics::new(h).n_coef();
     let basis = FourierBasis::new(h, (16 * nb).next_power_of_two()).expect("valid basis");
     let mut x = vec![0.0; basis.samples()];
     let mut c = vec![0.0; nb];
@@ -360,7 +361,7 @@ pub fn sweep_csv(s: &SweepResult) -> String {
 pub fn sweep_record(m: &CoupledModel, s: &SweepResult) -> BranchRecord {
     let np = s.points.len();
     let h = s.points.first().map_or(0, |r| r.harmonics);
-    let nb = 2 * h + 1;
+    let nb = Harmonics::new(h).n_coef();
     let n = s.points.first().map_or(0, |r| r.coefficients.len() / nb);
     let coefficients =
         Array3::from_shape_fn((np, n, nb), |(p, i, b)| s.points[p].coefficients[b * n + i]);

@@ -15,6 +15,7 @@ use crate::run::{BeamResult, RunResult};
 use crate::sweep::SweepResult;
 use serde_json::{Map, Value};
 use shipcargo_beam::Dof;
+use shipcargo_hbm::Harmonics;
 use shipcargo_store::ndarray::{ArrayD, IxDyn};
 use shipcargo_store::{AttrValue, Coordinates, LabelledRecord, Variable};
 use std::collections::BTreeMap;
@@ -423,7 +424,7 @@ fn coefficient_axis(h: usize, rec: &mut LabelledRecord) {
         k.extend([i as f64, i as f64]);
         part.extend(["cos".to_string(), "sin".to_string()]);
     }
-    let nb = 2 * h + 1;
+    let nb = Harmonics::new(h).n_coef();
     rec.dim(
         "coefficient",
         Coordinates::Texts(labels),
@@ -552,7 +553,7 @@ fn beam_dims(names: &[String]) -> Vec<String> {
 /// Forces (per item) and openings of `contacts` at the `ns` samples of one period.
 fn contact_series(r: &RunResult, contacts: &[Contact], ns: usize) -> (Vec<f64>, Vec<f64>) {
     let h = r.harmonics;
-    let nb = 2 * h + 1;
+    let nb = Harmonics::new(h).n_coef();
     let n = r.coefficients.len() / nb;
     let mut force = Vec::with_capacity(contacts.len() * ns);
     let mut gap = Vec::with_capacity(contacts.len() * ns);
@@ -569,8 +570,8 @@ fn contact_series(r: &RunResult, contacts: &[Contact], ns: usize) -> (Vec<f64>, 
             let (mut x, mut xdot) = (g[0], 0.0);
             for k in 1..=h {
                 let (s, co) = (k as f64 * tau).sin_cos();
-                x += g[2 * k - 1] * co + g[2 * k] * s;
-                xdot += k as f64 * r.omega * (g[2 * k] * co - g[2 * k - 1] * s);
+                x += g[Harmonics::cos(k)] * co + g[Harmonics::sin(k)] * s;
+                xdot += k as f64 * r.omega * (g[Harmonics::sin(k)] * co - g[Harmonics::cos(k)] * s);
             }
             force.push(c.force(x, xdot, r.linear) / c.count as f64);
             gap.push(c.gap - x);
@@ -783,7 +784,7 @@ pub fn sweep_labelled(
     let summaries: Vec<Value> = s.points.iter().map(summary_json).collect();
     let np = s.points.len();
     let h = s.points.first().map_or(0, |r| r.harmonics);
-    let nb = 2 * h + 1;
+    let nb = Harmonics::new(h).n_coef();
     let n = s.points.first().map_or(0, |r| r.coefficients.len() / nb);
     // harmonic-major per point -> (point, dof, coefficient)
     let mut coefficients = Vec::with_capacity(np * n * nb);

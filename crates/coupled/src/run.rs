@@ -7,6 +7,7 @@ use num_complex::Complex64 as C64;
 use shipcargo_beam::Dof;
 use shipcargo_hbm::linear::LinearSolver;
 use shipcargo_hbm::reduced::{ReducedModel, ReductionSettings};
+use shipcargo_hbm::Harmonics;
 use shipcargo_hbm::LinearPart;
 use shipcargo_hbm::{
     Excitation, ExcitationSource, HbmError, HbmProblem, HbmSettings, NewtonReport,
@@ -115,7 +116,7 @@ pub struct RunResult {
 
 /// Samples per period for extremes and open fractions.
 fn fine_samples(h: usize) -> usize {
-    (32 * (2 * h + 1)).max(256)
+    (32 * Harmonics::new(h).n_coef()).max(256)
 }
 
 /// (cos, sin) coefficients k = 0..H of DOF `dof` in harmonic-major coefficients over `n` DOFs.
@@ -123,8 +124,8 @@ fn dof_series(coef: &[f64], n: usize, h: usize, dof: usize) -> (Vec<f64>, Vec<f6
     let mut c = vec![coef[dof]];
     let mut s = vec![0.0];
     for k in 1..=h {
-        c.push(coef[(2 * k - 1) * n + dof]);
-        s.push(coef[(2 * k) * n + dof]);
+        c.push(coef[Harmonics::cos(k) * n + dof]);
+        s.push(coef[Harmonics::sin(k) * n + dof]);
     }
     (c, s)
 }
@@ -132,7 +133,7 @@ fn dof_series(coef: &[f64], n: usize, h: usize, dof: usize) -> (Vec<f64>, Vec<f6
 /// Rows [1, cos tau, sin tau, ..., cos H tau, sin H tau] at tau_j = 2 pi j / ns, j = 0..ns (flat, ns x (2H+1)):
 /// sampling a series is then one dot product per sample.
 fn basis_table(h: usize, ns: usize) -> Vec<f64> {
-    let mut t = Vec::with_capacity(ns * (2 * h + 1));
+    let mut t = Vec::with_capacity(ns * Harmonics::new(h).n_coef());
     for j in 0..ns {
         let tau = std::f64::consts::TAU * j as f64 / ns as f64;
         t.push(1.0);
@@ -156,7 +157,7 @@ fn dof_row(coef: &[f64], n: usize, nb: usize, dof: usize) -> Vec<f64> {
 
 /// Fourier coefficients k = 0..H (cos, sin) of samples on the grid of `table` (ns rows of 2H+1).
 fn analyze(v: &[f64], table: &[f64], h: usize) -> (Vec<f64>, Vec<f64>) {
-    let nb = 2 * h + 1;
+    let nb = Harmonics::new(h).n_coef();
     let ns = v.len() as f64;
     let mut acc = vec![0.0; nb];
     for (x, row) in v.iter().zip(table.chunks_exact(nb)) {
@@ -167,8 +168,8 @@ fn analyze(v: &[f64], table: &[f64], h: usize) -> (Vec<f64>, Vec<f64>) {
     let mut c = vec![acc[0] / ns];
     let mut s = vec![0.0];
     for k in 1..=h {
-        c.push(2.0 * acc[2 * k - 1] / ns);
-        s.push(2.0 * acc[2 * k] / ns);
+        c.push(2.0 * acc[Harmonics::cos(k)] / ns);
+        s.push(2.0 * acc[Harmonics::sin(k)] / ns);
     }
     (c, s)
 }
@@ -178,8 +179,8 @@ fn rate(g: &[f64], omega: f64) -> Vec<f64> {
     let mut v = vec![0.0; g.len()];
     for k in 1..=(g.len() - 1) / 2 {
         let kw = k as f64 * omega;
-        v[2 * k - 1] = kw * g[2 * k];
-        v[2 * k] = -kw * g[2 * k - 1];
+        v[Harmonics::cos(k)] = kw * g[Harmonics::sin(k)];
+        v[Harmonics::sin(k)] = -kw * g[Harmonics::cos(k)];
     }
     v
 }
@@ -194,7 +195,7 @@ fn contact_result(
     linear: bool,
     table: &[f64],
 ) -> ContactResult {
-    let nb = 2 * h + 1;
+    let nb = Harmonics::new(h).n_coef();
     // the contact coordinate's harmonics and those of its rate
     let mut coordinate = vec![0.0; nb];
     for &(i, c) in &ct.terms {
@@ -265,7 +266,7 @@ fn beam_result(
 ) -> BeamResult {
     let elems: Vec<&shipcargo_beam::Element> =
         asm.elements.iter().filter(|e| e.beam == beam).collect();
-    let nb = 2 * h + 1;
+    let nb = Harmonics::new(h).n_coef();
     // moment coefficients at every node (left element's right end; node 0 from the first element)
     let mut nodes_x = vec![elems[0].x[0]];
     let mut mc: Vec<Vec<f64>> = Vec::new();
@@ -514,7 +515,7 @@ pub(crate) fn summarize(
     let n = stat.len();
     let linear = model.elements.is_empty();
     let table = basis_table(h, fine_samples(h));
-    let nb = 2 * h + 1;
+    let nb = Harmonics::new(h).n_coef();
     let tmat = Mat::<f64>::from_fn(table.len() / nb, nb, |j, b| table[j * nb + b]);
     let static_forces = |contacts: &[Contact]| {
         contacts
@@ -536,7 +537,7 @@ pub(crate) fn summarize(
                 .as_ref()
                 .expect("hull motion comes from the vessel");
             let nv = sw.len();
-            let mut c = vec![0.0; nv * (2 * h + 1)];
+            let mut c = vec![0.0; nv * Harmonics::new(h).n_coef()];
             for i in 0..nv {
                 c[i] = sw[i];
                 c[nv + i] = q1[i].re;
@@ -659,7 +660,7 @@ pub(crate) fn linear_response(
 ) -> Result<Vec<f64>> {
     let n = linear.n_dof();
     let h = loads.forces.len() - 1;
-    let mut coef = vec![0.0; n * (2 * h + 1)];
+    let mut coef = vec![0.0; n * Harmonics::new(h).n_coef()];
     for k in 0..=h {
         if loads.forces[k].iter().all(|f| f.norm() == 0.0)
             && loads.motions[k].iter().all(|q| q.norm() == 0.0)
@@ -669,13 +670,8 @@ pub(crate) fn linear_response(
         let q = solver
             .solve_harmonic(linear, k, omega, &loads.forces[k], &loads.motions[k])
             .map_err(|e| VesselError::solve(format!("linear part at {omega} rad/s"), e))?;
-        for i in 0..n {
-            if k == 0 {
-                coef[i] = q[i].re;
-            } else {
-                coef[(2 * k - 1) * n + i] = q[i].re;
-                coef[2 * k * n + i] = -q[i].im;
-            }
+        for (i, z) in q.iter().enumerate().take(n) {
+            Harmonics::set_complex(&mut coef, n, k, i, *z);
         }
     }
     Ok(coef)

@@ -12,6 +12,7 @@ use shipcargo_coupled::output::{
 use shipcargo_coupled::records::{modes_record, run_record, sweep_labelled, ScenarioSource};
 use shipcargo_coupled::scenario::SweepParameter;
 use shipcargo_coupled::{CoupledModel, Mode, RunResult, SweepResult, SweepSettings};
+use shipcargo_hbm::Harmonics;
 use std::sync::Arc;
 
 #[pyclass(module = "shipcargo._core", name = "Scenario", frozen)]
@@ -329,7 +330,8 @@ impl PyRun {
                 + (1..=h)
                     .map(|k| {
                         let a = k as f64 * r.omega * tt;
-                        c[(2 * k - 1) * n + dof] * a.cos() + c[(2 * k) * n + dof] * a.sin()
+                        c[Harmonics::cos(k) * n + dof] * a.cos()
+                            + c[Harmonics::sin(k) * n + dof] * a.sin()
                     })
                     .sum::<f64>()
         };
@@ -340,7 +342,8 @@ impl PyRun {
                 .map(|k| {
                     let kw = k as f64 * r.omega;
                     let a = kw * tt;
-                    kw * (c[(2 * k) * n + dof] * a.cos() - c[(2 * k - 1) * n + dof] * a.sin())
+                    kw * (c[Harmonics::sin(k) * n + dof] * a.cos()
+                        - c[Harmonics::cos(k) * n + dof] * a.sin())
                 })
                 .sum::<f64>()
         };

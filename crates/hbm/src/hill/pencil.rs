@@ -9,6 +9,7 @@
 //! terms.
 
 use crate::error::HbmError;
+use crate::harmonics::Harmonics;
 use crate::krylov::{dot, gemm};
 use crate::linear::FAER_MIN;
 use crate::problem::{ElementAft, HbmProblem};
@@ -188,7 +189,7 @@ impl HillPencil {
         if k == 0 {
             0
         } else {
-            2 * k - 1
+            Harmonics::cos(k)
         }
     }
     /// First row of harmonic k.
@@ -357,9 +358,9 @@ impl HillPencil {
             &self.contacts.velocity,
             &self.contacts.w_r,
         );
-        let nco = 2 * h + 1;
+        let nco = Harmonics::new(h).n_coef();
         let nr = r * nco;
-        let off = |k: usize| if k == 0 { 0 } else { (2 * k - 1) * r };
+        let off = |k: usize| if k == 0 { 0 } else { Harmonics::cos(k) * r };
         let (mut j, mut ct) = (Mat::<f64>::zeros(nr, nr), Mat::<f64>::zeros(nr, nr));
         for k in 0..=h {
             let o = off(k);
@@ -435,7 +436,7 @@ mod tests {
     /// the `velocity` ones with a velocity part.
     fn random_pencil(r: usize, h: usize, velocity: &[bool], uniform: bool) -> HillPencil {
         let mut seed = 11u64;
-        let nco = 2 * h + 1;
+        let nco = Harmonics::new(h).n_coef();
         let mut rnd = |n: usize, m: usize, diag: f64| {
             Mat::<f64>::from_fn(n, m, |i, j| {
                 0.3 * lcg(&mut seed) + if i == j { diag } else { 0.0 }
