@@ -362,6 +362,33 @@ impl FourierBasis {
         }
     }
 
+    /// The chain rule of a velocity-dependent law f(g, g'): with A_v = dF/dG' (row-major (2H+1)^2) and
+    /// G' = Nabla(omega) G, adds A_v Nabla(omega) to `jac` (dF/dG) and sets `domega` = A_v Nabla(1) G
+    /// (dF/domega at fixed coefficients).
+    pub fn add_velocity_terms(
+        &self,
+        jac_velocity: &[f64],
+        g: &[f64],
+        omega: f64,
+        jac: &mut [f64],
+        domega: &mut [f64],
+    ) {
+        let nco = self.n_coef();
+        let nab = self.derivative_matrix(omega);
+        let mut g1 = vec![0.0; nco];
+        self.derivative(g, 1.0, &mut g1);
+        for r in 0..nco {
+            for c in 0..nco {
+                let mut s = 0.0;
+                for m in 0..nco {
+                    s += jac_velocity[r * nco + m] * nab[m * nco + c];
+                }
+                jac[r * nco + c] += s;
+            }
+            domega[r] = (0..nco).map(|m| jac_velocity[r * nco + m] * g1[m]).sum();
+        }
+    }
+
     /// The derivative operator as a dense (2H+1)^2 row-major matrix for angular frequency `omega`.
     pub fn derivative_matrix(&self, omega: f64) -> Vec<f64> {
         let nc = self.n_coef();

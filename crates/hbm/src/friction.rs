@@ -427,19 +427,9 @@ impl FrictionContact {
         basis.product_matrix(&basis.spectrum(&dtn), &mut jac_tn);
         basis.product_matrix(&basis.spectrum(&dtv), &mut jac_tv);
         // dF_t/dG_t = A_v Nabla(omega); dF_t/domega = A_v Nabla(1) G_t.
-        let nabla = basis.derivative_matrix(omega);
-        let mut g1 = vec![0.0; nco];
-        basis.derivative(g_t, 1.0, &mut g1);
         let mut jac_tt = vec![0.0; nco * nco];
         let mut tangential_domega = vec![0.0; nco];
-        for r in 0..nco {
-            for c in 0..nco {
-                jac_tt[r * nco + c] = (0..nco)
-                    .map(|m| jac_tv[r * nco + m] * nabla[m * nco + c])
-                    .sum();
-            }
-            tangential_domega[r] = (0..nco).map(|m| jac_tv[r * nco + m] * g1[m]).sum();
-        }
+        basis.add_velocity_terms(&jac_tv, g_t, omega, &mut jac_tt, &mut tangential_domega);
         FrictionAft {
             normal_force,
             tangential_force,

@@ -96,20 +96,7 @@ impl HbmProblem {
             }
         });
         if jacobian && velocity {
-            // dF/dG += A_v Nabla(omega); dF/domega = A_v Nabla(1) G
-            let nab = b.derivative_matrix(omega);
-            let mut g1 = vec![0.0; nco];
-            b.derivative(g, 1.0, &mut g1);
-            for r in 0..nco {
-                for c in 0..nco {
-                    let mut s = 0.0;
-                    for m in 0..nco {
-                        s += jac_velocity[r * nco + m] * nab[m * nco + c];
-                    }
-                    jac[r * nco + c] += s;
-                }
-                domega[r] = (0..nco).map(|m| jac_velocity[r * nco + m] * g1[m]).sum();
-            }
+            b.add_velocity_terms(&jac_velocity, g, omega, &mut jac, &mut domega);
         }
         ElementAft {
             force,
