@@ -668,7 +668,7 @@ impl CoupledModel {
         sc.validate()?;
         let vf = sc.vessel()?;
         let mut model = match sc.tables.mode {
-            Mode::TwoWay => Self::two_way(sc, vf.expect("validated"), None)?,
+            Mode::TwoWay => Self::two_way(sc, vf.expect("validated"))?,
             Mode::OneWay => Self::one_way(sc, vf)?,
         };
         if sc.tables.stopper.is_empty() {
@@ -693,9 +693,39 @@ impl CoupledModel {
                 .collect(),
         };
         match model.system {
-            // The hull's linear part takes the tilt on its sparsity pattern when the vessel is built.
-            ModelSystem::TwoWay(_) => {
-                Self::two_way(sc, sc.vessel()?.expect("validated"), Some(tilt))
+            ModelSystem::TwoWay(vessel) => {
+                let mut vessel = Arc::try_unwrap(vessel).ok().expect("a fresh assembly");
+                let entries = {
+                    let position_of = |beam: &str| t.position_of(beam);
+                    let hull = vessel.hull_name.as_str();
+                    let at = |beam: &str, x: f64, d: Dof| {
+                        (vessel.assembly.dofs)
+                            .dof_at(beam, x, d)
+                            .expect("mesh point")
+                    };
+                    let hull_x = |i: usize, saddle: bool| {
+                        if saddle {
+                            position_of(&t.saddle[i].cargo) + t.saddle[i].at
+                        } else {
+                            t.lashing[i].hull_at
+                        }
+                    };
+                    tilt.entries(
+                        |i, sd| {
+                            if sd {
+                                at(&t.saddle[i].cargo, t.saddle[i].at, Dof::U)
+                            } else {
+                                at(&t.lashing[i].cargo, t.lashing[i].at, Dof::U)
+                            }
+                        },
+                        |i, sd| Some(at(hull, hull_x(i, sd), Dof::U)),
+                        |i, sd| at(hull, hull_x(i, sd), Dof::Theta),
+                    )
+                };
+                vessel.add_stiffness(&entries);
+                model.system = ModelSystem::TwoWay(Arc::new(vessel));
+                model.tilt = Some(tilt);
+                Ok(model)
             }
             ModelSystem::OneWay(sys) => {
                 let sys = Arc::try_unwrap(sys).ok().expect("a fresh assembly");
@@ -785,7 +815,7 @@ impl CoupledModel {
         })
     }
 
-    fn two_way(sc: &Scenario, vf: VesselFile, tilt: Option<ReactionTilt>) -> Result<Self> {
+    fn two_way(sc: &Scenario, vf: VesselFile) -> Result<Self> {
         let s = &sc.text;
         let tables = sc.tables.clone();
         let hull_name = vf.hull_name();
@@ -810,33 +840,6 @@ impl CoupledModel {
             enter_on_hull(model, &hull_name, &terms);
             Ok(())
         };
-        let hull_x = |i: usize, saddle: bool| {
-            if saddle {
-                position_of(&t.saddle[i].cargo) + t.saddle[i].at
-            } else {
-                t.lashing[i].hull_at
-            }
-        };
-        let cargo_x = |i: usize, saddle: bool| {
-            if saddle {
-                (t.saddle[i].cargo.as_str(), t.saddle[i].at)
-            } else {
-                (t.lashing[i].cargo.as_str(), t.lashing[i].at)
-            }
-        };
-        let tilt_terms = |asm: &shipcargo_beam::Assembly| {
-            let at = |beam: &str, x: f64, d: Dof| asm.dofs.dof_at(beam, x, d).expect("mesh point");
-            Ok(tilt.as_ref().map_or(Vec::new(), |tl| {
-                tl.entries(
-                    |i, sd| {
-                        let (b, x) = cargo_x(i, sd);
-                        at(b, x, Dof::U)
-                    },
-                    |i, sd| Some(at(&hull_name, hull_x(i, sd), Dof::U)),
-                    |i, sd| at(&hull_name, hull_x(i, sd), Dof::Theta),
-                )
-            }))
-        };
         // Where the cargo beams and the saddles' own nodes lie on the hull, for the loading condition.
         let placements: Vec<Placement> = (t.cargo.iter())
             .map(|c| Placement {
@@ -853,7 +856,7 @@ impl CoupledModel {
                     }),
             )
             .collect();
-        let vessel = Vessel::build_placed(s, vf, &placements, extend, tilt_terms)?;
+        let vessel = Vessel::build_placed(s, vf, &placements, extend)?;
         let dofs = &vessel.assembly.dofs;
         let w_at = |beam: &str, x: f64| dofs.dof_at(beam, x, Dof::W).expect("mesh point");
         let mut static_load = vessel.assembly.load.clone();
@@ -909,7 +912,7 @@ impl CoupledModel {
             saddles,
             lashings,
             stoppers,
-            tilt,
+            tilt: None,
             elements,
             static_load,
         })

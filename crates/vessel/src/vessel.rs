@@ -58,6 +58,8 @@ pub struct Vessel {
     index: PatternIndex,
     /// Indices into `assembly.elements` of the hull's elements, ascending x.
     hull_elements: Vec<usize>,
+    /// Stiffness entries of the linear part beyond `assembly` ([`Vessel::add_stiffness`]).
+    extra_stiffness: Vec<(usize, usize, f64)>,
 }
 
 /// Wave load on the hull at one frequency, per metre of wave amplitude.
@@ -160,30 +162,16 @@ impl Vessel {
         vf: VesselFile,
         extend: impl FnOnce(&mut Model) -> Result<()>,
     ) -> Result<Self> {
-        Self::build_with(scenario, vf, extend, |_| Ok(Vec::new()))
+        Self::build_placed(scenario, vf, &[], extend)
     }
 
-    /// As [`Self::build`], with stiffness entries (row, column, value) over the assembled DOFs added to the
-    /// per-harmonic linear part only, not to `assembly`: load-dependent terms that need not be symmetric
-    /// (the tilt of the saddle reactions on a pitching deck, docs/coupled.md). Modes and the still-water
-    /// state, which come from `assembly`, do not see them.
-    pub fn build_with(
-        scenario: &ScenarioText,
-        vf: VesselFile,
-        extend: impl FnOnce(&mut Model) -> Result<()>,
-        extra_stiffness: impl FnOnce(&Assembly) -> Result<Vec<(usize, usize, f64)>>,
-    ) -> Result<Self> {
-        Self::build_placed(scenario, vf, &[], extend, extra_stiffness)
-    }
-
-    /// As [`Self::build_with`], with the places on the hull of the beams that `extend` adds (cargo, saddle
+    /// As [`Self::build`], with the places on the hull of the beams that `extend` adds (cargo, saddle
     /// nodes): the loading condition counts their mass at those places.
     pub fn build_placed(
         scenario: &ScenarioText,
         vf: VesselFile,
         placements: &[Placement],
         extend: impl FnOnce(&mut Model) -> Result<()>,
-        extra_stiffness: impl FnOnce(&Assembly) -> Result<Vec<(usize, usize, f64)>>,
     ) -> Result<Self> {
         if !vf.heading_deg.is_finite() {
             return Err(VesselError::input(
@@ -367,14 +355,13 @@ impl Vessel {
             origin,
             file: vf,
         };
-        let extra = extra_stiffness(&assembly)?;
         let (linear, index) = Self::linear_part(
             &assembly,
             &hull_elements,
             origin,
             &radiation,
             &settings,
-            &extra,
+            &[],
         );
         Ok(Vessel {
             settings,
@@ -394,7 +381,26 @@ impl Vessel {
             hydrostatic_springs: springs,
             index,
             hull_elements,
+            extra_stiffness: Vec::new(),
         })
+    }
+
+    /// Adds stiffness entries (row, column, value) over the assembled DOFs to the per-harmonic linear part
+    /// only, not to `assembly`: load-dependent terms that need not be symmetric (the tilt of the saddle
+    /// reactions on a pitching deck, docs/coupled.md), known only once a static state of the built vessel
+    /// is. Modes and the still-water state, which come from `assembly`, do not see them. The linear part is
+    /// assembled again on the pattern that holds the new entries; the hull, its hydrodynamics and the
+    /// loading condition are kept.
+    pub fn add_stiffness(&mut self, entries: &[(usize, usize, f64)]) {
+        self.extra_stiffness.extend_from_slice(entries);
+        (self.linear, self.index) = Self::linear_part(
+            &self.assembly,
+            &self.hull_elements,
+            self.settings.origin,
+            &self.radiation,
+            &self.settings,
+            &self.extra_stiffness,
+        );
     }
 
     /// Assembles the pattern, K + C, M, D and the radiation matrices at every grid frequency.
