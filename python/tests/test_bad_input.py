@@ -63,6 +63,8 @@ def cases(tmp):
          lambda: scenario.load(_scenario_file(tmp, "at = 37.0", "at = 80.0"))),
         ("unknown key in [vessel]", "vessel.load(file with [vessel] speed = 12)",
          lambda: vessel.load(_scenario_file(tmp, "heading_deg = 180", "heading_deg = 180\nspeed = 12.0"))),
+        ("unknown top-level key", "vessel.load(file with top-level speed = 12)",
+         lambda: vessel.load(_scenario_file(tmp, "gravity = 9.81", "gravity = 9.81\nspeed = 12.0"))),
         ("moment envelope of an unknown beam", "Run.moment_envelope('deckhouse')",
          lambda: scenario.load(BASE, linear=True).run(stability=False).moment_envelope("deckhouse")),
         ("unwritable HDF5 output", "Run.to_hdf5('<tmp>/no/such/dir/r.h5')",

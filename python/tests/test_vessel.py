@@ -78,3 +78,12 @@ def test_plots(ship, tmp_path):
     ax = plot.bending_moment(ship.still_water(), ship.wave_moment(0.6), wave_amplitude=3.0)
     assert "MN m" in ax.get_ylabel()
     ax.figure.savefig(tmp_path / "m.png")
+
+
+def test_a_scenario_with_cargo_loads_the_loaded_ship():
+    # The base case carries 4 piles (74 m, D 8 m, t 80 mm, steel): the loaded ship counts their weight once,
+    # and its ballast is trimmed so that weight equals buoyancy.
+    loaded = vessel.load(ROOT / "data" / "scenarios" / "base-case.toml").loading
+    pile = 7850.0 * np.pi / 4 * (8.0**2 - 7.84**2) * 74.0 * 9.81
+    assert loaded["cargo_n"] == pytest.approx(4 * pile, rel=1e-9)
+    assert loaded["weight_n"] == pytest.approx(loaded["buoyancy_n"], rel=1e-6)

@@ -6,7 +6,7 @@ use crate::{outln, CliError};
 use clap::{Args, ValueEnum};
 use serde_json::json;
 use shipcargo_coupled::output::{summary_json, sweep_csv, sweep_json};
-use shipcargo_coupled::records::{modes_record, run_record, sweep_labelled, ScenarioSource};
+use shipcargo_coupled::records::{modes_record, run_record, sweep_labelled};
 use shipcargo_coupled::scenario::SweepParameter;
 use shipcargo_coupled::{CoupledModel, Mode, SweepSettings};
 use shipcargo_vessel::VesselError;
@@ -191,8 +191,7 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
     let r = shipcargo_coupled::run_with(&m, omega, amplitude, !a.no_stability)
         .map_err(|e| err(&a.scenario, e))?;
     if let Some(p) = &a.out {
-        let source = ScenarioSource::read(&a.scenario);
-        save_record(&run_record(&m, &r, source.as_ref()), p, a.overwrite)?;
+        save_record(&run_record(&m, &r), p, a.overwrite)?;
     }
     if a.json {
         return emit(&(summary_json(&r).to_string() + "\n"));
@@ -334,12 +333,7 @@ pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
     });
     bar.finish_and_clear();
     let r = result.map_err(|e| err(&a.scenario, e))?;
-    let source = ScenarioSource::read(&a.scenario);
-    save_record(
-        &sweep_labelled(&m, &r, source.as_ref()),
-        &a.out,
-        a.overwrite,
-    )?;
+    save_record(&sweep_labelled(&m, &r), &a.out, a.overwrite)?;
     if let Some(p) = &a.csv {
         shipcargo_store::write_text_atomic(p, &sweep_csv(&r))
             .map_err(|e| CliError::failed(format!("--csv {}: {e}", p.display())))?;
@@ -391,17 +385,12 @@ pub fn modes(a: &ModesArgs) -> Result<(), CliError> {
     let m = build(&a.scenario, Some(ModeArg::TwoWay), false)?;
     let modes = shipcargo_coupled::modes(&m, a.modes, kind).map_err(|e| err(&a.scenario, e))?;
     if let Some(p) = &a.out {
-        let source = ScenarioSource::read(&a.scenario);
         let added = match (a.dry, a.omega) {
             (true, _) => "dry (no added mass)".to_string(),
             (false, Some(w)) => format!("frozen at {w} rad/s"),
             (false, None) => "self-consistent (each mode at its own frequency)".to_string(),
         };
-        save_record(
-            &modes_record(&m, &modes, &added, source.as_ref()),
-            p,
-            a.overwrite,
-        )?;
+        save_record(&modes_record(&m, &modes, &added), p, a.overwrite)?;
     }
     if a.json {
         let out = json!({"modes": modes.iter().map(|md| json!({

@@ -7,8 +7,7 @@ use crate::{outln, CliError};
 use clap::{Args, Subcommand};
 use num_complex::Complex64 as C64;
 use serde_json::{json, Value};
-use shipcargo_coupled::Scenario;
-use shipcargo_coupled::{CoupledModel, Mode, ModelSystem};
+use shipcargo_coupled::{vessel_of, Scenario};
 use shipcargo_vessel::{ModeKind, Vessel, VesselError};
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -93,16 +92,7 @@ fn vessel_error(path: &std::path::Path, e: VesselError) -> CliError {
 /// its saddles closed, ballast), so that its loading condition and still water count the cargo.
 fn load(path: &std::path::Path) -> Result<Arc<Vessel>, CliError> {
     let scenario = Scenario::from_path(path).map_err(|e| vessel_error(path, e.into()))?;
-    let v = if !scenario.tables.cargo.is_empty() {
-        let sc = scenario.with_overrides(Some(Mode::TwoWay), Some(true));
-        let m = CoupledModel::assemble(&sc).map_err(|e| vessel_error(path, e))?;
-        match &m.system {
-            ModelSystem::TwoWay(v) => v.clone(),
-            ModelSystem::OneWay(_) => unreachable!("built two-way"),
-        }
-    } else {
-        Arc::new(Vessel::from_scenario(&scenario.text).map_err(|e| vessel_error(path, e))?)
-    };
+    let v = vessel_of(&scenario).map_err(|e| vessel_error(path, e))?;
     for n in &v.notes {
         eprintln!("note: {n}");
     }

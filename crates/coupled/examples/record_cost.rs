@@ -4,7 +4,7 @@
 //!
 //!     cargo run --release -p shipcargo-coupled --example record_cost [scenario.toml]
 
-use shipcargo_coupled::records::{run_record, sweep_labelled, ScenarioSource};
+use shipcargo_coupled::records::{run_record, sweep_labelled};
 use shipcargo_coupled::scenario::SweepParameter;
 use shipcargo_coupled::{CoupledModel, SweepSettings};
 use std::path::PathBuf;
@@ -22,7 +22,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .unwrap_or_else(|| {
             PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../data/scenarios/base-case.toml")
         });
-    let source = ScenarioSource::read(&path);
     let dir = std::env::temp_dir().join(format!("shipcargo-record-cost-{}", std::process::id()));
     std::fs::create_dir_all(&dir)?;
 
@@ -45,7 +44,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut write_s = Vec::new();
     for _ in 0..7 {
         let t = Instant::now();
-        run_record(&m, &r, source.as_ref()).save(&file, true)?;
+        run_record(&m, &r).save(&file, true)?;
         write_s.push(t.elapsed().as_secs_f64());
     }
     let (run_t, write_t) = (median(run_s), median(write_s));
@@ -78,7 +77,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut write_s = Vec::new();
     for _ in 0..5 {
         let t = Instant::now();
-        sweep_labelled(&lin, &s, source.as_ref()).save(&file, true)?;
+        sweep_labelled(&lin, &s).save(&file, true)?;
         write_s.push(t.elapsed().as_secs_f64());
     }
     println!(

@@ -27,7 +27,8 @@
 
 use crate::oneway::{Base, OneWaySystem, StopperBase};
 use crate::scenario::{
-    CargoFile, ContactLaw, LashingLaw, Mode, SaddleFile, Scenario, ScenarioTables, StopperDirection,
+    CargoFile, ContactLaw, LashingLaw, Mode, SaddleFile, Scenario, ScenarioSource, ScenarioTables,
+    StopperDirection,
 };
 use shipcargo_beam::{At, Dof, Model};
 use shipcargo_hbm::{Law, NonlinearElement, Regularization};
@@ -127,6 +128,8 @@ pub enum ModelSystem {
 /// An assembled scenario.
 pub struct CoupledModel {
     pub tables: ScenarioTables,
+    /// The file the scenario was read from (stored in the records).
+    pub source: Option<ScenarioSource>,
     pub system: ModelSystem,
     pub saddles: Vec<Contact>,
     pub lashings: Vec<Contact>,
@@ -639,6 +642,20 @@ impl OnBases<'_> {
     }
 }
 
+/// The vessel of a scenario: with `[[cargo]]`, the loaded ship of the two-way model (the hull with the cargo
+/// on its saddles, closed: every contact linear), so that its loading condition and still water count the
+/// cargo (docs/vessel.md, "Loading condition"); without cargo, the hull of `[vessel]` alone.
+pub fn vessel_of(sc: &Scenario) -> Result<Arc<Vessel>> {
+    if sc.tables.cargo.is_empty() {
+        return Ok(Arc::new(Vessel::from_scenario(&sc.text)?));
+    }
+    let loaded = sc.clone().with_overrides(Some(Mode::TwoWay), Some(true));
+    match CoupledModel::assemble(&loaded)?.system {
+        ModelSystem::TwoWay(v) => Ok(v),
+        ModelSystem::OneWay(_) => unreachable!("assembled two-way"),
+    }
+}
+
 impl CoupledModel {
     /// Builds the scenario of a file.
     pub fn from_path(path: &std::path::Path) -> Result<Self> {
@@ -782,6 +799,11 @@ impl CoupledModel {
     }
 
     /// Name of global DOF `g` of the system: `beam:x:dof`, or `base NAME:w|theta` for a one-way base.
+    /// The names of DOFs 0..n of a solution vector ([`Self::dof_name`]).
+    pub fn dof_names(&self, n: usize) -> Vec<String> {
+        (0..n).map(|g| self.dof_name(g)).collect()
+    }
+
     pub fn dof_name(&self, g: usize) -> String {
         let dofs = &self.cargo_assembly().dofs;
         if let Some((b, node, d)) = dofs.describe(g) {
@@ -907,6 +929,7 @@ impl CoupledModel {
         );
         Ok(CoupledModel {
             cargo: tables.cargo.clone(),
+            source: sc.source.clone(),
             system: ModelSystem::TwoWay(Arc::new(vessel)),
             tables,
             saddles,
@@ -1061,6 +1084,7 @@ impl CoupledModel {
         )?;
         Ok(CoupledModel {
             cargo: tables.cargo.clone(),
+            source: sc.source.clone(),
             system: ModelSystem::OneWay(Arc::new(sys)),
             tables,
             saddles,

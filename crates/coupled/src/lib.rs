@@ -23,7 +23,7 @@ pub mod run;
 pub mod scenario;
 pub mod sweep;
 
-pub use assembly::{Contact, CoupledModel, ModelSystem};
+pub use assembly::{vessel_of, Contact, CoupledModel, ModelSystem};
 pub use modes::{modes, CoupledMode};
 pub use run::{
     problem, run, run_with, static_coefficients, varying_problem, BeamResult, ContactResult,

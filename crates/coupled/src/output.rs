@@ -1,18 +1,11 @@
-//! What the front ends print and store of a run or a sweep: the JSON summary (docs/coupled.md, "Output") and the HDF5
-//! solution record (docs/store.md), shared by the CLI and the Python package.
+//! What the front ends print of a run or a sweep: the JSON summary (docs/coupled.md, "Output"), the per-point
+//! tables and the CSV of a sweep, shared by the CLI and the Python package. The HDF5 records are [`crate::records`].
 
-use crate::assembly::CoupledModel;
 use crate::run::{BeamResult, ContactResult, RunResult};
 use crate::sweep::SweepResult;
 use serde_json::{json, Value};
-use shipcargo_hbm::FourierBasis;
-use shipcargo_hbm::Harmonics;
-use shipcargo_store::ndarray::{Array1, Array2, Array3};
-use shipcargo_store::num_complex::Complex64;
-use shipcargo_store::{
-    AttrValue, BranchMarker, BranchRecord, PointColumn, PointTable, SolutionRecord,
-};
-use std::collections::BTreeMap;
+use shipcargo_store::ndarray::Array2;
+use shipcargo_store::{PointColumn, PointTable};
 
 fn contact_json(c: &ContactResult) -> Value {
     json!({
@@ -74,61 +67,6 @@ pub fn summary_json(r: &RunResult) -> Value {
 /// The loading condition as JSON (docs/coupled.md, "Output"): flat numbers, the ballast distribution nested.
 pub fn loading_json(l: &shipcargo_vessel::LoadingCondition) -> Value {
     serde_json::to_value(l).unwrap_or(Value::Null)
-}
-
-/// max_t |q_i(t)| over a period per DOF row of (n, 2H+1) coefficients, sampled 16 times per period of the
-/// highest harmonic by inverse FFT.
-pub(crate) fn peaks(coef: &Array2<f64>, h: usize) -> Array1<f64> {
-    let nb = Harmonics::new(h).n_coef();
-    let basis = FourierBasis::new(h, (16 * nb).next_power_of_two()).expect("valid basis");
-    let mut x = vec![0.0; basis.samples()];
-    let mut c = vec![0.0; nb];
-    Array1::from_shape_fn(coef.nrows(), |i| {
-        for (b, v) in c.iter_mut().enumerate() {
-            *v = coef[(i, b)];
-        }
-        basis.synthesize(&c, &mut x);
-        x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
-    })
-}
-
-/// The run as the store's HDF5 solution record (all DOF harmonics, DOF names, the summary as an attribute).
-pub fn solution_record(m: &CoupledModel, r: &RunResult) -> SolutionRecord {
-    let n = r.coefficients.len() / (2 * r.harmonics + 1);
-    let nb = 2 * r.harmonics + 1;
-    let coef = Array2::from_shape_fn((n, nb), |(i, b)| r.coefficients[b * n + i]);
-    let amplitude = Array1::from_shape_fn(n, |i| coef[(i, 1)].hypot(coef[(i, 2)]));
-    let peak = peaks(&coef, r.harmonics);
-    let names = (0..n).map(|g| m.dof_name(g)).collect();
-    let mut settings = BTreeMap::new();
-    settings.insert(
-        "mode".into(),
-        AttrValue::Text(if r.one_way { "one-way" } else { "two-way" }.into()),
-    );
-    settings.insert("linear".into(), AttrValue::Bool(r.linear));
-    settings.insert("wave_amplitude".into(), AttrValue::Float(r.amplitude));
-    settings.insert(
-        "summary_json".into(),
-        AttrValue::Text(summary_json(r).to_string()),
-    );
-    SolutionRecord {
-        omega: r.omega,
-        coefficients: coef,
-        amplitude,
-        peak,
-        converged: r.converged,
-        newton_iterations: r.newton.map_or(0, |n| n.iterations as u32),
-        residual_norm: r.newton.map_or(0.0, |n| n.residual_norm),
-        stable: r.stable,
-        floquet_exponents: r
-            .floquet_exponents
-            .as_ref()
-            .map(|e| Array1::from_iter(e.iter().map(|&(re, im)| Complex64::new(re, im)))),
-        harmonics: r.harmonics as u32,
-        samples: r.samples as u32,
-        dof_names: Some(names),
-        settings,
-    }
 }
 
 /// The JSON of a sweep: every point's run summary, the folds and the stability changes.
@@ -354,121 +292,4 @@ pub fn sweep_csv(s: &SweepResult) -> String {
         out.push('\n');
     }
     out
-}
-
-/// The sweep as the store's branch (all DOF harmonics per point, folds, stability) with the per-point
-/// tables beside it.
-pub fn sweep_record(m: &CoupledModel, s: &SweepResult) -> BranchRecord {
-    let np = s.points.len();
-    let h = s.points.first().map_or(0, |r| r.harmonics);
-    let nb = Harmonics::new(h).n_coef();
-    let n = s.points.first().map_or(0, |r| r.coefficients.len() / nb);
-    let coefficients =
-        Array3::from_shape_fn((np, n, nb), |(p, i, b)| s.points[p].coefficients[b * n + i]);
-    let amplitude = Array2::from_shape_fn((np, n), |(p, i)| {
-        coefficients[(p, i, 1)].hypot(coefficients[(p, i, 2)])
-    });
-    let mut peak = Array2::zeros((np, n));
-    for p in 0..np {
-        let c = Array2::from_shape_fn((n, nb), |(i, b)| coefficients[(p, i, b)]);
-        peak.row_mut(p).assign(&peaks(&c, h));
-    }
-    let stable: Option<Vec<bool>> = s.points.iter().map(|r| r.stable).collect();
-    let floquet: Option<Vec<Vec<(f64, f64)>>> = s.floquet_exponents.iter().cloned().collect();
-    // the reduced Hill method selects a varying number of exponents per point: pad with NaN
-    let width = floquet
-        .as_ref()
-        .map_or(0, |f| f.iter().map(|e| e.len()).max().unwrap_or(0));
-    let floquet = floquet.filter(|_| np > 0 && width > 0);
-    let marker =
-        |index: usize, omega: f64, kind: &str, becomes_stable: Option<bool>| BranchMarker {
-            point_index: index as u64,
-            omega,
-            amplitude: (0..n)
-                .map(|i| {
-                    if index < np {
-                        amplitude[(index, i)]
-                    } else {
-                        0.0
-                    }
-                })
-                .collect(),
-            kind: kind.into(),
-            becomes_stable,
-        };
-    let folds = s
-        .folds
-        .iter()
-        .map(|f| marker(f.index, f.omega, "fold", None))
-        .collect();
-    let stability_changes = s
-        .stability_changes
-        .iter()
-        .map(|c| marker(c.index, c.omega, &c.kind, Some(c.becomes_stable)))
-        .collect();
-    let settings = sweep_settings(s);
-    BranchRecord {
-        omega: Array1::from_iter(s.points.iter().map(|r| r.omega)),
-        excitation_scale: Some(Array1::from_iter(s.points.iter().map(|r| r.amplitude))),
-        coefficients,
-        amplitude,
-        peak,
-        stable: stable.filter(|_| np > 0).map(Array1::from),
-        floquet_exponents: floquet.map(|f| {
-            Array2::from_shape_fn((np, width), |(p, j)| {
-                f[p].get(j).map_or(Complex64::new(f64::NAN, f64::NAN), |e| {
-                    Complex64::new(e.0, e.1)
-                })
-            })
-        }),
-        newton_iterations: Array1::from_iter(
-            s.points
-                .iter()
-                .map(|r| r.newton.map_or(0, |nr| nr.iterations as u32)),
-        ),
-        residual_norm: Array1::from_iter(
-            s.points
-                .iter()
-                .map(|r| r.newton.map_or(0.0, |nr| nr.residual_norm)),
-        ),
-        step_size: Some(Array1::from(s.steps.clone())),
-        folds,
-        stability_changes,
-        harmonics: h as u32,
-        samples: s.points.first().map_or(0, |r| r.samples) as u32,
-        termination: s
-            .termination
-            .clone()
-            .unwrap_or_else(|| "reached end value".into()),
-        dof_names: Some((0..n).map(|g| m.dof_name(g)).collect()),
-        settings,
-    }
-}
-
-/// The settings of a sweep as record attributes (mode, variant, parameter and range, wall time, notes).
-pub(crate) fn sweep_settings(s: &SweepResult) -> BTreeMap<String, AttrValue> {
-    let mut settings = BTreeMap::new();
-    let text = |v: &str| AttrValue::Text(v.into());
-    let first = s.points.first();
-    settings.insert(
-        "mode".into(),
-        text(if first.is_some_and(|r| r.one_way) {
-            "one-way"
-        } else {
-            "two-way"
-        }),
-    );
-    settings.insert(
-        "linear".into(),
-        AttrValue::Bool(first.is_some_and(|r| r.linear)),
-    );
-    settings.insert("sweep_parameter".into(), text(s.parameter.name()));
-    settings.insert("sweep_from".into(), AttrValue::Float(s.settings.from));
-    settings.insert("sweep_to".into(), AttrValue::Float(s.settings.to));
-    settings.insert("sweep_step".into(), AttrValue::Float(s.settings.step));
-    settings.insert("wall_time_s".into(), AttrValue::Float(s.wall_time_s));
-    if let Some(note) = &s.stability_note {
-        settings.insert("stability_note".into(), text(note));
-    }
-    settings
 }

@@ -10,14 +10,18 @@
 
 use crate::assembly::{Contact, CoupledModel};
 use crate::modes::CoupledMode;
-use crate::output::{solution_record, summary_json, sweep_json, sweep_settings};
+use crate::output::{summary_json, sweep_json};
 use crate::run::{BeamResult, RunResult};
+use crate::scenario::ScenarioSource;
 use crate::sweep::SweepResult;
 use serde_json::{Map, Value};
 use shipcargo_beam::Dof;
-use shipcargo_hbm::Harmonics;
-use shipcargo_store::ndarray::{ArrayD, IxDyn};
-use shipcargo_store::{AttrValue, Coordinates, LabelledRecord, Variable};
+use shipcargo_hbm::{FourierBasis, Harmonics};
+use shipcargo_store::ndarray::{Array1, Array2, Array3, ArrayD, IxDyn};
+use shipcargo_store::num_complex::Complex64;
+use shipcargo_store::{
+    AttrValue, BranchMarker, BranchRecord, Coordinates, LabelledRecord, SolutionRecord, Variable,
+};
 use std::collections::BTreeMap;
 
 /// Kind of a run record.
@@ -26,23 +30,6 @@ pub const RUN_KIND: &str = "coupled_run";
 pub const SWEEP_KIND: &str = "coupled_sweep";
 /// Kind of a modes record.
 pub const MODES_KIND: &str = "coupled_modes";
-
-/// The scenario a record was computed from: its path as given and its text (stored verbatim).
-#[derive(Clone, Debug, Default)]
-pub struct ScenarioSource {
-    pub path: String,
-    pub text: String,
-}
-
-impl ScenarioSource {
-    /// Reads the scenario file (the text is stored in the record); `None` when it cannot be read.
-    pub fn read(path: &std::path::Path) -> Option<Self> {
-        Some(ScenarioSource {
-            path: path.display().to_string(),
-            text: std::fs::read_to_string(path).ok()?,
-        })
-    }
-}
 
 const HARMONIC_CONVENTION: &str = "k = 0..H; a signal is x(t) = sum_k (x_cos[k] cos(k omega t) + \
     x_sin[k] sin(k omega t)) with x_sin[0] = 0; complex amplitude X_k = x_cos[k] - i x_sin[k], \
@@ -360,9 +347,9 @@ impl Frame<'_> {
 }
 
 /// Dimensions and coordinates of the DOFs of `m` (`n` DOFs): names, beam, position, component.
-fn dof_axes(m: &CoupledModel, n: usize, rec: &mut LabelledRecord) {
+fn dof_axes(m: &CoupledModel, names: Vec<String>, rec: &mut LabelledRecord) {
     let asm = m.cargo_assembly();
-    let names: Vec<String> = (0..n).map(|g| m.dof_name(g)).collect();
+    let n = names.len();
     let mut beam = Vec::with_capacity(n);
     let mut position = Vec::with_capacity(n);
     let mut component = Vec::with_capacity(n);
@@ -580,16 +567,190 @@ fn contact_series(r: &RunResult, contacts: &[Contact], ns: usize) -> (Vec<f64>, 
     (force, gap)
 }
 
+/// max_t |q_i(t)| over a period per DOF row of (n, 2H+1) coefficients, sampled 16 times per period of the
+/// highest harmonic by inverse FFT.
+fn peaks(coef: &Array2<f64>, h: usize) -> Array1<f64> {
+    let nb = Harmonics::new(h).n_coef();
+    let basis = FourierBasis::new(h, (16 * nb).next_power_of_two()).expect("valid basis");
+    let mut x = vec![0.0; basis.samples()];
+    let mut c = vec![0.0; nb];
+    Array1::from_shape_fn(coef.nrows(), |i| {
+        for (b, v) in c.iter_mut().enumerate() {
+            *v = coef[(i, b)];
+        }
+        basis.synthesize(&c, &mut x);
+        x.iter().fold(0.0f64, |m, v| m.max(v.abs()))
+    })
+}
+
+/// The run as the store's HDF5 solution record (all DOF harmonics, DOF names, the summary as an attribute).
+pub fn solution_record(m: &CoupledModel, r: &RunResult) -> SolutionRecord {
+    let n = r.coefficients.len() / Harmonics::new(r.harmonics).n_coef();
+    solution_record_named(m.dof_names(n), r)
+}
+
+fn solution_record_named(names: Vec<String>, r: &RunResult) -> SolutionRecord {
+    let n = r.coefficients.len() / (2 * r.harmonics + 1);
+    let nb = 2 * r.harmonics + 1;
+    let coef = Array2::from_shape_fn((n, nb), |(i, b)| r.coefficients[b * n + i]);
+    let amplitude = Array1::from_shape_fn(n, |i| coef[(i, 1)].hypot(coef[(i, 2)]));
+    let peak = peaks(&coef, r.harmonics);
+    let mut settings = BTreeMap::new();
+    settings.insert(
+        "mode".into(),
+        AttrValue::Text(if r.one_way { "one-way" } else { "two-way" }.into()),
+    );
+    settings.insert("linear".into(), AttrValue::Bool(r.linear));
+    settings.insert("wave_amplitude".into(), AttrValue::Float(r.amplitude));
+    settings.insert(
+        "summary_json".into(),
+        AttrValue::Text(summary_json(r).to_string()),
+    );
+    SolutionRecord {
+        omega: r.omega,
+        coefficients: coef,
+        amplitude,
+        peak,
+        converged: r.converged,
+        newton_iterations: r.newton.map_or(0, |n| n.iterations as u32),
+        residual_norm: r.newton.map_or(0.0, |n| n.residual_norm),
+        stable: r.stable,
+        floquet_exponents: r
+            .floquet_exponents
+            .as_ref()
+            .map(|e| Array1::from_iter(e.iter().map(|&(re, im)| Complex64::new(re, im)))),
+        harmonics: r.harmonics as u32,
+        samples: r.samples as u32,
+        dof_names: Some(names),
+        settings,
+    }
+}
+
+/// The sweep as the store's branch (all DOF harmonics per point, folds, stability) with the per-point
+/// tables beside it.
+pub fn sweep_record(m: &CoupledModel, s: &SweepResult) -> BranchRecord {
+    let np = s.points.len();
+    let h = s.points.first().map_or(0, |r| r.harmonics);
+    let nb = Harmonics::new(h).n_coef();
+    let n = s.points.first().map_or(0, |r| r.coefficients.len() / nb);
+    let coefficients =
+        Array3::from_shape_fn((np, n, nb), |(p, i, b)| s.points[p].coefficients[b * n + i]);
+    let amplitude = Array2::from_shape_fn((np, n), |(p, i)| {
+        coefficients[(p, i, 1)].hypot(coefficients[(p, i, 2)])
+    });
+    let mut peak = Array2::zeros((np, n));
+    for p in 0..np {
+        let c = Array2::from_shape_fn((n, nb), |(i, b)| coefficients[(p, i, b)]);
+        peak.row_mut(p).assign(&peaks(&c, h));
+    }
+    let stable: Option<Vec<bool>> = s.points.iter().map(|r| r.stable).collect();
+    let floquet: Option<Vec<Vec<(f64, f64)>>> = s.floquet_exponents.iter().cloned().collect();
+    // the reduced Hill method selects a varying number of exponents per point: pad with NaN
+    let width = floquet
+        .as_ref()
+        .map_or(0, |f| f.iter().map(|e| e.len()).max().unwrap_or(0));
+    let floquet = floquet.filter(|_| np > 0 && width > 0);
+    let marker =
+        |index: usize, omega: f64, kind: &str, becomes_stable: Option<bool>| BranchMarker {
+            point_index: index as u64,
+            omega,
+            amplitude: (0..n)
+                .map(|i| {
+                    if index < np {
+                        amplitude[(index, i)]
+                    } else {
+                        0.0
+                    }
+                })
+                .collect(),
+            kind: kind.into(),
+            becomes_stable,
+        };
+    let folds = s
+        .folds
+        .iter()
+        .map(|f| marker(f.index, f.omega, "fold", None))
+        .collect();
+    let stability_changes = s
+        .stability_changes
+        .iter()
+        .map(|c| marker(c.index, c.omega, &c.kind, Some(c.becomes_stable)))
+        .collect();
+    let settings = sweep_settings(s);
+    BranchRecord {
+        omega: Array1::from_iter(s.points.iter().map(|r| r.omega)),
+        excitation_scale: Some(Array1::from_iter(s.points.iter().map(|r| r.amplitude))),
+        coefficients,
+        amplitude,
+        peak,
+        stable: stable.filter(|_| np > 0).map(Array1::from),
+        floquet_exponents: floquet.map(|f| {
+            Array2::from_shape_fn((np, width), |(p, j)| {
+                f[p].get(j).map_or(Complex64::new(f64::NAN, f64::NAN), |e| {
+                    Complex64::new(e.0, e.1)
+                })
+            })
+        }),
+        newton_iterations: Array1::from_iter(
+            s.points
+                .iter()
+                .map(|r| r.newton.map_or(0, |nr| nr.iterations as u32)),
+        ),
+        residual_norm: Array1::from_iter(
+            s.points
+                .iter()
+                .map(|r| r.newton.map_or(0.0, |nr| nr.residual_norm)),
+        ),
+        step_size: Some(Array1::from(s.steps.clone())),
+        folds,
+        stability_changes,
+        harmonics: h as u32,
+        samples: s.points.first().map_or(0, |r| r.samples) as u32,
+        termination: s
+            .termination
+            .clone()
+            .unwrap_or_else(|| "reached end value".into()),
+        dof_names: Some(m.dof_names(n)),
+        settings,
+    }
+}
+
+/// The settings of a sweep as record attributes (mode, variant, parameter and range, wall time, notes).
+fn sweep_settings(s: &SweepResult) -> BTreeMap<String, AttrValue> {
+    let mut settings = BTreeMap::new();
+    let text = |v: &str| AttrValue::Text(v.into());
+    let first = s.points.first();
+    settings.insert(
+        "mode".into(),
+        text(if first.is_some_and(|r| r.one_way) {
+            "one-way"
+        } else {
+            "two-way"
+        }),
+    );
+    settings.insert(
+        "linear".into(),
+        AttrValue::Bool(first.is_some_and(|r| r.linear)),
+    );
+    settings.insert("sweep_parameter".into(), text(s.parameter.name()));
+    settings.insert("sweep_from".into(), AttrValue::Float(s.settings.from));
+    settings.insert("sweep_to".into(), AttrValue::Float(s.settings.to));
+    settings.insert("sweep_step".into(), AttrValue::Float(s.settings.step));
+    settings.insert("wall_time_s".into(), AttrValue::Float(s.wall_time_s));
+    if let Some(note) = &s.stability_note {
+        settings.insert("stability_note".into(), text(note));
+    }
+    settings
+}
+
 /// The labelled record of one run (docs/store.md, `coupled_run`).
-pub fn run_record(
-    m: &CoupledModel,
-    r: &RunResult,
-    scenario: Option<&ScenarioSource>,
-) -> LabelledRecord {
+pub fn run_record(m: &CoupledModel, r: &RunResult) -> LabelledRecord {
+    let scenario = m.source.as_ref();
     let summary = summary_json(r);
-    let sol = solution_record(m, r);
-    let n = sol.coefficients.nrows();
     let h = r.harmonics;
+    let n = r.coefficients.len() / Harmonics::new(h).n_coef();
+    let names = m.dof_names(n);
+    let sol = solution_record_named(names.clone(), r);
     let mut rec = LabelledRecord {
         kind: RUN_KIND.into(),
         ..Default::default()
@@ -608,7 +769,7 @@ pub fn run_record(
     rec.attrs
         .insert("summary_json".into(), AttrValue::Text(summary.to_string()));
 
-    dof_axes(m, n, &mut rec);
+    dof_axes(m, names, &mut rec);
     coefficient_axis(h, &mut rec);
     harmonic_axis(h, &mut rec);
     let ns = r.samples.max(1);
@@ -776,11 +937,8 @@ pub fn run_record(
 }
 
 /// The labelled record of a sweep (docs/store.md, `coupled_sweep`).
-pub fn sweep_labelled(
-    m: &CoupledModel,
-    s: &SweepResult,
-    scenario: Option<&ScenarioSource>,
-) -> LabelledRecord {
+pub fn sweep_labelled(m: &CoupledModel, s: &SweepResult) -> LabelledRecord {
+    let scenario = m.source.as_ref();
     let summaries: Vec<Value> = s.points.iter().map(summary_json).collect();
     let np = s.points.len();
     let h = s.points.first().map_or(0, |r| r.harmonics);
@@ -854,7 +1012,7 @@ pub fn sweep_labelled(
         )
         .as_coordinate(),
     );
-    dof_axes(m, n, &mut rec);
+    dof_axes(m, m.dof_names(n), &mut rec);
     coefficient_axis(h, &mut rec);
     harmonic_axis(h, &mut rec);
     rec.var(Variable::numbers(
@@ -1040,17 +1198,12 @@ pub fn sweep_labelled(
 
 /// The labelled record of the coupled modes (docs/store.md, `coupled_modes`); `added_mass` says how the
 /// added mass was taken (dry, frozen at a frequency, self-consistent).
-pub fn modes_record(
-    m: &CoupledModel,
-    modes: &[CoupledMode],
-    added_mass: &str,
-    scenario: Option<&ScenarioSource>,
-) -> LabelledRecord {
+pub fn modes_record(m: &CoupledModel, modes: &[CoupledMode], added_mass: &str) -> LabelledRecord {
     let mut rec = LabelledRecord {
         kind: MODES_KIND.into(),
         ..Default::default()
     };
-    if let Some(s) = scenario {
+    if let Some(s) = &m.source {
         summary_attrs(&Value::Null, &mut rec, Some(s), false);
     }
     rec.attrs.remove("harmonic_convention");
@@ -1066,7 +1219,7 @@ pub fn modes_record(
         "1",
         "mode number (ascending frequency)",
     );
-    dof_axes(m, n, &mut rec);
+    dof_axes(m, m.dof_names(n), &mut rec);
     let per = |name: &str, v: Vec<f64>, units: &str, d: &str| {
         Variable::numbers(name, &["mode"], array(&[nm], v), units, d)
     };

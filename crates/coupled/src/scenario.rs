@@ -378,24 +378,44 @@ impl ScenarioTables {
     }
 }
 
+/// The file a scenario was read from: its path as given and its text as read, which records store verbatim.
+#[derive(Clone, Debug, Default)]
+pub struct ScenarioSource {
+    pub path: String,
+    pub text: String,
+}
+
 /// A scenario: the vessel crate's part of the file (beam model, `[vessel]`) and the coupled layer's tables.
 #[derive(Debug, Clone)]
 pub struct Scenario {
     /// The beam-model part and the `[vessel]` table, with the file's directory.
     pub text: ScenarioText,
     pub tables: ScenarioTables,
+    /// The file, when the scenario was read from one.
+    pub source: Option<ScenarioSource>,
 }
 
 impl Scenario {
     /// Reads a scenario file.
     pub fn from_path(path: &std::path::Path) -> Result<Self> {
-        Self::from_text(ScenarioText::from_path(path)?)
+        let (parsed, text) = ScenarioText::read(path)?;
+        Ok(Scenario {
+            source: Some(ScenarioSource {
+                path: path.display().to_string(),
+                text,
+            }),
+            ..Self::from_text(parsed)?
+        })
     }
 
     /// The scenario of a parsed file.
     pub fn from_text(text: ScenarioText) -> Result<Self> {
         let tables = ScenarioTables::from_text(&text)?;
-        Ok(Scenario { text, tables })
+        Ok(Scenario {
+            text,
+            tables,
+            source: None,
+        })
     }
 
     /// The file's `mode` and `linear` replaced where given (command-line overrides).

@@ -6,10 +6,10 @@ use crate::vessel::{column, mode_kind, vessel_error};
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use shipcargo_coupled::output::{
-    solution_record, summary_json, sweep_csv, sweep_json, sweep_record, sweep_tables,
+use shipcargo_coupled::output::{summary_json, sweep_csv, sweep_json, sweep_tables};
+use shipcargo_coupled::records::{
+    modes_record, run_record, solution_record, sweep_labelled, sweep_record,
 };
-use shipcargo_coupled::records::{modes_record, run_record, sweep_labelled, ScenarioSource};
 use shipcargo_coupled::scenario::SweepParameter;
 use shipcargo_coupled::{CoupledModel, Mode, RunResult, SweepResult, SweepSettings};
 use shipcargo_hbm::Harmonics;
@@ -18,8 +18,6 @@ use std::sync::Arc;
 #[pyclass(module = "shipcargo._core", name = "Scenario", frozen)]
 pub struct PyScenario {
     model: Arc<CoupledModel>,
-    /// The scenario file's path and text, stored in the records written from it.
-    source: Arc<Option<ScenarioSource>>,
 }
 
 /// Writes a labelled record; an existing file is replaced only with `overwrite`.
@@ -63,7 +61,6 @@ pub fn scenario_load(
     let model = CoupledModel::from_path_with(&path, mode, linear).map_err(vessel_error)?;
     Ok(PyScenario {
         model: Arc::new(model),
-        source: Arc::new(ScenarioSource::read(&path)),
     })
 }
 
@@ -96,7 +93,6 @@ impl PyScenario {
             .map_err(vessel_error)?;
         Ok(PyRun {
             model: self.model.clone(),
-            source: self.source.clone(),
             result,
         })
     }
@@ -160,7 +156,6 @@ impl PyScenario {
         }
         Ok(PySweep {
             model: self.model.clone(),
-            source: self.source.clone(),
             result: result.map_err(vessel_error)?,
         })
     }
@@ -197,7 +192,7 @@ impl PyScenario {
                 (false, Some(w)) => format!("frozen at {w} rad/s"),
                 (false, None) => "self-consistent (each mode at its own frequency)".to_string(),
             };
-            let rec = modes_record(&self.model, &modes, &added, (*self.source).as_ref());
+            let rec = modes_record(&self.model, &modes, &added);
             save_labelled(&rec, p, overwrite)?;
         }
         let d = PyDict::new(py);
@@ -216,7 +211,6 @@ impl PyScenario {
 #[pyclass(module = "shipcargo._core", name = "Run", frozen)]
 pub struct PyRun {
     model: Arc<CoupledModel>,
-    source: Arc<Option<ScenarioSource>>,
     result: RunResult,
 }
 
@@ -303,7 +297,7 @@ impl PyRun {
     /// Writes the run record (labelled HDF5, docs/store.md).
     #[pyo3(signature = (path, overwrite = false))]
     fn to_hdf5(&self, path: std::path::PathBuf, overwrite: bool) -> PyResult<()> {
-        let rec = run_record(&self.model, &self.result, (*self.source).as_ref());
+        let rec = run_record(&self.model, &self.result);
         save_labelled(&rec, &path, overwrite)
     }
 }
@@ -364,7 +358,6 @@ impl PyRun {
 #[pyclass(module = "shipcargo._core", name = "Sweep", frozen)]
 pub struct PySweep {
     model: Arc<CoupledModel>,
-    source: Arc<Option<ScenarioSource>>,
     result: SweepResult,
 }
 
@@ -400,7 +393,7 @@ impl PySweep {
     /// Writes the sweep record (labelled HDF5, docs/store.md).
     #[pyo3(signature = (path, overwrite = false))]
     fn to_hdf5(&self, path: std::path::PathBuf, overwrite: bool) -> PyResult<()> {
-        let rec = sweep_labelled(&self.model, &self.result, (*self.source).as_ref());
+        let rec = sweep_labelled(&self.model, &self.result);
         save_labelled(&rec, &path, overwrite)
     }
 

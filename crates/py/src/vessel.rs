@@ -45,7 +45,7 @@ type AlongHull<'py> = (
 /// A flexible hull built from a scenario file.
 #[pyclass(module = "shipcargo._core", name = "Vessel", frozen)]
 pub struct PyVessel {
-    vessel: Vessel,
+    vessel: std::sync::Arc<Vessel>,
 }
 
 fn complex_array<'py>(
@@ -55,10 +55,13 @@ fn complex_array<'py>(
     v.into_pyarray(py)
 }
 
-/// Builds the vessel of a scenario file.
+/// Builds the vessel of a scenario file: with `[[cargo]]` in it, the loaded ship of the two-way model (as
+/// `shipcargo vessel` does).
 #[pyfunction]
 pub fn vessel_load(path: std::path::PathBuf) -> PyResult<PyVessel> {
-    let vessel = Vessel::from_path(&path).map_err(vessel_error)?;
+    let scenario =
+        shipcargo_coupled::Scenario::from_path(&path).map_err(|e| vessel_error(e.into()))?;
+    let vessel = shipcargo_coupled::vessel_of(&scenario).map_err(vessel_error)?;
     Ok(PyVessel { vessel })
 }
 

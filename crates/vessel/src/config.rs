@@ -235,6 +235,11 @@ impl ScenarioText {
 
     /// Reads and parses a scenario file.
     pub fn from_path(path: &std::path::Path) -> Result<Self> {
+        Ok(Self::read(path)?.0)
+    }
+
+    /// Reads and parses a scenario file, with the file's text as read (for a record of what was run).
+    pub fn read(path: &std::path::Path) -> Result<(Self, String)> {
         let text = std::fs::read_to_string(path).map_err(|e| {
             VesselError::input("scenario", format!("{}: cannot read: {e}", path.display()))
         })?;
@@ -242,7 +247,8 @@ impl ScenarioText {
             .parent()
             .map(std::path::Path::to_path_buf)
             .unwrap_or_default();
-        Self::parse(&text, &path.display().to_string(), &dir)
+        let parsed = Self::parse(&text, &path.display().to_string(), &dir)?;
+        Ok((parsed, text))
     }
 
     /// The `[vessel]` table, if present.
