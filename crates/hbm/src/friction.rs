@@ -311,6 +311,116 @@ impl FrictionContact {
     }
 }
 
+/// Tangential law of a [`FrictionElement`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case", tag = "type")]
+pub enum FrictionLaw {
+    /// The Jenkins element (stick stiffness k_t, Coulomb slider; [`FrictionContact::periodic`]).
+    #[default]
+    Coulomb,
+    /// f_t = mu f_n tanh(g_t' / v_s) ([`FrictionContact::regularized`]); k_t is not used.
+    Regularized {
+        /// v_s [m/s].
+        velocity_scale: f64,
+    },
+}
+
+/// A friction contact as an element of a model: the contact law on two coordinates, the normal one
+/// g_n = W_n^T q (+ imposed motion) and the tangential one g_t = W_t^T q. It adds W_n f_n + W_t f_t to
+/// the left-hand side like a spring (docs/hbm.md, "Friction contact").
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FrictionElement {
+    pub contact: FrictionContact,
+    pub law: FrictionLaw,
+    /// W_n over all DOFs of the linear part (free and imposed).
+    pub normal: Vec<f64>,
+    /// W_t over all DOFs of the linear part.
+    pub tangent: Vec<f64>,
+    /// The slip point of a contact that sticks over the whole period [m] (the Coulomb law's state is
+    /// then neutral in it; 0 = the tangential spring is unstressed at g_t = 0, the static state's
+    /// position). A period that slips or opens does not depend on it.
+    pub initial_slip_point: f64,
+}
+
+impl FrictionElement {
+    /// A Coulomb (Jenkins) contact with the slip point 0.
+    pub fn coulomb(contact: FrictionContact, normal: Vec<f64>, tangent: Vec<f64>) -> Self {
+        Self {
+            contact,
+            law: FrictionLaw::Coulomb,
+            normal,
+            tangent,
+            initial_slip_point: 0.0,
+        }
+    }
+
+    /// Checks the parameters (the directions are checked by the problem); `field` names the element.
+    pub fn validate(&self, field: &str) -> Result<(), HbmError> {
+        self.contact.validate(field)?;
+        if let FrictionLaw::Regularized { velocity_scale } = self.law {
+            if !(velocity_scale.is_finite() && velocity_scale > 0.0) {
+                return Err(HbmError::input(
+                    format!("{field}.velocity_scale"),
+                    format!("must be a finite positive number, got {velocity_scale}"),
+                ));
+            }
+        }
+        if !self.initial_slip_point.is_finite() {
+            return Err(HbmError::input(
+                format!("{field}.initial_slip_point"),
+                format!("must be finite, got {}", self.initial_slip_point),
+            ));
+        }
+        Ok(())
+    }
+
+    /// True if the tangential force depends on the velocity (the regularised law).
+    pub fn velocity_dependent(&self) -> bool {
+        matches!(self.law, FrictionLaw::Regularized { .. })
+    }
+
+    /// The AFT of the element's law at angular frequency `omega` (see [`FrictionContact::aft`] and
+    /// [`FrictionContact::aft_regularized`]).
+    pub fn aft(
+        &self,
+        basis: &FourierBasis,
+        g_n: &[f64],
+        g_t: &[f64],
+        omega: f64,
+        jacobian: bool,
+    ) -> FrictionAft {
+        match self.law {
+            FrictionLaw::Coulomb => {
+                self.contact
+                    .aft_with(basis, g_n, g_t, self.initial_slip_point, jacobian)
+            }
+            FrictionLaw::Regularized { velocity_scale } => {
+                self.contact
+                    .aft_regularized(basis, velocity_scale, g_n, g_t, omega)
+            }
+        }
+    }
+
+    /// The forces (f_n, f_t) at one instant for time series: the Coulomb law marched over the samples
+    /// `g_n`, `g_t` of one period (its periodic state), the regularised one from the rate `v_t`.
+    pub fn period_forces(&self, g_n: &[f64], g_t: &[f64], v_t: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        match self.law {
+            FrictionLaw::Coulomb => {
+                let p = self.contact.periodic(g_n, g_t, self.initial_slip_point);
+                (p.normal_force, p.tangential_force)
+            }
+            FrictionLaw::Regularized { velocity_scale } => g_n
+                .iter()
+                .zip(v_t)
+                .map(|(&gn, &vt)| {
+                    let r = self.contact.regularized(velocity_scale, gn, vt);
+                    (r.0, r.1)
+                })
+                .unzip(),
+        }
+    }
+}
+
 /// Harmonics of the contact forces over one period and their Jacobian with respect to the harmonics of
 /// the two coordinates (each (2H+1)^2, row-major; dF_n/dG_t is zero).
 #[derive(Debug, Clone, PartialEq)]
@@ -323,6 +433,8 @@ pub struct FrictionAft {
     pub jac_tn: Vec<f64>,
     /// dF_t/dG_t.
     pub jac_tt: Vec<f64>,
+    /// dF_t/dG_t' (the velocity part alone, for Hill's method): regularised law only, empty otherwise.
+    pub jac_tv: Vec<f64>,
     /// dF_t/domega at fixed coefficients (non-zero for the regularised law only).
     pub tangential_domega: Vec<f64>,
     /// The marched samples (Coulomb law) for diagnostics; `None` for the regularised law.
@@ -343,7 +455,25 @@ impl FrictionContact {
         g_t: &[f64],
         initial_slip_point: f64,
     ) -> FrictionAft {
-        let (nn, nco) = (basis.samples(), basis.n_coef());
+        self.aft_with(basis, g_n, g_t, initial_slip_point, true)
+    }
+
+    /// As [`Self::aft`]; without `jacobian` only the forces (the Jacobian blocks are left empty).
+    ///
+    /// The own-instant part of the Jacobian is a product matrix E^+ diag(own) E like any memoryless law.
+    /// The reset part, sum_j A[., j] reset[j] E[r_j, l], groups the sticking samples by their reset
+    /// instant r: per group one projection c_r = A (reset masked to the group) and the outer product
+    /// c_r E[r, .]. A period has as many groups as stick intervals (two for plain stick-slip), so the
+    /// Jacobian costs a few FFTs instead of one per coefficient.
+    pub fn aft_with(
+        &self,
+        basis: &FourierBasis,
+        g_n: &[f64],
+        g_t: &[f64],
+        initial_slip_point: f64,
+        jacobian: bool,
+    ) -> FrictionAft {
+        let (nn, nco, h) = (basis.samples(), basis.n_coef(), basis.harmonics());
         let mut gn = vec![0.0; nn];
         let mut gt = vec![0.0; nn];
         basis.synthesize(g_n, &mut gn);
@@ -351,29 +481,64 @@ impl FrictionContact {
         let p = self.periodic(&gn, &gt, initial_slip_point);
         let mut normal_force = vec![0.0; nco];
         let mut tangential_force = vec![0.0; nco];
-        basis.analyze(&p.normal_force, &mut normal_force);
-        basis.analyze(&p.tangential_force, &mut tangential_force);
+        let (mut sa, mut sb) = (Vec::new(), Vec::new());
+        basis.spectrum_pair_low(&p.normal_force, &p.tangential_force, h, &mut sa, &mut sb);
+        basis.analyze_from_spectrum(&sa, &mut normal_force);
+        basis.analyze_from_spectrum(&sb, &mut tangential_force);
+        if !jacobian {
+            return FrictionAft {
+                normal_force,
+                tangential_force,
+                jac_nn: Vec::new(),
+                jac_tn: Vec::new(),
+                jac_tt: Vec::new(),
+                jac_tv: Vec::new(),
+                tangential_domega: vec![0.0; nco],
+                periodic: Some(p),
+            };
+        }
         let mut jac_nn = vec![0.0; nco * nco];
-        basis.product_matrix(&basis.spectrum(&p.dfn_dgn), &mut jac_nn);
-        let synthesis = synthesis_columns(basis);
         let mut jac_tn = vec![0.0; nco * nco];
         let mut jac_tt = vec![0.0; nco * nco];
-        let mut column = vec![0.0; nn];
-        let mut coef = vec![0.0; nco];
-        for (normal, jac) in [(true, &mut jac_tn), (false, &mut jac_tt)] {
-            for (l, e) in synthesis.iter().enumerate() {
-                for j in 0..nn {
-                    let d = &p.tangential[j];
-                    let (own, at_reset) = if normal {
-                        (d.own_normal, d.reset_normal)
-                    } else {
-                        (d.own_tangential, d.reset_tangential)
-                    };
-                    column[j] = own * e[j] + d.reset.map_or(0.0, |r| at_reset * e[r]);
-                }
-                basis.analyze(&column, &mut coef);
-                for (r, c) in coef.iter().enumerate() {
-                    jac[r * nco + l] = *c;
+        let own_n: Vec<f64> = p.tangential.iter().map(|d| d.own_normal).collect();
+        let own_t: Vec<f64> = p.tangential.iter().map(|d| d.own_tangential).collect();
+        basis.spectrum_low(&p.dfn_dgn, 2 * h, &mut sa);
+        basis.product_matrix_low(&sa, &mut jac_nn);
+        basis.spectrum_pair_low(&own_n, &own_t, 2 * h, &mut sa, &mut sb);
+        basis.product_matrix_low(&sa, &mut jac_tn);
+        basis.product_matrix_low(&sb, &mut jac_tt);
+        // Sticking samples grouped by their reset instant r (slot of r in `groups`).
+        let mut slot = vec![usize::MAX; nn];
+        let mut groups: Vec<(usize, Vec<f64>, Vec<f64>)> = Vec::new();
+        for (j, d) in p.tangential.iter().enumerate() {
+            let Some(r) = d.reset else { continue };
+            if slot[r] == usize::MAX {
+                slot[r] = groups.len();
+                groups.push((r, vec![0.0; nn], vec![0.0; nn]));
+            }
+            let g = &mut groups[slot[r]];
+            g.1[j] = d.reset_normal;
+            g.2[j] = d.reset_tangential;
+        }
+        let (mut cn, mut ct) = (vec![0.0; nco], vec![0.0; nco]);
+        let mut e = vec![0.0; nco];
+        for (r, masked_n, masked_t) in &groups {
+            basis.spectrum_pair_low(masked_n, masked_t, h, &mut sa, &mut sb);
+            basis.analyze_from_spectrum(&sa, &mut cn);
+            basis.analyze_from_spectrum(&sb, &mut ct);
+            // E[r, l]: the basis functions at tau_r
+            let tau = basis.tau(*r);
+            e[0] = 1.0;
+            for k in 1..=h {
+                let (s, c) = (k as f64 * tau).sin_cos();
+                e[2 * k - 1] = c;
+                e[2 * k] = s;
+            }
+            for row in 0..nco {
+                let (a, b) = (cn[row], ct[row]);
+                for l in 0..nco {
+                    jac_tn[row * nco + l] += a * e[l];
+                    jac_tt[row * nco + l] += b * e[l];
                 }
             }
         }
@@ -383,6 +548,7 @@ impl FrictionContact {
             jac_nn,
             jac_tn,
             jac_tt,
+            jac_tv: Vec::new(),
             tangential_domega: vec![0.0; nco],
             periodic: Some(p),
         }
@@ -436,25 +602,11 @@ impl FrictionContact {
             jac_nn,
             jac_tn,
             jac_tt,
+            jac_tv,
             tangential_domega,
             periodic: None,
         }
     }
-}
-
-/// The samples of every basis function: column l of the synthesis matrix E (E[j, l]).
-fn synthesis_columns(basis: &FourierBasis) -> Vec<Vec<f64>> {
-    let (nn, nco) = (basis.samples(), basis.n_coef());
-    let mut unit = vec![0.0; nco];
-    (0..nco)
-        .map(|l| {
-            unit.iter_mut().for_each(|u| *u = 0.0);
-            unit[l] = 1.0;
-            let mut e = vec![0.0; nn];
-            basis.synthesize(&unit, &mut e);
-            e
-        })
-        .collect()
 }
 
 #[cfg(test)]

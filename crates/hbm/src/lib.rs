@@ -42,6 +42,7 @@ pub use elements::{Law, NonlinearElement, Regularization};
 pub use error::{HbmError, NewtonFailure};
 /// Re-exported so that users build sparse matrices with the same faer version.
 pub use faer;
+pub use friction::{FrictionContact, FrictionElement, FrictionLaw};
 
 /// Run faer's dense kernels on the calling thread. Unless told otherwise faer runs its LUs, products and
 /// eigen-solves on its thread pool; the fast Hill stability calls them at every continuation point on small

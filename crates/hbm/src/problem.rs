@@ -6,8 +6,14 @@
 //! [`HbmProblem::solve`] and the continuation are in [`crate::driver`].
 //!
 //! Real unknowns are ordered harmonic-major as in NLvib ([`crate::Harmonics`]): `[X0 (m); Xc1 (m); Xs1 (m);
-//! ...; XcH; XsH]` where m is the number of coordinates (DOFs in the full form, nonlinear elements in the
+//! ...; XcH; XsH]` where m is the number of coordinates (DOFs in the full form, element coordinates in the
 //! condensed form). Complex harmonic X_k = Xc_k - i Xs_k.
+//!
+//! Element coordinates: every [`NonlinearElement`] has one, g_e = W_e^T q; every [`FrictionElement`] two,
+//! its normal and its tangential coordinate, numbered after all single-coordinate elements (friction
+//! contact f has the coordinates n_e + 2 f and n_e + 2 f + 1). The AFT returns one force per coordinate
+//! with its Jacobian block and the blocks coupling it to the other coordinates of the same element
+//! ([`ElementAft::coupling`]); the balance equations need nothing else.
 
 mod aft;
 mod condensed;
@@ -24,6 +30,7 @@ use excitation::ExcitationKind;
 use crate::elements::NonlinearElement;
 use crate::error::HbmError;
 use crate::fourier::{default_samples, FourierBasis};
+use crate::friction::FrictionElement;
 use crate::harmonics::Harmonics;
 use crate::linear::{LinearPart, LinearSolver};
 use crate::newton::{self, NewtonReport, NewtonSettings};
@@ -90,7 +97,9 @@ pub struct HbmProblem {
     solver: LinearSolver,
     basis: FourierBasis,
     elements: Vec<NonlinearElement>,
-    /// W restricted to free / imposed DOFs, sparse (local index, weight)
+    /// friction contacts (two coordinates each, after those of `elements`)
+    friction: Vec<FrictionElement>,
+    /// W of every coordinate restricted to free / imposed DOFs, sparse (local index, weight)
     wc: Vec<Vec<(usize, f64)>>,
     wo: Vec<Vec<(usize, f64)>>,
     /// local index of every DOF: (imposed, index among the free or the imposed DOFs)
@@ -166,6 +175,44 @@ fn check_size(
     Ok(())
 }
 
+/// W over all DOFs split into its free and imposed parts (local index, weight), checked: length n, finite,
+/// not all zero, not only on imposed DOFs. `field` names the vector in errors.
+#[allow(clippy::type_complexity)]
+fn sparse_direction(
+    local: &[(bool, usize)],
+    direction: &[f64],
+    field: &str,
+) -> Result<(Vec<(usize, f64)>, Vec<(usize, f64)>), HbmError> {
+    let n = local.len();
+    if direction.len() != n {
+        return Err(HbmError::input(
+            field,
+            format!("has {} entries, expected {n}", direction.len()),
+        ));
+    }
+    if direction.iter().all(|&w| w == 0.0) || direction.iter().any(|w| !w.is_finite()) {
+        return Err(HbmError::input(field, "must be finite and not all zero"));
+    }
+    let (mut c, mut o) = (Vec::new(), Vec::new());
+    for (i, &w) in direction.iter().enumerate() {
+        if w != 0.0 {
+            let (imp, l) = local[i];
+            if imp {
+                o.push((l, w))
+            } else {
+                c.push((l, w))
+            }
+        }
+    }
+    if c.is_empty() {
+        return Err(HbmError::input(
+            field,
+            "acts only on imposed DOFs (its force would be a known load)",
+        ));
+    }
+    Ok((c, o))
+}
+
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
@@ -229,36 +276,8 @@ impl HbmProblem {
         }
         let (mut wc, mut wo) = (Vec::new(), Vec::new());
         for (e, el) in elements.iter().enumerate() {
-            if el.direction.len() != n {
-                return Err(HbmError::input(
-                    format!("nonlinear[{e}].direction"),
-                    format!("has {} entries, expected {n}", el.direction.len()),
-                ));
-            }
-            if el.direction.iter().all(|&w| w == 0.0) || el.direction.iter().any(|w| !w.is_finite())
-            {
-                return Err(HbmError::input(
-                    format!("nonlinear[{e}].direction"),
-                    "must be finite and not all zero",
-                ));
-            }
-            let (mut c, mut o) = (Vec::new(), Vec::new());
-            for (i, &w) in el.direction.iter().enumerate() {
-                if w != 0.0 {
-                    let (imp, l) = local[i];
-                    if imp {
-                        o.push((l, w))
-                    } else {
-                        c.push((l, w))
-                    }
-                }
-            }
-            if c.is_empty() {
-                return Err(HbmError::input(
-                    format!("nonlinear[{e}].direction"),
-                    "acts only on imposed DOFs (its force would be a known load)",
-                ));
-            }
+            let (c, o) =
+                sparse_direction(&local, &el.direction, &format!("nonlinear[{e}].direction"))?;
             wc.push(c);
             wo.push(o);
         }
@@ -272,6 +291,7 @@ impl HbmProblem {
             solver,
             basis,
             elements,
+            friction: Vec::new(),
             wc,
             wo,
             local,
@@ -280,14 +300,59 @@ impl HbmProblem {
         })
     }
 
+    /// Adds friction contacts ([`FrictionElement`], two coordinates each) to the problem; call it before
+    /// computing frequency data. `friction[f]` names contact f in errors.
+    pub fn with_friction(mut self, friction: Vec<FrictionElement>) -> Result<Self, HbmError> {
+        for (f, el) in friction.iter().enumerate() {
+            let field = format!("friction[{f}]");
+            el.validate(&field)?;
+            for (name, dir) in [("normal", &el.normal), ("tangent", &el.tangent)] {
+                let (c, o) = sparse_direction(&self.local, dir, &format!("{field}.{name}"))?;
+                self.wc.push(c);
+                self.wo.push(o);
+            }
+        }
+        self.friction.extend(friction);
+        check_size(
+            &self.settings,
+            self.n_free(),
+            self.n_coordinates(),
+            self.linear.pattern().row_idx().len(),
+        )?;
+        Ok(self)
+    }
+
     pub fn n_dof(&self) -> usize {
         self.solver.n_dof()
     }
     pub fn n_free(&self) -> usize {
         self.solver.free().len()
     }
+    /// Number of single-coordinate elements ([`Self::elements`]).
     pub fn n_elements(&self) -> usize {
         self.elements.len()
+    }
+    /// Number of element coordinates: one per single-coordinate element, two per friction contact.
+    pub fn n_coordinates(&self) -> usize {
+        self.elements.len() + 2 * self.friction.len()
+    }
+    /// The friction contacts.
+    pub fn friction(&self) -> &[FrictionElement] {
+        &self.friction
+    }
+    /// W of element coordinate `c` over all DOFs (see the module's numbering).
+    pub fn coordinate_direction(&self, c: usize) -> &[f64] {
+        let ne = self.elements.len();
+        if c < ne {
+            &self.elements[c].direction
+        } else {
+            let f = &self.friction[(c - ne) / 2];
+            if (c - ne) % 2 == 0 {
+                &f.normal
+            } else {
+                &f.tangent
+            }
+        }
     }
     pub fn harmonics(&self) -> usize {
         self.settings.harmonics
@@ -313,7 +378,7 @@ impl HbmProblem {
     }
     pub fn n_unknowns_of(&self, f: Formulation) -> usize {
         let m = match f {
-            Formulation::Condensed => self.elements.len(),
+            Formulation::Condensed => self.n_coordinates(),
             Formulation::Full => self.n_free(),
         };
         m * self.basis.n_coef()
@@ -366,7 +431,7 @@ impl HbmProblem {
     pub fn linear_guess_of(&self, f: Formulation, fd: &FrequencyData, lambda: f64) -> Vec<f64> {
         let h = self.settings.harmonics;
         let (m, src) = match f {
-            Formulation::Condensed => (self.elements.len(), &fd.gex),
+            Formulation::Condensed => (self.n_coordinates(), &fd.gex),
             Formulation::Full => (self.n_free(), &fd.qex),
         };
         let mut x = vec![0.0; m * Harmonics::new(h).n_coef()];
@@ -382,7 +447,12 @@ impl HbmProblem {
 
     /// Scales (unknown, residual) of the configured formulation from the linear response magnitude.
     pub fn scales(&self, fd: &FrequencyData, lambda: f64) -> (f64, f64) {
-        let gap = self.elements.iter().fold(0.0f64, |m, e| m.max(e.gap.abs()));
+        let gap = self
+            .elements
+            .iter()
+            .map(|e| e.gap)
+            .chain(self.friction.iter().map(|f| f.contact.gap))
+            .fold(0.0f64, |m, g| m.max(g.abs()));
         match self.settings.formulation {
             Formulation::Condensed => {
                 let g = self.linear_guess(fd, lambda);
@@ -569,13 +639,13 @@ impl HbmProblem {
         let (n, nco) = (self.n_dof(), self.basis.n_coef());
         match self.settings.formulation {
             Formulation::Condensed => {
-                let ne = self.elements.len();
+                let ne = self.n_coordinates();
                 let mut x = vec![0.0; ne * nco];
-                for (e, el) in self.elements.iter().enumerate() {
+                for e in 0..ne {
+                    let direction = self.coordinate_direction(e);
                     for b in 0..nco {
-                        x[b * ne + e] = (0..n)
-                            .map(|i| el.direction[i] * coefficients[b * n + i])
-                            .sum();
+                        x[b * ne + e] =
+                            (0..n).map(|i| direction[i] * coefficients[b * n + i]).sum();
                     }
                 }
                 x
@@ -602,6 +672,7 @@ impl HbmProblem {
             solver: LinearSolver::new(self.linear.as_ref(), self.solver.imposed())?,
             basis: self.basis.clone(),
             elements: self.elements.clone(),
+            friction: self.friction.clone(),
             wc: self.wc.clone(),
             wo: self.wo.clone(),
             local: self.local.clone(),

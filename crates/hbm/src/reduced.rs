@@ -282,7 +282,7 @@ impl ReducedModel {
         let lin = problem.linear();
         let solver = problem.linear_solver();
         let nc = problem.n_free();
-        let ne = problem.n_elements();
+        let ne = problem.n_coordinates();
         if !(omega_ref > 0.0 && omega_ref.is_finite() && omega_max.is_finite()) {
             return Err(HbmError::input(
                 "stability",

@@ -167,7 +167,9 @@ impl FullHillPencil {
             }
         }
         for (e, a) in afts.iter().enumerate() {
-            if !full.elements()[e].law.velocity_dependent() {
+            // velocity-dependent laws only (the velocity part of a coordinate's own force; no element
+            // couples coordinates through velocities)
+            if a.jac_velocity.is_empty() {
                 continue;
             }
             for &(i, wi) in &full.wc()[e] {

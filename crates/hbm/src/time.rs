@@ -12,7 +12,8 @@ pub struct PeriodSeries {
     /// q[i][j]: DOF i at t_j; likewise qdot.
     pub q: Vec<Vec<f64>>,
     pub qdot: Vec<Vec<f64>>,
-    /// Element coordinate g_e, its rate, and the element force f_e (positive = compression for contacts).
+    /// Element coordinate g_e, its rate, and the element force f_e (positive = compression for contacts),
+    /// per element coordinate (a friction contact has two, normal then tangential).
     pub g: Vec<Vec<f64>>,
     pub gdot: Vec<Vec<f64>>,
     pub force: Vec<Vec<f64>>,
@@ -70,6 +71,21 @@ pub fn reconstruct(
         );
         g.push(gs);
         gdot.push(vs);
+    }
+    // friction contacts: the normal coordinate and force, then the tangential ones (the Coulomb law
+    // marched over these samples to its periodic state)
+    for el in problem.friction() {
+        let project = |w: &[f64], x: &[Vec<f64>]| -> Vec<f64> {
+            (0..samples)
+                .map(|j| (0..n).map(|i| w[i] * x[i][j]).sum())
+                .collect()
+        };
+        let (gn, gt) = (project(&el.normal, &q), project(&el.tangent, &q));
+        let (vn, vt) = (project(&el.normal, &qdot), project(&el.tangent, &qdot));
+        let (fn_, ft) = el.period_forces(&gn, &gt, &vt);
+        g.extend([gn, gt]);
+        gdot.extend([vn, vt]);
+        force.extend([fn_, ft]);
     }
     Ok(PeriodSeries {
         t,

@@ -48,21 +48,46 @@ impl Contacts {
         x: &[f64],
         lambda: f64,
     ) -> Result<Self, HbmError> {
-        let ne = problem.n_elements();
+        let ne = problem.n_coordinates();
         let r = w_r.nrows();
         let coords = problem.element_coordinates(omega, x, lambda)?;
         // An element whose force is constant along the orbit (a contact open over the whole period, as the
         // AFT samples it: dF/dG = 0) adds nothing to Q(lambda); the contact terms and the Woodbury factor
         // run over the other elements only (the benchmark chain: 4 of 12 contacts close).
+        // A coordinate coupled to one that takes part (a friction contact's normal coordinate, on which its
+        // tangential force depends) takes part too.
+        let all = problem.coordinate_afts(&coords, omega, true);
+        let varies = |a: &ElementAft| {
+            a.jac
+                .iter()
+                .chain(&a.jac_velocity)
+                .chain(a.coupling.iter().flat_map(|(_, b)| b))
+                .any(|&g| g != 0.0)
+        };
+        let mut keep: Vec<bool> = all.iter().map(varies).collect();
+        for (e, a) in all.iter().enumerate() {
+            if keep[e] {
+                for (l, _) in &a.coupling {
+                    keep[*l] = true;
+                }
+            }
+        }
+        let mut index = vec![usize::MAX; ne];
         let mut afts = Vec::with_capacity(ne);
         let mut velocity = Vec::with_capacity(ne);
         let mut active = Vec::with_capacity(ne);
-        for (e, el) in problem.elements().iter().enumerate() {
-            let a = problem.element_aft(e, &coords[e], omega, true);
-            if a.jac.iter().chain(&a.jac_velocity).any(|&g| g != 0.0) {
+        for (e, a) in all.into_iter().enumerate() {
+            if keep[e] {
+                index[e] = active.len();
+                velocity.push(!a.jac_velocity.is_empty());
                 afts.push(a);
-                velocity.push(el.law.velocity_dependent());
                 active.push(e);
+            }
+        }
+        // the coupled coordinates by their index among the kept ones
+        for a in &mut afts {
+            for (l, _) in &mut a.coupling {
+                *l = index[*l];
             }
         }
         let ne = active.len();
@@ -264,7 +289,13 @@ impl HillPencil {
             .collect()
     }
 
-    /// y = G t in the contact-index layout, G from [`Self::contact_stiffness`].
+    /// The blocks dF_e/dG_l coupling contact e to the contacts l of the same element (l indexes the
+    /// contacts that take part); they have no velocity part.
+    pub(crate) fn coupling(&self, e: usize) -> &[(usize, Vec<f64>)] {
+        &self.contacts.afts[e].coupling
+    }
+
+    /// y = G t in the contact-index layout, G from [`Self::contact_stiffness`] and the coupling blocks.
     pub(crate) fn apply_g(&self, g: &[Vec<f64>], t: &[f64], y: &mut [f64]) {
         let nco = self.n_coef();
         let mut te = vec![0.0; nco];
@@ -274,6 +305,16 @@ impl HillPencil {
             }
             for (rb, row) in ge.chunks_exact(nco).enumerate() {
                 y[self.ci(rb, e)] = dot(row, &te);
+            }
+        }
+        for e in 0..g.len() {
+            for (l, block) in self.coupling(e) {
+                for (cb, x) in te.iter_mut().enumerate() {
+                    *x = t[self.ci(cb, *l)];
+                }
+                for (rb, row) in block.chunks_exact(nco).enumerate() {
+                    y[self.ci(rb, e)] += dot(row, &te);
+                }
             }
         }
     }
@@ -372,8 +413,23 @@ impl HillPencil {
                 }
             }
         }
-        // contact terms: rows of harmonic block b are b r .. b r + r
+        // contact terms: rows of harmonic block b are b r .. b r + r; coupling blocks into J only
         for (e, a) in afts.iter().enumerate() {
+            for (l, block) in &a.coupling {
+                for rb in 0..nco {
+                    for cb in 0..nco {
+                        let g = block[rb * nco + cb];
+                        if g == 0.0 {
+                            continue;
+                        }
+                        for i in 0..r {
+                            for i2 in 0..r {
+                                j[(rb * r + i, cb * r + i2)] += w_r[(i, e)] * w_r[(i2, *l)] * g;
+                            }
+                        }
+                    }
+                }
+            }
             for rb in 0..nco {
                 for cb in 0..nco {
                     let g = a.jac[rb * nco + cb];
@@ -433,8 +489,15 @@ mod tests {
     use crate::hill::ShiftInvert;
 
     /// A pencil with random blocks (M_k near the identity) and `velocity.len()` random contact elements,
-    /// the `velocity` ones with a velocity part.
-    fn random_pencil(r: usize, h: usize, velocity: &[bool], uniform: bool) -> HillPencil {
+    /// the `velocity` ones with a velocity part; `coupled`: contact 1 also depends on contact 0 (as a
+    /// friction contact's tangential force on its normal coordinate).
+    fn random_pencil(
+        r: usize,
+        h: usize,
+        velocity: &[bool],
+        uniform: bool,
+        coupled: bool,
+    ) -> HillPencil {
         let mut seed = 11u64;
         let nco = Harmonics::new(h).n_coef();
         let mut rnd = |n: usize, m: usize, diag: f64| {
@@ -461,11 +524,12 @@ mod tests {
         }
         let ne = velocity.len();
         let w_r = rnd(r, ne, 0.0);
-        let afts = velocity
+        let mut afts: Vec<ElementAft> = velocity
             .iter()
             .map(|&v| ElementAft {
                 force: Vec::new(),
                 jac: rnd(nco * nco, 1, 0.0).col_as_slice(0).to_vec(),
+                coupling: Vec::new(),
                 jac_velocity: if v {
                     rnd(nco * nco, 1, 0.0).col_as_slice(0).to_vec()
                 } else {
@@ -474,6 +538,9 @@ mod tests {
                 domega: Vec::new(),
             })
             .collect();
+        if coupled {
+            afts[1].coupling = vec![(0, rnd(nco * nco, 1, 0.0).col_as_slice(0).to_vec())];
+        }
         let contacts = Contacts {
             afts,
             velocity: velocity.to_vec(),
@@ -502,6 +569,18 @@ mod tests {
         }
         let c = &p.contacts;
         for (e, a) in c.afts.iter().enumerate() {
+            for (l, block) in &a.coupling {
+                for rb in 0..nco {
+                    for cb in 0..nco {
+                        for i in 0..r {
+                            for i2 in 0..r {
+                                j[(rb * r + i, cb * r + i2)] +=
+                                    c.w_r[(i, e)] * c.w_r[(i2, *l)] * block[rb * nco + cb];
+                            }
+                        }
+                    }
+                }
+            }
             for rb in 0..nco {
                 for cb in 0..nco {
                     for i in 0..r {
@@ -525,16 +604,19 @@ mod tests {
     /// without a velocity part.
     #[test]
     fn shift_invert_inverts_the_dense_pencil() {
-        for (r, h, velocity, uniform) in [
-            (3, 2, vec![true, false], true),
-            (4, 3, vec![false, true, true], false),
-            (2, 1, vec![], false),
+        for (r, h, velocity, uniform, coupled) in [
+            (3, 2, vec![true, false], true, false),
+            (4, 3, vec![false, true, true], false, false),
+            (2, 1, vec![], false, false),
             // blocked LUs and faer products from order FAER_MIN on
-            (70, 1, vec![true, false, true], false),
-            (70, 1, vec![false], true),
-            (8, 1, vec![true; 22], true),
+            (70, 1, vec![true, false, true], false, false),
+            (70, 1, vec![false], true, false),
+            (8, 1, vec![true; 22], true, false),
+            // a coupled pair (friction contact: normal, tangential with a velocity part)
+            (4, 2, vec![false, true, false], false, true),
+            (70, 1, vec![false, true], true, true),
         ] {
-            let p = random_pencil(r, h, &velocity, uniform);
+            let p = random_pencil(r, h, &velocity, uniform, coupled);
             let (mt, ct, j) = dense(&p);
             let nr = p.n_rows();
             let op = ShiftInvert::new(&p, true).expect("regular at the shift");

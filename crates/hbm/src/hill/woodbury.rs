@@ -98,7 +98,12 @@ impl WoodburyFactor {
         let mut cm = vec![0.0; nq * nq];
         for (e, ge) in g.iter().enumerate() {
             let se = Mat::<f64>::from_fn(nco, nq, |cb, b| sm[(p.ci(cb, e), b)]);
-            let ce = faer::MatRef::from_row_major_slice(ge, nco, nco) * &se;
+            let mut ce = faer::MatRef::from_row_major_slice(ge, nco, nco) * &se;
+            // a coupled element (friction contact): + dF_e/dG_l S_l
+            for (l, block) in p.coupling(e) {
+                let sl = Mat::<f64>::from_fn(nco, nq, |cb, b| sm[(p.ci(cb, *l), b)]);
+                ce += faer::MatRef::from_row_major_slice(block, nco, nco) * &sl;
+            }
             for b in 0..nq {
                 for rb in 0..nco {
                     cm[b * nq + p.ci(rb, e)] = ce[(rb, b)];

@@ -10,12 +10,16 @@ use crate::harmonics::Harmonics;
 use crate::profile::{Part, Timer};
 use num_complex::Complex64 as C64;
 
-/// AFT result for one element.
+/// AFT result for one element coordinate (the force along it).
 pub struct ElementAft {
     /// Force coefficients (2H+1).
     pub force: Vec<f64>,
     /// dF/dG including the velocity term, row-major (2H+1)^2; empty when not requested.
     pub jac: Vec<f64>,
+    /// dF/dG_c for the other coordinates c of the same element (a friction contact's tangential force
+    /// depends on its normal coordinate), each (c, row-major (2H+1)^2 block); empty for the
+    /// single-coordinate elements and when the Jacobian is not requested.
+    pub coupling: Vec<(usize, Vec<f64>)>,
     /// dF/dGdot (velocity part alone, for Hill's method), row-major; empty if not requested or not velocity
     /// dependent.
     pub jac_velocity: Vec<f64>,
@@ -101,9 +105,52 @@ impl HbmProblem {
         ElementAft {
             force,
             jac,
+            coupling: Vec::new(),
             jac_velocity,
             domega,
         }
+    }
+
+    /// AFT of every element coordinate from the coordinates' coefficients `coords` (one 2H+1 vector per
+    /// coordinate, numbered as in the module [`crate::problem`]): the one place that maps elements to
+    /// coordinates. A friction contact gives its normal force (dF_n/dG_n; dF_n/dG_t = 0) and its
+    /// tangential force (dF_t/dG_t, coupled to the normal coordinate by dF_t/dG_n).
+    pub fn coordinate_afts(
+        &self,
+        coords: &[Vec<f64>],
+        omega: f64,
+        jacobian: bool,
+    ) -> Vec<ElementAft> {
+        let ne = self.elements.len();
+        let mut out: Vec<ElementAft> = (0..ne)
+            .map(|e| self.element_aft(e, &coords[e], omega, jacobian))
+            .collect();
+        for (f, el) in self.friction.iter().enumerate() {
+            let _t = Timer::start(Part::Aft);
+            let (cn, ct) = (ne + 2 * f, ne + 2 * f + 1);
+            let a = el.aft(&self.basis, &coords[cn], &coords[ct], omega, jacobian);
+            let nco = self.basis.n_coef();
+            let velocity = jacobian && el.velocity_dependent();
+            out.push(ElementAft {
+                force: a.normal_force,
+                jac: if jacobian { a.jac_nn } else { Vec::new() },
+                coupling: Vec::new(),
+                jac_velocity: Vec::new(),
+                domega: vec![0.0; nco],
+            });
+            out.push(ElementAft {
+                force: a.tangential_force,
+                jac: if jacobian { a.jac_tt } else { Vec::new() },
+                coupling: if jacobian {
+                    vec![(cn, a.jac_tn)]
+                } else {
+                    Vec::new()
+                },
+                jac_velocity: if velocity { a.jac_tv } else { Vec::new() },
+                domega: a.tangential_domega,
+            });
+        }
+        out
     }
 
     /// Element coordinate coefficients from full unknowns Q (free DOFs) plus imposed base motion.
@@ -115,7 +162,7 @@ impl HbmProblem {
     ) -> Vec<Vec<f64>> {
         let (nc, h) = (self.n_free(), self.settings.harmonics);
         let nco = 2 * h + 1;
-        (0..self.elements.len())
+        (0..self.n_coordinates())
             .map(|e| {
                 let mut g = vec![0.0; nco];
                 for (blk, gb) in g.iter_mut().enumerate() {
@@ -144,36 +191,57 @@ impl HbmProblem {
         lambda: f64,
     ) -> Vec<ElementAft> {
         let coords = self.element_coords_full(&fd.ex, q, lambda);
-        (0..self.elements.len())
-            .map(|e| self.element_aft(e, &coords[e], fd.omega, true))
-            .collect()
+        self.coordinate_afts(&coords, fd.omega, true)
     }
 
-    /// Element forces (coefficients, per element) at unknowns `x` of the configured formulation.
+    /// Element forces (coefficients, per element coordinate) at unknowns `x` of the configured
+    /// formulation.
     pub fn element_forces(&self, fd: &FrequencyData, x: &[f64], lambda: f64) -> Vec<Vec<f64>> {
         let coords = self.coordinates_with(&fd.ex, x, lambda);
-        (0..self.elements.len())
-            .map(|e| self.element_aft(e, &coords[e], fd.omega, false).force)
+        self.coordinate_afts(&coords, fd.omega, false)
+            .into_iter()
+            .map(|a| a.force)
             .collect()
     }
 
     /// True if an element with a piecewise-linear law (the exact unilateral penalty) has time samples on
     /// both sides of its kink at unknowns `x`: the AFT residual is then only piecewise smooth, with a kink
     /// wherever a sample enters or leaves contact (docs/hbm.md, "Folds on contact branches").
+    /// A friction contact's normal spring is such a law too, and its Coulomb march changes phase (stick,
+    /// slip, open) at kinks of the same kind.
     pub(crate) fn samples_straddle_kink(&self, fd: &FrequencyData, x: &[f64], lambda: f64) -> bool {
-        if !self.elements.iter().any(|e| e.law.piecewise_linear()) {
+        if !self.elements.iter().any(|e| e.law.piecewise_linear()) && self.friction.is_empty() {
             return false;
         }
         let coords = self.coordinates_with(&fd.ex, x, lambda);
         let mut s = vec![0.0; self.basis.samples()];
-        self.elements.iter().zip(&coords).any(|(e, g)| {
+        let singles = self.elements.iter().zip(&coords).any(|(e, g)| {
             if !e.law.piecewise_linear() {
                 return false;
             }
             self.basis.synthesize(g, &mut s);
             let closed = s.iter().filter(|&&v| v > e.gap).count();
             closed > 0 && closed < s.len()
-        })
+        });
+        let ne = self.elements.len();
+        singles
+            || self.friction.iter().enumerate().any(|(f, el)| {
+                let a = el.aft(
+                    &self.basis,
+                    &coords[ne + 2 * f],
+                    &coords[ne + 2 * f + 1],
+                    fd.omega,
+                    false,
+                );
+                match a.periodic {
+                    Some(p) => p.phase.iter().any(|&ph| ph != p.phase[0]),
+                    None => {
+                        self.basis.synthesize(&coords[ne + 2 * f], &mut s);
+                        let closed = s.iter().filter(|&&v| v > el.contact.gap).count();
+                        closed > 0 && closed < s.len()
+                    }
+                }
+            })
     }
 
     /// Element coordinate coefficients g_e (with base motion) at unknowns `x` of a solution at `omega`.
@@ -197,7 +265,7 @@ impl HbmProblem {
         x: &[f64],
         lambda: f64,
     ) -> Vec<Vec<f64>> {
-        let (ne, nco) = (self.elements.len(), self.basis.n_coef());
+        let (ne, nco) = (self.n_coordinates(), self.basis.n_coef());
         match self.settings.formulation {
             Formulation::Condensed => (0..ne)
                 .map(|e| (0..nco).map(|b| x[b * ne + e]).collect())

@@ -50,7 +50,7 @@ impl HbmProblem {
         shift: f64,
         d_omega: bool,
     ) -> Evaluation {
-        let ne = self.elements.len();
+        let ne = self.n_coordinates();
         let afts = self.condensed_afts(x, fd.omega + shift, derivatives);
         // dH F is needed for the omega derivative and for a shifted residual
         let with_d = ((derivatives && d_omega) || shift != 0.0) && fd.derivatives;
@@ -91,15 +91,13 @@ impl HbmProblem {
         }
     }
 
-    /// AFT of every element at the condensed unknowns x (its coordinates G_e, harmonic-major).
+    /// AFT of every element coordinate at the condensed unknowns x (the coordinates G_e, harmonic-major).
     fn condensed_afts(&self, x: &[f64], omega: f64, derivatives: bool) -> Vec<ElementAft> {
-        let (ne, nco) = (self.elements.len(), self.basis.n_coef());
-        (0..ne)
-            .map(|e| {
-                let g: Vec<f64> = (0..nco).map(|b| x[b * ne + e]).collect();
-                self.element_aft(e, &g, omega, derivatives)
-            })
-            .collect()
+        let (ne, nco) = (self.n_coordinates(), self.basis.n_coef());
+        let coords: Vec<Vec<f64>> = (0..ne)
+            .map(|e| (0..nco).map(|b| x[b * ne + e]).collect())
+            .collect();
+        self.coordinate_afts(&coords, omega, derivatives)
     }
 
     /// dH_k/dw F_k per element (zero without the derivatives, see [`DhProduct`]).
@@ -113,7 +111,7 @@ impl HbmProblem {
         if !w.active {
             return &w.dhf;
         }
-        let (nc, ne) = (self.n_free(), self.elements.len());
+        let (nc, ne) = (self.n_free(), self.n_coordinates());
         let (u, v, dhf) = (&mut w.u, &mut w.v, &mut w.dhf);
         let fac = &fd.factors[k];
         if fac.symmetric() {
@@ -170,9 +168,10 @@ impl HbmProblem {
         &w.dhf
     }
 
-    /// J = I + Hreal * blockdiag_e(dF_e/dG_e); Hreal per harmonic [[Hr, Hi], [-Hi, Hr]] on (c, s).
+    /// J = I + Hreal * dF/dG; Hreal per harmonic [[Hr, Hi], [-Hi, Hr]] on (c, s), dF/dG block diagonal
+    /// per element (dF_j/dG_j, and dF_j/dG_l for the coordinates l coupled to j).
     fn condensed_jacobian(&self, fd: &FrequencyData, afts: &[ElementAft]) -> Mat<f64> {
-        let (ne, nco) = (self.elements.len(), self.basis.n_coef());
+        let (ne, nco) = (self.n_coordinates(), self.basis.n_coef());
         let nx = ne * nco;
         let mut jac = Mat::<f64>::zeros(nx, nx);
         for i in 0..nx {
@@ -201,6 +200,14 @@ impl HbmProblem {
                                 let v = a[cb * nco + col];
                                 if v != 0.0 {
                                     jac[(rb * ne + i, col * ne + j)] += coef * v;
+                                }
+                            }
+                            for (l, a) in &afts[j].coupling {
+                                for col in 0..nco {
+                                    let v = a[cb * nco + col];
+                                    if v != 0.0 {
+                                        jac[(rb * ne + i, col * ne + l)] += coef * v;
+                                    }
                                 }
                             }
                         }

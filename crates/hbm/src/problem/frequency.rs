@@ -95,7 +95,7 @@ impl HbmProblem {
         fd.derivatives = false;
         fd.dex = None;
         fd.zreal = None;
-        let (nc, ne) = (self.n_free(), self.elements.len());
+        let (nc, ne) = (self.n_free(), self.n_coordinates());
         let h = self.settings.harmonics;
         let ex = self.excitation_at(omega)?;
         fd.ex = ex.clone();
@@ -185,7 +185,7 @@ impl HbmProblem {
             fd.dex = Some(ExcitationHarmonics::difference(&up, &down, 2.0 * d));
         }
         let ex = fd.ex.clone();
-        let (nc, ne) = (self.n_free(), self.elements.len());
+        let (nc, ne) = (self.n_free(), self.n_coordinates());
         let mut xbuf = vec![czero(); nc];
         let mut ybuf = vec![czero(); nc];
         let nh = fd.factors.len();
@@ -256,7 +256,7 @@ impl HbmProblem {
         if !f.symmetric() {
             return fd.dh[k].clone();
         }
-        let (nc, ne) = (self.n_free(), self.elements.len());
+        let (nc, ne) = (self.n_free(), self.n_coordinates());
         let mut out = Mat::<C64>::zeros(ne, ne);
         for c in 0..ne {
             let mut zy = vec![czero(); nc];

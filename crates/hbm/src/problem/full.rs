@@ -19,9 +19,7 @@ impl HbmProblem {
         self.ensure_zreal(fd);
         let fd = &*fd;
         let coords = self.element_coords_full(&fd.ex, q, lambda);
-        let afts: Vec<ElementAft> = (0..self.elements.len())
-            .map(|e| self.element_aft(e, &coords[e], fd.omega, derivatives))
-            .collect();
+        let afts: Vec<ElementAft> = self.coordinate_afts(&coords, fd.omega, derivatives);
         // Z_k Q_k - lambda_k b_k + W_c F_k(Q) per harmonic, with the omega and lambda derivatives
         let (mut r, mut dw) = self.dynamic_stiffness_times(fd, q);
         let mut dl = self.subtract_excitation(fd, lambda, &mut r, &mut dw);
@@ -146,38 +144,51 @@ impl HbmProblem {
     ) {
         let (nc, h, nco) = (self.n_free(), self.settings.harmonics, self.basis.n_coef());
         let ex = &fd.ex;
-        for (e, a) in afts.iter().enumerate() {
-            if self.wo[e].is_empty() {
-                continue;
-            }
-            let mut db = vec![0.0; nco];
-            let mut dbw = vec![0.0; nco];
-            for &(i, w) in &self.wo[e] {
-                for k in 1..=h {
-                    db[Harmonics::cos(k)] += w * ex.qo[k][i].re;
-                    db[Harmonics::sin(k)] -= w * ex.qo[k][i].im;
+        // d(coordinate)/dlambda and /domega through the imposed motion, per coordinate (None: no imposed
+        // DOF in its direction)
+        let base: Vec<Option<(Vec<f64>, Vec<f64>)>> = (0..afts.len())
+            .map(|e| {
+                if self.wo[e].is_empty() {
+                    return None;
                 }
-                if let Some(dex) = &fd.dex {
-                    dbw[0] += w * dex.qo[0][i].re;
+                let mut db = vec![0.0; nco];
+                let mut dbw = vec![0.0; nco];
+                for &(i, w) in &self.wo[e] {
                     for k in 1..=h {
-                        dbw[Harmonics::cos(k)] += w * lambda * dex.qo[k][i].re;
-                        dbw[Harmonics::sin(k)] -= w * lambda * dex.qo[k][i].im;
+                        db[Harmonics::cos(k)] += w * ex.qo[k][i].re;
+                        db[Harmonics::sin(k)] -= w * ex.qo[k][i].im;
+                    }
+                    if let Some(dex) = &fd.dex {
+                        dbw[0] += w * dex.qo[0][i].re;
+                        for k in 1..=h {
+                            dbw[Harmonics::cos(k)] += w * lambda * dex.qo[k][i].re;
+                            dbw[Harmonics::sin(k)] -= w * lambda * dex.qo[k][i].im;
+                        }
                     }
                 }
-            }
-            for &(i, w) in &self.wc[e] {
-                for rb in 0..nco {
-                    let row = &a.jac[rb * nco..(rb + 1) * nco];
-                    dl[rb * nc + i] += w * dot(row, &db);
-                    if fd.dex.is_some() {
-                        dw[rb * nc + i] += w * dot(row, &dbw);
+                Some((db, dbw))
+            })
+            .collect();
+        for (e, a) in afts.iter().enumerate() {
+            let blocks = std::iter::once((e, &a.jac))
+                .chain(a.coupling.iter().map(|(l, b)| (*l, b)))
+                .filter_map(|(l, b)| base[l].as_ref().map(|d| (b, d)));
+            for (jac, (db, dbw)) in blocks {
+                for &(i, w) in &self.wc[e] {
+                    for rb in 0..nco {
+                        let row = &jac[rb * nco..(rb + 1) * nco];
+                        dl[rb * nc + i] += w * dot(row, db);
+                        if fd.dex.is_some() {
+                            dw[rb * nc + i] += w * dot(row, dbw);
+                        }
                     }
                 }
             }
         }
     }
 
-    /// J = blockdiag_k(Z_k real form) + W_c dF/dQ W_c^T.
+    /// J = blockdiag_k(Z_k real form) + sum over coordinates e, l of W_e dF_e/dG_l W_l^T (l = e, and the
+    /// coordinates coupled to e).
     fn full_jacobian(&self, fd: &FrequencyData, afts: &[ElementAft]) -> Mat<f64> {
         let (zs, _) = fd.zreal.as_ref().expect("built");
         let (nc, nco) = (self.n_free(), self.basis.n_coef());
@@ -192,13 +203,17 @@ impl HbmProblem {
             }
         }
         for (e, a) in afts.iter().enumerate() {
-            for &(i, wi) in &self.wc[e] {
-                for &(j, wj) in &self.wc[e] {
-                    for rb in 0..nco {
-                        for cb in 0..nco {
-                            let v = a.jac[rb * nco + cb];
-                            if v != 0.0 {
-                                jac[(rb * nc + i, cb * nc + j)] += wi * wj * v;
+            let blocks =
+                std::iter::once((e, &a.jac)).chain(a.coupling.iter().map(|(l, b)| (*l, b)));
+            for (l, block) in blocks {
+                for &(i, wi) in &self.wc[e] {
+                    for &(j, wj) in &self.wc[l] {
+                        for rb in 0..nco {
+                            for cb in 0..nco {
+                                let v = block[rb * nco + cb];
+                                if v != 0.0 {
+                                    jac[(rb * nc + i, cb * nc + j)] += wi * wj * v;
+                                }
                             }
                         }
                     }
