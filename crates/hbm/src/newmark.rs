@@ -1,9 +1,14 @@
 //! Newmark time integration (average acceleration, gamma = 1/2, beta = 1/4) with Newton iterations on the
 //! nonlinear element forces, for dense small systems. Used to confirm HBM steady states by integrating
 //! until the response is periodic.
+//!
+//! Friction contacts ([`FrictionElement`], the `*_friction` methods) carry their slip point from step to
+//! step: each Newton iteration of a step applies [`crate::FrictionContact::step`] from the slip point of
+//! the last converged step with its consistent tangent, and the converged step's slip point is kept.
 
 use crate::elements::NonlinearElement;
 use crate::error::{HbmError, NewtonFailure};
+use crate::friction::{FrictionElement, FrictionLaw};
 use crate::newton::dense_solve;
 use faer::Mat;
 
@@ -54,7 +59,17 @@ impl NewmarkSystem {
         self.mass.nrows()
     }
 
-    fn nonlinear(&self, q: &[f64], v: &[f64], kt: &mut Mat<f64>, ct: &mut Mat<f64>, f: &mut [f64]) {
+    #[allow(clippy::too_many_arguments)]
+    fn nonlinear(
+        &self,
+        friction: &[FrictionElement],
+        slip: &[f64],
+        q: &[f64],
+        v: &[f64],
+        kt: &mut Mat<f64>,
+        ct: &mut Mat<f64>,
+        f: &mut [f64],
+    ) {
         let n = self.n();
         f.iter_mut().for_each(|x| *x = 0.0);
         for i in 0..n {
@@ -76,6 +91,21 @@ impl NewmarkSystem {
                 for j in 0..n {
                     kt[(i, j)] += w[i] * w[j] * e.dfdg;
                     ct[(i, j)] += w[i] * w[j] * e.dfdgdot;
+                }
+            }
+        }
+        for (el, &s) in friction.iter().zip(slip) {
+            let (wn, wt) = (&el.normal, &el.tangent);
+            let ev = friction_eval(el, s, q, v);
+            for i in 0..n {
+                f[i] += wn[i] * ev.normal_force + wt[i] * ev.tangential_force;
+                if wn[i] == 0.0 && wt[i] == 0.0 {
+                    continue;
+                }
+                for j in 0..n {
+                    kt[(i, j)] += wn[i] * wn[j] * ev.dfn_dgn
+                        + wt[i] * (wn[j] * ev.dft_dgn + wt[j] * ev.dft_dgt);
+                    ct[(i, j)] += wt[i] * wt[j] * ev.dft_dvt;
                 }
             }
         }
@@ -105,7 +135,45 @@ impl NewmarkSystem {
         steps: usize,
         on_step: &mut StateObserver,
     ) -> Result<(Vec<f64>, Vec<f64>), HbmError> {
+        self.integrate_friction(&[], &mut [], load, q0, v0, dt, steps, on_step)
+    }
+
+    /// As [`NewmarkSystem::integrate_states`] with the friction contacts `friction` in addition to the
+    /// elements; `slip` holds their slip points (the initial ones on entry, the final ones on return).
+    #[allow(clippy::too_many_arguments)]
+    pub fn integrate_friction(
+        &self,
+        friction: &[FrictionElement],
+        slip: &mut [f64],
+        load: &HarmonicLoad,
+        q0: &[f64],
+        v0: &[f64],
+        dt: f64,
+        steps: usize,
+        on_step: &mut StateObserver,
+    ) -> Result<(Vec<f64>, Vec<f64>), HbmError> {
         let n = self.n();
+        if slip.len() != friction.len() {
+            return Err(HbmError::input(
+                "slip",
+                format!(
+                    "has {} slip points for {} friction contacts",
+                    slip.len(),
+                    friction.len()
+                ),
+            ));
+        }
+        for (f, el) in friction.iter().enumerate() {
+            el.validate(&format!("friction[{f}]"))?;
+            for (name, w) in [("normal", &el.normal), ("tangent", &el.tangent)] {
+                if w.len() != n {
+                    return Err(HbmError::input(
+                        format!("friction[{f}].{name}"),
+                        format!("has {} entries, expected {n}", w.len()),
+                    ));
+                }
+            }
+        }
         for (name, a) in [("damping", &self.damping), ("stiffness", &self.stiffness)] {
             if a.nrows() != n || a.ncols() != n {
                 return Err(HbmError::input(
@@ -123,7 +191,7 @@ impl NewmarkSystem {
         let mut fex = vec![0.0; n];
         // initial acceleration from the equation of motion
         load.eval(0.0, &mut fex);
-        self.nonlinear(&q, &v, &mut kt, &mut ct, &mut fnl);
+        self.nonlinear(friction, slip, &q, &v, &mut kt, &mut ct, &mut fnl);
         let rhs: Vec<f64> = (0..n)
             .map(|i| {
                 fex[i]
@@ -154,7 +222,7 @@ impl NewmarkSystem {
                 let vn: Vec<f64> = (0..n)
                     .map(|i| v[i] + dt * ((1.0 - gamma) * a[i] + gamma * an[i]))
                     .collect();
-                self.nonlinear(&qn, &vn, &mut kt, &mut ct, &mut fnl);
+                self.nonlinear(friction, slip, &qn, &vn, &mut kt, &mut ct, &mut fnl);
                 let mut r = vec![0.0; n];
                 let mut scale = 0.0f64;
                 for i in 0..n {
@@ -214,6 +282,10 @@ impl NewmarkSystem {
             let vn: Vec<f64> = (0..n)
                 .map(|i| v[i] + dt * ((1.0 - gamma) * a[i] + gamma * an[i]))
                 .collect();
+            // the converged step's slip points are the next step's history
+            for (el, s) in friction.iter().zip(slip.iter_mut()) {
+                *s = friction_eval(el, *s, &qn, &vn).slip_point;
+            }
             q = qn;
             v = vn;
             a = an;
@@ -231,6 +303,20 @@ impl NewmarkSystem {
         periods: usize,
         steps_per_period: usize,
     ) -> Result<SteadyState, HbmError> {
+        self.steady_state_friction(&[], &mut [], load, q0, periods, steps_per_period)
+    }
+
+    /// As [`NewmarkSystem::steady_state`] with friction contacts and their slip points `slip` (initial
+    /// on entry, final on return).
+    pub fn steady_state_friction(
+        &self,
+        friction: &[FrictionElement],
+        slip: &mut [f64],
+        load: &HarmonicLoad,
+        q0: &[f64],
+        periods: usize,
+        steps_per_period: usize,
+    ) -> Result<SteadyState, HbmError> {
         let n = self.n();
         let period = 2.0 * std::f64::consts::PI / load.omega;
         let dt = period / steps_per_period as f64;
@@ -238,12 +324,21 @@ impl NewmarkSystem {
         let mut hist: Vec<Vec<f64>> = Vec::with_capacity(2 * steps_per_period + 1);
         let keep_from = total.saturating_sub(2 * steps_per_period);
         let mut step = 0usize;
-        self.integrate(load, q0, &vec![0.0; n], dt, total, &mut |_, q| {
-            if step >= keep_from {
-                hist.push(q.to_vec());
-            }
-            step += 1;
-        })?;
+        self.integrate_friction(
+            friction,
+            slip,
+            load,
+            q0,
+            &vec![0.0; n],
+            dt,
+            total,
+            &mut |_, q, _| {
+                if step >= keep_from {
+                    hist.push(q.to_vec());
+                }
+                step += 1;
+            },
+        )?;
         let m = hist.len();
         let last: Vec<Vec<f64>> = hist[m - steps_per_period - 1..].to_vec();
         let prev: Vec<Vec<f64>> = hist[..=steps_per_period.min(m - 1)].to_vec();
@@ -268,5 +363,49 @@ impl NewmarkSystem {
             periodicity_error: err / qmax,
             periods,
         })
+    }
+}
+
+/// A friction contact's forces at (q, q') from slip point `slip` with their derivatives.
+struct FrictionEval {
+    normal_force: f64,
+    tangential_force: f64,
+    slip_point: f64,
+    dfn_dgn: f64,
+    dft_dgn: f64,
+    dft_dgt: f64,
+    dft_dvt: f64,
+}
+
+fn friction_eval(el: &FrictionElement, slip: f64, q: &[f64], v: &[f64]) -> FrictionEval {
+    let dot = |w: &[f64], x: &[f64]| -> f64 { w.iter().zip(x).map(|(a, b)| a * b).sum() };
+    let (gn, gt) = (dot(&el.normal, q), dot(&el.tangent, q));
+    match el.law {
+        FrictionLaw::Coulomb => {
+            let st = el.contact.step(slip, gn, gt);
+            FrictionEval {
+                normal_force: st.normal_force,
+                tangential_force: st.tangential_force,
+                slip_point: st.slip_point,
+                dfn_dgn: st.dfn_dgn,
+                dft_dgn: st.dft_dgn,
+                dft_dgt: st.dft_dgt,
+                dft_dvt: 0.0,
+            }
+        }
+        FrictionLaw::Regularized { velocity_scale } => {
+            let (f_n, f_t, a, b, c) =
+                el.contact
+                    .regularized(velocity_scale, gn, dot(&el.tangent, v));
+            FrictionEval {
+                normal_force: f_n,
+                tangential_force: f_t,
+                slip_point: gt,
+                dfn_dgn: a,
+                dft_dgn: b,
+                dft_dgt: 0.0,
+                dft_dvt: c,
+            }
+        }
     }
 }
