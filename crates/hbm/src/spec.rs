@@ -28,6 +28,7 @@ use crate::driver::continue_branch;
 use crate::elements::{Law, NonlinearElement, Regularization};
 use crate::error::HbmError;
 use crate::fourier::default_samples;
+use crate::friction::{FrictionContact, FrictionElement, FrictionLaw};
 use crate::linear::ConstantMdk;
 use crate::newton::NewtonSettings;
 use crate::problem::{Excitation, Formulation, HbmProblem, HbmSettings};
@@ -135,6 +136,35 @@ pub enum NonlinearSpec {
         friction_force: f64,
         velocity_scale: f64,
     },
+    /// A friction contact on two coordinates ([`FrictionElement`]): normal spring k_n max(g_n - gap, 0)
+    /// along `normal` and a Jenkins element (or the regularised law) along `tangent`.
+    FrictionContact {
+        normal: Vec<f64>,
+        tangent: Vec<f64>,
+        normal_stiffness: f64,
+        tangential_stiffness: f64,
+        /// mu.
+        friction: f64,
+        #[serde(default)]
+        gap: f64,
+        #[serde(default)]
+        law: FrictionLawSpec,
+        /// v_s [m/s] of `law = "regularized"`.
+        #[serde(default)]
+        velocity_scale: Option<f64>,
+        /// The slip point while sticking over the whole period [m] (default 0).
+        #[serde(default)]
+        initial_slip_point: f64,
+    },
+}
+
+/// `law` of a friction contact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum FrictionLawSpec {
+    #[default]
+    Coulomb,
+    Regularized,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -412,13 +442,52 @@ impl SystemSpec {
                     pos("velocity_scale", *velocity_scale)?;
                     direction
                 }
+                NonlinearSpec::FrictionContact {
+                    normal,
+                    tangent,
+                    law,
+                    velocity_scale,
+                    ..
+                } => {
+                    match (law, velocity_scale) {
+                        (FrictionLawSpec::Regularized, None) => {
+                            return Err(HbmError::input(
+                                f("velocity_scale"),
+                                "is required with law = \"regularized\"",
+                            ))
+                        }
+                        (FrictionLawSpec::Coulomb, Some(v)) => {
+                            return Err(HbmError::input(
+                                f("velocity_scale"),
+                                format!("{v} is used only with law = \"regularized\""),
+                            ))
+                        }
+                        _ => {}
+                    }
+                    // stiffnesses, mu, gap, velocity scale and slip point by the element's own checks
+                    friction_element(el)
+                        .expect("a friction contact")
+                        .validate(&format!("nonlinear[{e}]"))?;
+                    check_vec(&f("normal"), normal, n)?;
+                    if normal.iter().all(|&w| w == 0.0) {
+                        return Err(HbmError::input(f("normal"), "must not be all zero"));
+                    }
+                    if normal.iter().enumerate().all(|(i, &w)| w == 0.0 || seen[i]) {
+                        return Err(HbmError::input(f("normal"), "acts only on imposed DOFs"));
+                    }
+                    tangent
+                }
             };
-            check_vec(&f("direction"), dir, n)?;
+            let name = match el {
+                NonlinearSpec::FrictionContact { .. } => "tangent",
+                _ => "direction",
+            };
+            check_vec(&f(name), dir, n)?;
             if dir.iter().all(|&w| w == 0.0) {
-                return Err(HbmError::input(f("direction"), "must not be all zero"));
+                return Err(HbmError::input(f(name), "must not be all zero"));
             }
             if dir.iter().enumerate().all(|(i, &w)| w == 0.0 || seen[i]) {
-                return Err(HbmError::input(f("direction"), "acts only on imposed DOFs"));
+                return Err(HbmError::input(f(name), "acts only on imposed DOFs"));
             }
         }
         if let Some(c) = &self.continuation {
@@ -441,90 +510,14 @@ impl SystemSpec {
         }
     }
 
+    /// The single-coordinate elements of `[[nonlinear]]` (every type but `friction_contact`), in order.
     pub fn elements(&self) -> Vec<NonlinearElement> {
-        self.nonlinear
-            .iter()
-            .map(|el| match el {
-                NonlinearSpec::UnilateralSpring {
-                    direction,
-                    stiffness,
-                    gap,
-                    damping,
-                } => NonlinearElement {
-                    law: if *damping == 0.0 {
-                        Law::Unilateral {
-                            stiffness: *stiffness,
-                        }
-                    } else {
-                        Law::DampedUnilateral {
-                            stiffness: *stiffness,
-                            damping: *damping,
-                        }
-                    },
-                    direction: direction.clone(),
-                    gap: *gap,
-                },
-                NonlinearSpec::RegularizedUnilateral {
-                    direction,
-                    stiffness,
-                    gap,
-                    damping,
-                    form,
-                    parameter,
-                } => NonlinearElement {
-                    law: if *damping == 0.0 {
-                        Law::RegularizedUnilateral {
-                            stiffness: *stiffness,
-                            form: *form,
-                            parameter: *parameter,
-                        }
-                    } else {
-                        Law::DampedRegularizedUnilateral {
-                            stiffness: *stiffness,
-                            damping: *damping,
-                            form: *form,
-                            parameter: *parameter,
-                        }
-                    },
-                    direction: direction.clone(),
-                    gap: *gap,
-                },
-                NonlinearSpec::CubicSpring {
-                    direction,
-                    stiffness,
-                    gap,
-                } => NonlinearElement {
-                    law: Law::Cubic {
-                        stiffness: *stiffness,
-                    },
-                    direction: direction.clone(),
-                    gap: *gap,
-                },
-                NonlinearSpec::Polynomial {
-                    direction,
-                    coefficients,
-                    gap,
-                } => NonlinearElement {
-                    law: Law::Polynomial {
-                        coefficients: coefficients.clone(),
-                    },
-                    direction: direction.clone(),
-                    gap: *gap,
-                },
-                NonlinearSpec::TanhFriction {
-                    direction,
-                    friction_force,
-                    velocity_scale,
-                } => NonlinearElement {
-                    law: Law::TanhFriction {
-                        friction_force: *friction_force,
-                        velocity_scale: *velocity_scale,
-                    },
-                    direction: direction.clone(),
-                    gap: 0.0,
-                },
-            })
-            .collect()
+        self.nonlinear.iter().filter_map(single_element).collect()
+    }
+
+    /// The friction contacts of `[[nonlinear]]` (`type = "friction_contact"`), in order.
+    pub fn friction(&self) -> Vec<FrictionElement> {
+        self.nonlinear.iter().filter_map(friction_element).collect()
     }
 
     pub fn excitation(&self) -> Excitation {
@@ -584,12 +577,18 @@ impl SystemSpec {
         let zero = vec![vec![0.0; n]; n];
         let d = self.system.damping.as_ref().unwrap_or(&zero);
         let lin = ConstantMdk::from_dense(&self.system.mass, d, &self.system.stiffness)?;
-        HbmProblem::new(
+        let problem = HbmProblem::new(
             Arc::new(lin),
             self.elements(),
             &self.excitation(),
             self.hbm_settings(),
-        )
+        )?;
+        let friction = self.friction();
+        if friction.is_empty() {
+            Ok(problem)
+        } else {
+            problem.with_friction(friction)
+        }
     }
 
     /// Build and run the `[continuation]` of this system.
@@ -603,4 +602,124 @@ impl SystemSpec {
         let problem = self.build()?;
         continue_branch(&problem, c, progress)
     }
+}
+
+/// The element of a single-coordinate `[[nonlinear]]` entry (None for a friction contact).
+fn single_element(el: &NonlinearSpec) -> Option<NonlinearElement> {
+    Some(match el {
+        NonlinearSpec::UnilateralSpring {
+            direction,
+            stiffness,
+            gap,
+            damping,
+        } => NonlinearElement {
+            law: if *damping == 0.0 {
+                Law::Unilateral {
+                    stiffness: *stiffness,
+                }
+            } else {
+                Law::DampedUnilateral {
+                    stiffness: *stiffness,
+                    damping: *damping,
+                }
+            },
+            direction: direction.clone(),
+            gap: *gap,
+        },
+        NonlinearSpec::RegularizedUnilateral {
+            direction,
+            stiffness,
+            gap,
+            damping,
+            form,
+            parameter,
+        } => NonlinearElement {
+            law: if *damping == 0.0 {
+                Law::RegularizedUnilateral {
+                    stiffness: *stiffness,
+                    form: *form,
+                    parameter: *parameter,
+                }
+            } else {
+                Law::DampedRegularizedUnilateral {
+                    stiffness: *stiffness,
+                    damping: *damping,
+                    form: *form,
+                    parameter: *parameter,
+                }
+            },
+            direction: direction.clone(),
+            gap: *gap,
+        },
+        NonlinearSpec::CubicSpring {
+            direction,
+            stiffness,
+            gap,
+        } => NonlinearElement {
+            law: Law::Cubic {
+                stiffness: *stiffness,
+            },
+            direction: direction.clone(),
+            gap: *gap,
+        },
+        NonlinearSpec::Polynomial {
+            direction,
+            coefficients,
+            gap,
+        } => NonlinearElement {
+            law: Law::Polynomial {
+                coefficients: coefficients.clone(),
+            },
+            direction: direction.clone(),
+            gap: *gap,
+        },
+        NonlinearSpec::TanhFriction {
+            direction,
+            friction_force,
+            velocity_scale,
+        } => NonlinearElement {
+            law: Law::TanhFriction {
+                friction_force: *friction_force,
+                velocity_scale: *velocity_scale,
+            },
+            direction: direction.clone(),
+            gap: 0.0,
+        },
+        NonlinearSpec::FrictionContact { .. } => return None,
+    })
+}
+
+/// The friction contact of a `type = "friction_contact"` entry (None for the other types).
+fn friction_element(el: &NonlinearSpec) -> Option<FrictionElement> {
+    let NonlinearSpec::FrictionContact {
+        normal,
+        tangent,
+        normal_stiffness,
+        tangential_stiffness,
+        friction,
+        gap,
+        law,
+        velocity_scale,
+        initial_slip_point,
+    } = el
+    else {
+        return None;
+    };
+    Some(FrictionElement {
+        contact: FrictionContact {
+            normal_stiffness: *normal_stiffness,
+            tangential_stiffness: *tangential_stiffness,
+            friction: *friction,
+            gap: *gap,
+        },
+        law: match law {
+            FrictionLawSpec::Coulomb => FrictionLaw::Coulomb,
+            FrictionLawSpec::Regularized => FrictionLaw::Regularized {
+                velocity_scale: velocity_scale.unwrap_or(f64::NAN),
+            },
+        },
+        normal: normal.clone(),
+        tangent: tangent.clone(),
+        initial_slip_point: *initial_slip_point,
+    })
 }
