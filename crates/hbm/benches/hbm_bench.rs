@@ -3,7 +3,9 @@
 //! 1. the NLvib 2-DOF unilateral sweep (data/examples/hbm-2dof-nlvib-unilateral.toml: H 21, N 1024,
 //!    w 0.8 -> 0.5) and its contact variant (gap 0.5, w 1.5 -> 0.7), with and without Hill stability;
 //! 2. a 101-node Euler-Bernoulli beam (202 DOFs, banded) with three unilateral supports: one frequency with
-//!    H = 5, and a 200-point frequency sweep with H = 20.
+//!    H = 5, and a 200-point frequency sweep with H = 20;
+//! 3. (HBM_BENCH=friction) the time of one AFT evaluation with its Jacobian of a friction contact (Coulomb,
+//!    both coordinates) against a unilateral contact on the same normal coordinate, at the same H and N.
 use shipcargo_hbm::linear::sparse_from_triplets;
 use shipcargo_hbm::*;
 use std::sync::Arc;
@@ -143,10 +145,110 @@ fn beam(h: usize, samples: usize) -> HbmProblem {
     .unwrap()
 }
 
+/// Seconds per call of each of `fs`: the fastest of 15 batches of `reps` calls, the batches of the
+/// functions interleaved (the machine is shared: the fastest batch is the least disturbed one).
+fn per_call(reps: usize, fs: &mut [&mut dyn FnMut() -> f64]) -> Vec<f64> {
+    let mut sink = 0.0;
+    let mut best = vec![f64::INFINITY; fs.len()];
+    for _ in 0..15 {
+        for (f, b) in fs.iter_mut().zip(best.iter_mut()) {
+            let s = Instant::now();
+            for _ in 0..reps {
+                sink += f();
+            }
+            *b = b.min(s.elapsed().as_secs_f64() / reps as f64);
+        }
+    }
+    assert!(sink.is_finite());
+    best
+}
+
+/// One AFT evaluation (forces and Jacobian) of a Coulomb friction contact against a unilateral contact on
+/// the same normal coordinate: a period with stick, slip and separation (g_n = 1e-4 (0.4 + cos),
+/// g_t = 6e-6 sin + 2e-6 cos 3), the friction contact's time over both of its coordinates.
+fn friction_aft() {
+    for (h, n) in [(5usize, 256usize), (15, 1024), (21, 1024), (41, 2048)] {
+        let contact = FrictionContact {
+            normal_stiffness: 1.0e8,
+            tangential_stiffness: 2.0e7,
+            friction: 0.3,
+            gap: 0.0,
+        };
+        let el = FrictionElement::coulomb(contact, vec![0.0, 1.0], vec![1.0, 0.0]);
+        let lin = ConstantMdk::from_dense(
+            &[vec![1.0, 0.0], vec![0.0, 1.0]],
+            &[vec![0.0, 0.0], vec![0.0, 0.0]],
+            &[vec![1.0, 0.0], vec![0.0, 1.0]],
+        )
+        .unwrap();
+        let mut settings = HbmSettings::new(h);
+        settings.samples = n;
+        let p = HbmProblem::new(
+            Arc::new(lin),
+            vec![NonlinearElement {
+                law: Law::Unilateral {
+                    stiffness: contact.normal_stiffness,
+                },
+                direction: vec![0.0, 1.0],
+                gap: 0.0,
+            }],
+            &Excitation::default(),
+            settings,
+        )
+        .unwrap();
+        let nco = 2 * h + 1;
+        let (mut gn, mut gt) = (vec![0.0; nco], vec![0.0; nco]);
+        gn[0] = 4e-5;
+        gn[1] = 1e-4;
+        gt[2] = 6e-6;
+        gt[Harmonics::cos(3)] = 2e-6;
+        let b = p.basis();
+        let marched = contact.aft(b, &gn, &gt, 0.0).periodic.unwrap();
+        let mut resets: Vec<usize> = marched.tangential.iter().filter_map(|d| d.reset).collect();
+        resets.sort_unstable();
+        resets.dedup();
+        let phases = marched.phase;
+        let count =
+            |f: fn(&friction::FrictionPhase) -> bool| phases.iter().filter(|x| f(x)).count();
+        let reps = 20_000 / h;
+        let (mut sn, mut st) = (vec![0.0; n], vec![0.0; n]);
+        b.synthesize(&gn, &mut sn);
+        b.synthesize(&gt, &mut st);
+        let t = per_call(
+            reps,
+            &mut [
+                &mut || p.element_aft(0, &gn, 1.0, true).jac[0],
+                &mut || el.aft(b, &gn, &gt, 1.0, true).jac_tt[0],
+                &mut || contact.periodic(&sn, &st, 0.0).tangential_force[0],
+                &mut || el.aft(b, &gn, &gt, 1.0, false).tangential_force[0],
+            ],
+        );
+        let (t_uni, t_fri) = (t[0], t[1]);
+        println!(
+            "      friction parts: march {:.2} us, AFT without Jacobian {:.2} us",
+            1e6 * t[2],
+            1e6 * t[3]
+        );
+        println!(
+            "AFT with Jacobian, H {h:>2} N {n:>4}: unilateral {:>7.2} us, friction contact (2 coordinates) {:>7.2} us = {:.2}x (samples open {}, stick {}, slip {}; {} stick intervals)",
+            1e6 * t_uni,
+            1e6 * t_fri,
+            t_fri / t_uni,
+            count(|x| *x == friction::FrictionPhase::Open),
+            count(|x| *x == friction::FrictionPhase::Stick),
+            count(|x| x.resets() && *x != friction::FrictionPhase::Open),
+            resets.len(),
+        );
+    }
+}
+
 fn main() {
     faer::set_global_parallelism(faer::Par::Seq);
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/examples/");
     let only = std::env::var("HBM_BENCH").unwrap_or_default();
+    if only.is_empty() || only == "friction" {
+        friction_aft();
+    }
     if only.is_empty() || only == "2dof" {
         for stab in [
             None,

@@ -102,7 +102,7 @@ pub struct TangentialDependence {
 }
 
 /// The periodic state of a friction contact over one period of samples.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct PeriodicFriction {
     pub normal_force: Vec<f64>,
     pub tangential_force: Vec<f64>,
@@ -208,29 +208,48 @@ impl FrictionContact {
     /// After the first reset (a slip or open sample) the state depends only on the samples since that
     /// reset, so the second period is periodic; the march stops when the slip point at the end of a
     /// period equals the one a period before to 1e-12 of the largest |g_t| (at least two periods, at most
-    /// four). Without any reset the contact sticks throughout with the given slip point.
+    /// four), or as soon as a sample of a later period reaches exactly the state (slip point and phase)
+    /// it had a period before: the rest of the period then repeats, so it is not marched again. Without
+    /// any reset the contact sticks throughout with the given slip point.
     pub fn periodic(&self, g_n: &[f64], g_t: &[f64], initial_slip_point: f64) -> PeriodicFriction {
+        let mut out = PeriodicFriction::default();
+        self.periodic_into(g_n, g_t, initial_slip_point, &mut out);
+        out
+    }
+
+    /// [`Self::periodic`] into `out`, whose arrays are reused (the AFT marches at every residual).
+    pub fn periodic_into(
+        &self,
+        g_n: &[f64],
+        g_t: &[f64],
+        initial_slip_point: f64,
+        out: &mut PeriodicFriction,
+    ) {
         let n = g_n.len().min(g_t.len());
-        let mut out = PeriodicFriction {
-            normal_force: vec![0.0; n],
-            tangential_force: vec![0.0; n],
-            slip_point: vec![0.0; n],
-            phase: vec![FrictionPhase::Stick; n],
-            dfn_dgn: vec![0.0; n],
-            tangential: vec![TangentialDependence::default(); n],
-            periods: 0,
-            sticks_throughout: true,
-        };
+        out.normal_force.resize(n, 0.0);
+        out.tangential_force.resize(n, 0.0);
+        out.slip_point.resize(n, 0.0);
+        out.phase.resize(n, FrictionPhase::Stick);
+        out.dfn_dgn.resize(n, 0.0);
+        out.tangential.resize(n, TangentialDependence::default());
+        out.periods = 0;
+        out.sticks_throughout = true;
         if n == 0 {
-            return out;
+            return;
         }
         let scale = g_t.iter().fold(0.0_f64, |m, v| m.max(v.abs())).max(1e-300);
         let mut s = initial_slip_point;
         let mut end_of_last = f64::NAN;
         const MAX_PERIODS: usize = 4;
-        for period in 1..=MAX_PERIODS {
+        'march: for period in 1..=MAX_PERIODS {
             for j in 0..n {
                 let st = self.step(s, g_n[j], g_t[j]);
+                if period >= 2 && st.slip_point == out.slip_point[j] && st.phase == out.phase[j] {
+                    // The state at j equals the previous period's, so every later sample repeats it
+                    // too: the period is periodic, identical to completing the march.
+                    out.periods = period;
+                    break 'march;
+                }
                 s = st.slip_point;
                 out.normal_force[j] = st.normal_force;
                 out.tangential_force[j] = st.tangential_force;
@@ -245,8 +264,7 @@ impl FrictionContact {
             end_of_last = s;
         }
         out.sticks_throughout = !out.phase.iter().any(|p| p.resets());
-        self.linearize(&mut out);
-        out
+        self.linearize(out);
     }
 
     /// Fills the exact partial derivatives of the marched tangential force (see
@@ -309,6 +327,28 @@ impl FrictionContact {
             self.friction * f_n * (1.0 - th * th) / velocity_scale,
         )
     }
+}
+
+/// Per-thread work arrays of the Coulomb AFT (samples, the march, spectra, the stick groups' masked
+/// reset derivatives, the forces and Jacobian blocks), reused by every call.
+#[derive(Default)]
+struct MarchWork {
+    gn: Vec<f64>,
+    gt: Vec<f64>,
+    p: PeriodicFriction,
+    own_n: Vec<f64>,
+    own_t: Vec<f64>,
+    slot: Vec<usize>,
+    groups: Vec<(usize, Vec<f64>, Vec<f64>)>,
+    sa: Vec<num_complex::Complex64>,
+    sb: Vec<num_complex::Complex64>,
+    normal_force: Vec<f64>,
+    tangential_force: Vec<f64>,
+    jac: [Vec<f64>; 3],
+}
+
+thread_local! {
+    static MARCH_WORK: std::cell::RefCell<MarchWork> = std::cell::RefCell::new(MarchWork::default());
 }
 
 /// Tangential law of a [`FrictionElement`].
@@ -380,7 +420,7 @@ impl FrictionElement {
     }
 
     /// The AFT of the element's law at angular frequency `omega` (see [`FrictionContact::aft`] and
-    /// [`FrictionContact::aft_regularized`]).
+    /// [`FrictionContact::aft_regularized`]), without the marched samples (`periodic` is None).
     pub fn aft(
         &self,
         basis: &FourierBasis,
@@ -392,7 +432,7 @@ impl FrictionElement {
         match self.law {
             FrictionLaw::Coulomb => {
                 self.contact
-                    .aft_with(basis, g_n, g_t, self.initial_slip_point, jacobian)
+                    .aft_work(basis, g_n, g_t, self.initial_slip_point, jacobian, false)
             }
             FrictionLaw::Regularized { velocity_scale } => {
                 self.contact
@@ -473,59 +513,138 @@ impl FrictionContact {
         initial_slip_point: f64,
         jacobian: bool,
     ) -> FrictionAft {
-        let (nn, nco, h) = (basis.samples(), basis.n_coef(), basis.harmonics());
-        let mut gn = vec![0.0; nn];
-        let mut gt = vec![0.0; nn];
-        basis.synthesize(g_n, &mut gn);
-        basis.synthesize(g_t, &mut gt);
-        let p = self.periodic(&gn, &gt, initial_slip_point);
-        let mut normal_force = vec![0.0; nco];
-        let mut tangential_force = vec![0.0; nco];
-        let (mut sa, mut sb) = (Vec::new(), Vec::new());
-        basis.spectrum_pair_low(&p.normal_force, &p.tangential_force, h, &mut sa, &mut sb);
-        basis.analyze_from_spectrum(&sa, &mut normal_force);
-        basis.analyze_from_spectrum(&sb, &mut tangential_force);
-        if !jacobian {
-            return FrictionAft {
-                normal_force,
-                tangential_force,
-                jac_nn: Vec::new(),
-                jac_tn: Vec::new(),
-                jac_tt: Vec::new(),
+        self.aft_work(basis, g_n, g_t, initial_slip_point, jacobian, true)
+    }
+
+    /// The march of [`Self::aft_with`] on per-thread work arrays; `keep`: return the marched samples
+    /// ([`FrictionAft::periodic`]; the engine does not need them and saves their copy).
+    pub(crate) fn aft_work(
+        &self,
+        basis: &FourierBasis,
+        g_n: &[f64],
+        g_t: &[f64],
+        initial_slip_point: f64,
+        jacobian: bool,
+        keep: bool,
+    ) -> FrictionAft {
+        MARCH_WORK.with(|w| {
+            let w = &mut *w.borrow_mut();
+            self.aft_in(basis, g_n, g_t, initial_slip_point, jacobian, w);
+            let nco = basis.n_coef();
+            FrictionAft {
+                normal_force: w.normal_force.clone(),
+                tangential_force: w.tangential_force.clone(),
+                jac_nn: if jacobian {
+                    w.jac[0].clone()
+                } else {
+                    Vec::new()
+                },
+                jac_tn: if jacobian {
+                    w.jac[1].clone()
+                } else {
+                    Vec::new()
+                },
+                jac_tt: if jacobian {
+                    w.jac[2].clone()
+                } else {
+                    Vec::new()
+                },
                 jac_tv: Vec::new(),
                 tangential_domega: vec![0.0; nco],
-                periodic: Some(p),
-            };
+                periodic: keep.then(|| w.p.clone()),
+            }
+        })
+    }
+
+    /// True if the marched period of the Coulomb law has samples in more than one phase (its AFT
+    /// residual then has kinks where a sample changes phase).
+    pub(crate) fn phases_mix(
+        &self,
+        basis: &FourierBasis,
+        g_n: &[f64],
+        g_t: &[f64],
+        initial_slip_point: f64,
+    ) -> bool {
+        MARCH_WORK.with(|w| {
+            let w = &mut *w.borrow_mut();
+            w.gn.resize(basis.samples(), 0.0);
+            w.gt.resize(basis.samples(), 0.0);
+            basis.synthesize(g_n, &mut w.gn);
+            basis.synthesize(g_t, &mut w.gt);
+            self.periodic_into(&w.gn, &w.gt, initial_slip_point, &mut w.p);
+            w.p.phase.iter().any(|&x| x != w.p.phase[0])
+        })
+    }
+
+    fn aft_in(
+        &self,
+        basis: &FourierBasis,
+        g_n: &[f64],
+        g_t: &[f64],
+        initial_slip_point: f64,
+        jacobian: bool,
+        w: &mut MarchWork,
+    ) {
+        let (nn, nco, h) = (basis.samples(), basis.n_coef(), basis.harmonics());
+        w.gn.resize(nn, 0.0);
+        w.gt.resize(nn, 0.0);
+        basis.synthesize(g_n, &mut w.gn);
+        basis.synthesize(g_t, &mut w.gt);
+        self.periodic_into(&w.gn, &w.gt, initial_slip_point, &mut w.p);
+        let p = &w.p;
+        w.normal_force.resize(nco, 0.0);
+        w.tangential_force.resize(nco, 0.0);
+        let (sa, sb) = (&mut w.sa, &mut w.sb);
+        basis.spectrum_pair_low(&p.normal_force, &p.tangential_force, h, sa, sb);
+        basis.analyze_from_spectrum(sa, &mut w.normal_force);
+        basis.analyze_from_spectrum(sb, &mut w.tangential_force);
+        if !jacobian {
+            return;
         }
-        let mut jac_nn = vec![0.0; nco * nco];
-        let mut jac_tn = vec![0.0; nco * nco];
-        let mut jac_tt = vec![0.0; nco * nco];
-        let own_n: Vec<f64> = p.tangential.iter().map(|d| d.own_normal).collect();
-        let own_t: Vec<f64> = p.tangential.iter().map(|d| d.own_tangential).collect();
-        basis.spectrum_low(&p.dfn_dgn, 2 * h, &mut sa);
-        basis.product_matrix_low(&sa, &mut jac_nn);
-        basis.spectrum_pair_low(&own_n, &own_t, 2 * h, &mut sa, &mut sb);
-        basis.product_matrix_low(&sa, &mut jac_tn);
-        basis.product_matrix_low(&sb, &mut jac_tt);
-        // Sticking samples grouped by their reset instant r (slot of r in `groups`).
-        let mut slot = vec![usize::MAX; nn];
-        let mut groups: Vec<(usize, Vec<f64>, Vec<f64>)> = Vec::new();
+        for jac in &mut w.jac {
+            jac.resize(nco * nco, 0.0);
+        }
+        let [jac_nn, jac_tn, jac_tt] = &mut w.jac;
+        w.own_n.clear();
+        w.own_n.extend(p.tangential.iter().map(|d| d.own_normal));
+        w.own_t.clear();
+        w.own_t
+            .extend(p.tangential.iter().map(|d| d.own_tangential));
+        basis.spectrum_low(&p.dfn_dgn, 2 * h, sa);
+        basis.product_matrix_low(sa, jac_nn);
+        basis.spectrum_pair_low(&w.own_n, &w.own_t, 2 * h, sa, sb);
+        basis.product_matrix_low(sa, jac_tn);
+        basis.product_matrix_low(sb, jac_tt);
+        // Sticking samples grouped by their reset instant r (group slot[r]; the groups' masked arrays
+        // are reused from call to call).
+        w.slot.clear();
+        w.slot.resize(nn, usize::MAX);
+        let mut groups = 0;
         for (j, d) in p.tangential.iter().enumerate() {
             let Some(r) = d.reset else { continue };
-            if slot[r] == usize::MAX {
-                slot[r] = groups.len();
-                groups.push((r, vec![0.0; nn], vec![0.0; nn]));
+            if w.slot[r] == usize::MAX {
+                w.slot[r] = groups;
+                if w.groups.len() == groups {
+                    w.groups.push((0, Vec::new(), Vec::new()));
+                }
+                let g = &mut w.groups[groups];
+                g.0 = r;
+                g.1.clear();
+                g.1.resize(nn, 0.0);
+                g.2.clear();
+                g.2.resize(nn, 0.0);
+                groups += 1;
             }
-            let g = &mut groups[slot[r]];
+            let g = &mut w.groups[w.slot[r]];
             g.1[j] = d.reset_normal;
             g.2[j] = d.reset_tangential;
         }
         let (mut cn, mut ct) = (vec![0.0; nco], vec![0.0; nco]);
         let mut e = vec![0.0; nco];
-        for (r, masked_n, masked_t) in &groups {
-            basis.spectrum_pair_low(masked_n, masked_t, h, &mut sa, &mut sb);
-            basis.analyze_from_spectrum(&sa, &mut cn);
-            basis.analyze_from_spectrum(&sb, &mut ct);
+        for (r, masked_n, masked_t) in &w.groups[..groups] {
+            basis.spectrum_pair_low(masked_n, masked_t, h, sa, sb);
+            basis.analyze_from_spectrum(sa, &mut cn);
+            basis.analyze_from_spectrum(sb, &mut ct);
             // E[r, l]: the basis functions at tau_r
             let tau = basis.tau(*r);
             e[0] = 1.0;
@@ -536,21 +655,15 @@ impl FrictionContact {
             }
             for row in 0..nco {
                 let (a, b) = (cn[row], ct[row]);
+                let (rn, rt) = (
+                    &mut jac_tn[row * nco..(row + 1) * nco],
+                    &mut jac_tt[row * nco..(row + 1) * nco],
+                );
                 for l in 0..nco {
-                    jac_tn[row * nco + l] += a * e[l];
-                    jac_tt[row * nco + l] += b * e[l];
+                    rn[l] += a * e[l];
+                    rt[l] += b * e[l];
                 }
             }
-        }
-        FrictionAft {
-            normal_force,
-            tangential_force,
-            jac_nn,
-            jac_tn,
-            jac_tt,
-            jac_tv: Vec::new(),
-            tangential_domega: vec![0.0; nco],
-            periodic: Some(p),
         }
     }
 

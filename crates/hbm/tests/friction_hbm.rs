@@ -137,18 +137,22 @@ fn measures(samples: &[Vec<f64>]) -> Vec<(f64, Vec<f64>)> {
 /// (T/`steps`, `periods` periods): the largest difference of the peaks and harmonic amplitudes
 /// relative to each DOF's peak, and the fractions of the period (HBM) open and slipping.
 fn compare(c: Case, omega: f64, h: usize, periods: usize) -> (f64, f64, f64, Solution) {
+    compare_law(c, FrictionLaw::Coulomb, omega, h, periods)
+}
+
+fn compare_law(
+    c: Case,
+    law: FrictionLaw,
+    omega: f64,
+    h: usize,
+    periods: usize,
+) -> (f64, f64, f64, Solution) {
     // Newton from the linear response for a closed contact; with separation, from the orbits of
     // growing normal load amplitudes (the impacts at recontact make the cold start fail)
     let mut start: Option<Vec<f64>> = None;
     let mut n1 = 0.8;
     while n1 < c.n1 {
-        let p = problem(
-            Case { n1, ..c },
-            FrictionLaw::Coulomb,
-            h,
-            Formulation::Condensed,
-            Vec::new(),
-        );
+        let p = problem(Case { n1, ..c }, law, h, Formulation::Condensed, Vec::new());
         start = Some(
             p.solve(omega, 1.0, start.as_deref())
                 .unwrap_or_else(|e| panic!("N1 = {n1}: {e}"))
@@ -156,13 +160,7 @@ fn compare(c: Case, omega: f64, h: usize, periods: usize) -> (f64, f64, f64, Sol
         );
         n1 += 0.1;
     }
-    let p = problem(
-        c,
-        FrictionLaw::Coulomb,
-        h,
-        Formulation::Condensed,
-        Vec::new(),
-    );
+    let p = problem(c, law, h, Formulation::Condensed, Vec::new());
     let sol = p.solve(omega, 1.0, start.as_deref()).unwrap();
     let steps = 4096;
     let ts = time::reconstruct(&p, omega, &sol.coefficients, steps).unwrap();
@@ -254,6 +252,23 @@ fn stick_slip_separation_matches_newmark() {
     println!("stick-slip-separation: open {open:.3}, slipping {slip:.3}, worst {worst:.2e}");
     assert!(open > 0.1 && open < 0.5, "open {open}");
     assert!(slip > 0.05, "slipping {slip}");
+    assert!(worst < 1e-2, "{worst}");
+}
+
+/// The regularised law f_t = mu f_n tanh(g_t' / v_s) (velocity dependent, no history) in both methods.
+#[test]
+fn regularized_law_matches_newmark() {
+    let c = Case {
+        mu: 0.3,
+        n0: 1.0,
+        n1: 0.3,
+        t1: 0.22,
+    };
+    let law = FrictionLaw::Regularized {
+        velocity_scale: 0.01,
+    };
+    let (worst, _, _, _) = compare_law(c, law, 0.7, 21, 60);
+    println!("regularized: worst {worst:.2e}");
     assert!(worst < 1e-2, "{worst}");
 }
 

@@ -6,6 +6,7 @@ use super::excitation::ExcitationHarmonics;
 use super::frequency::FrequencyData;
 use super::{Formulation, HbmProblem};
 use crate::error::HbmError;
+use crate::friction::FrictionLaw;
 use crate::harmonics::Harmonics;
 use crate::profile::{Part, Timer};
 use num_complex::Complex64 as C64;
@@ -226,17 +227,14 @@ impl HbmProblem {
         let ne = self.elements.len();
         singles
             || self.friction.iter().enumerate().any(|(f, el)| {
-                let a = el.aft(
-                    &self.basis,
-                    &coords[ne + 2 * f],
-                    &coords[ne + 2 * f + 1],
-                    fd.omega,
-                    false,
-                );
-                match a.periodic {
-                    Some(p) => p.phase.iter().any(|&ph| ph != p.phase[0]),
-                    None => {
-                        self.basis.synthesize(&coords[ne + 2 * f], &mut s);
+                let (gn, gt) = (&coords[ne + 2 * f], &coords[ne + 2 * f + 1]);
+                match el.law {
+                    FrictionLaw::Coulomb => {
+                        el.contact
+                            .phases_mix(&self.basis, gn, gt, el.initial_slip_point)
+                    }
+                    FrictionLaw::Regularized { .. } => {
+                        self.basis.synthesize(gn, &mut s);
                         let closed = s.iter().filter(|&&v| v > el.contact.gap).count();
                         closed > 0 && closed < s.len()
                     }
