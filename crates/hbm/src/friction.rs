@@ -102,7 +102,7 @@ pub struct TangentialDependence {
 }
 
 /// The periodic state of a friction contact over one period of samples.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct PeriodicFriction {
     pub normal_force: Vec<f64>,
     pub tangential_force: Vec<f64>,
@@ -208,29 +208,48 @@ impl FrictionContact {
     /// After the first reset (a slip or open sample) the state depends only on the samples since that
     /// reset, so the second period is periodic; the march stops when the slip point at the end of a
     /// period equals the one a period before to 1e-12 of the largest |g_t| (at least two periods, at most
-    /// four). Without any reset the contact sticks throughout with the given slip point.
+    /// four), or as soon as a sample of a later period reaches exactly the state (slip point and phase)
+    /// it had a period before: the rest of the period then repeats, so it is not marched again. Without
+    /// any reset the contact sticks throughout with the given slip point.
     pub fn periodic(&self, g_n: &[f64], g_t: &[f64], initial_slip_point: f64) -> PeriodicFriction {
+        let mut out = PeriodicFriction::default();
+        self.periodic_into(g_n, g_t, initial_slip_point, &mut out);
+        out
+    }
+
+    /// [`Self::periodic`] into `out`, whose arrays are reused (the AFT marches at every residual).
+    pub fn periodic_into(
+        &self,
+        g_n: &[f64],
+        g_t: &[f64],
+        initial_slip_point: f64,
+        out: &mut PeriodicFriction,
+    ) {
         let n = g_n.len().min(g_t.len());
-        let mut out = PeriodicFriction {
-            normal_force: vec![0.0; n],
-            tangential_force: vec![0.0; n],
-            slip_point: vec![0.0; n],
-            phase: vec![FrictionPhase::Stick; n],
-            dfn_dgn: vec![0.0; n],
-            tangential: vec![TangentialDependence::default(); n],
-            periods: 0,
-            sticks_throughout: true,
-        };
+        out.normal_force.resize(n, 0.0);
+        out.tangential_force.resize(n, 0.0);
+        out.slip_point.resize(n, 0.0);
+        out.phase.resize(n, FrictionPhase::Stick);
+        out.dfn_dgn.resize(n, 0.0);
+        out.tangential.resize(n, TangentialDependence::default());
+        out.periods = 0;
+        out.sticks_throughout = true;
         if n == 0 {
-            return out;
+            return;
         }
         let scale = g_t.iter().fold(0.0_f64, |m, v| m.max(v.abs())).max(1e-300);
         let mut s = initial_slip_point;
         let mut end_of_last = f64::NAN;
         const MAX_PERIODS: usize = 4;
-        for period in 1..=MAX_PERIODS {
+        'march: for period in 1..=MAX_PERIODS {
             for j in 0..n {
                 let st = self.step(s, g_n[j], g_t[j]);
+                if period >= 2 && st.slip_point == out.slip_point[j] && st.phase == out.phase[j] {
+                    // The state at j equals the previous period's, so every later sample repeats it
+                    // too: the period is periodic, identical to completing the march.
+                    out.periods = period;
+                    break 'march;
+                }
                 s = st.slip_point;
                 out.normal_force[j] = st.normal_force;
                 out.tangential_force[j] = st.tangential_force;
@@ -245,8 +264,7 @@ impl FrictionContact {
             end_of_last = s;
         }
         out.sticks_throughout = !out.phase.iter().any(|p| p.resets());
-        self.linearize(&mut out);
-        out
+        self.linearize(out);
     }
 
     /// Fills the exact partial derivatives of the marched tangential force (see
@@ -311,6 +329,138 @@ impl FrictionContact {
     }
 }
 
+/// Per-thread work arrays of the Coulomb AFT (samples, the march, spectra, the stick groups' masked
+/// reset derivatives, the forces and Jacobian blocks), reused by every call.
+#[derive(Default)]
+struct MarchWork {
+    gn: Vec<f64>,
+    gt: Vec<f64>,
+    p: PeriodicFriction,
+    own_n: Vec<f64>,
+    own_t: Vec<f64>,
+    slot: Vec<usize>,
+    groups: Vec<(usize, Vec<f64>, Vec<f64>)>,
+    sa: Vec<num_complex::Complex64>,
+    sb: Vec<num_complex::Complex64>,
+    normal_force: Vec<f64>,
+    tangential_force: Vec<f64>,
+    jac: [Vec<f64>; 3],
+}
+
+thread_local! {
+    static MARCH_WORK: std::cell::RefCell<MarchWork> = std::cell::RefCell::new(MarchWork::default());
+}
+
+/// Tangential law of a [`FrictionElement`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case", tag = "type")]
+pub enum FrictionLaw {
+    /// The Jenkins element (stick stiffness k_t, Coulomb slider; [`FrictionContact::periodic`]).
+    #[default]
+    Coulomb,
+    /// f_t = mu f_n tanh(g_t' / v_s) ([`FrictionContact::regularized`]); k_t is not used.
+    Regularized {
+        /// v_s [m/s].
+        velocity_scale: f64,
+    },
+}
+
+/// A friction contact as an element of a model: the contact law on two coordinates, the normal one
+/// g_n = W_n^T q (+ imposed motion) and the tangential one g_t = W_t^T q. It adds W_n f_n + W_t f_t to
+/// the left-hand side like a spring (docs/hbm.md, "Friction contact").
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FrictionElement {
+    pub contact: FrictionContact,
+    pub law: FrictionLaw,
+    /// W_n over all DOFs of the linear part (free and imposed).
+    pub normal: Vec<f64>,
+    /// W_t over all DOFs of the linear part.
+    pub tangent: Vec<f64>,
+    /// The slip point of a contact that sticks over the whole period [m] (the Coulomb law's state is
+    /// then neutral in it; 0 = the tangential spring is unstressed at g_t = 0, the static state's
+    /// position). A period that slips or opens does not depend on it.
+    pub initial_slip_point: f64,
+}
+
+impl FrictionElement {
+    /// A Coulomb (Jenkins) contact with the slip point 0.
+    pub fn coulomb(contact: FrictionContact, normal: Vec<f64>, tangent: Vec<f64>) -> Self {
+        Self {
+            contact,
+            law: FrictionLaw::Coulomb,
+            normal,
+            tangent,
+            initial_slip_point: 0.0,
+        }
+    }
+
+    /// Checks the parameters (the directions are checked by the problem); `field` names the element.
+    pub fn validate(&self, field: &str) -> Result<(), HbmError> {
+        self.contact.validate(field)?;
+        if let FrictionLaw::Regularized { velocity_scale } = self.law {
+            if !(velocity_scale.is_finite() && velocity_scale > 0.0) {
+                return Err(HbmError::input(
+                    format!("{field}.velocity_scale"),
+                    format!("must be a finite positive number, got {velocity_scale}"),
+                ));
+            }
+        }
+        if !self.initial_slip_point.is_finite() {
+            return Err(HbmError::input(
+                format!("{field}.initial_slip_point"),
+                format!("must be finite, got {}", self.initial_slip_point),
+            ));
+        }
+        Ok(())
+    }
+
+    /// True if the tangential force depends on the velocity (the regularised law).
+    pub fn velocity_dependent(&self) -> bool {
+        matches!(self.law, FrictionLaw::Regularized { .. })
+    }
+
+    /// The AFT of the element's law at angular frequency `omega` (see [`FrictionContact::aft`] and
+    /// [`FrictionContact::aft_regularized`]), without the marched samples (`periodic` is None).
+    pub fn aft(
+        &self,
+        basis: &FourierBasis,
+        g_n: &[f64],
+        g_t: &[f64],
+        omega: f64,
+        jacobian: bool,
+    ) -> FrictionAft {
+        match self.law {
+            FrictionLaw::Coulomb => {
+                self.contact
+                    .aft_work(basis, g_n, g_t, self.initial_slip_point, jacobian, false)
+            }
+            FrictionLaw::Regularized { velocity_scale } => {
+                self.contact
+                    .aft_regularized(basis, velocity_scale, g_n, g_t, omega)
+            }
+        }
+    }
+
+    /// The forces (f_n, f_t) at one instant for time series: the Coulomb law marched over the samples
+    /// `g_n`, `g_t` of one period (its periodic state), the regularised one from the rate `v_t`.
+    pub fn period_forces(&self, g_n: &[f64], g_t: &[f64], v_t: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        match self.law {
+            FrictionLaw::Coulomb => {
+                let p = self.contact.periodic(g_n, g_t, self.initial_slip_point);
+                (p.normal_force, p.tangential_force)
+            }
+            FrictionLaw::Regularized { velocity_scale } => g_n
+                .iter()
+                .zip(v_t)
+                .map(|(&gn, &vt)| {
+                    let r = self.contact.regularized(velocity_scale, gn, vt);
+                    (r.0, r.1)
+                })
+                .unzip(),
+        }
+    }
+}
+
 /// Harmonics of the contact forces over one period and their Jacobian with respect to the harmonics of
 /// the two coordinates (each (2H+1)^2, row-major; dF_n/dG_t is zero).
 #[derive(Debug, Clone, PartialEq)]
@@ -323,6 +473,8 @@ pub struct FrictionAft {
     pub jac_tn: Vec<f64>,
     /// dF_t/dG_t.
     pub jac_tt: Vec<f64>,
+    /// dF_t/dG_t' (the velocity part alone, for Hill's method): regularised law only, empty otherwise.
+    pub jac_tv: Vec<f64>,
     /// dF_t/domega at fixed coefficients (non-zero for the regularised law only).
     pub tangential_domega: Vec<f64>,
     /// The marched samples (Coulomb law) for diagnostics; `None` for the regularised law.
@@ -343,48 +495,175 @@ impl FrictionContact {
         g_t: &[f64],
         initial_slip_point: f64,
     ) -> FrictionAft {
-        let (nn, nco) = (basis.samples(), basis.n_coef());
-        let mut gn = vec![0.0; nn];
-        let mut gt = vec![0.0; nn];
-        basis.synthesize(g_n, &mut gn);
-        basis.synthesize(g_t, &mut gt);
-        let p = self.periodic(&gn, &gt, initial_slip_point);
-        let mut normal_force = vec![0.0; nco];
-        let mut tangential_force = vec![0.0; nco];
-        basis.analyze(&p.normal_force, &mut normal_force);
-        basis.analyze(&p.tangential_force, &mut tangential_force);
-        let mut jac_nn = vec![0.0; nco * nco];
-        basis.product_matrix(&basis.spectrum(&p.dfn_dgn), &mut jac_nn);
-        let synthesis = synthesis_columns(basis);
-        let mut jac_tn = vec![0.0; nco * nco];
-        let mut jac_tt = vec![0.0; nco * nco];
-        let mut column = vec![0.0; nn];
-        let mut coef = vec![0.0; nco];
-        for (normal, jac) in [(true, &mut jac_tn), (false, &mut jac_tt)] {
-            for (l, e) in synthesis.iter().enumerate() {
-                for j in 0..nn {
-                    let d = &p.tangential[j];
-                    let (own, at_reset) = if normal {
-                        (d.own_normal, d.reset_normal)
-                    } else {
-                        (d.own_tangential, d.reset_tangential)
-                    };
-                    column[j] = own * e[j] + d.reset.map_or(0.0, |r| at_reset * e[r]);
+        self.aft_with(basis, g_n, g_t, initial_slip_point, true)
+    }
+
+    /// As [`Self::aft`]; without `jacobian` only the forces (the Jacobian blocks are left empty).
+    ///
+    /// The own-instant part of the Jacobian is a product matrix E^+ diag(own) E like any memoryless law.
+    /// The reset part, sum_j A[., j] reset[j] E[r_j, l], groups the sticking samples by their reset
+    /// instant r: per group one projection c_r = A (reset masked to the group) and the outer product
+    /// c_r E[r, .]. A period has as many groups as stick intervals (two for plain stick-slip), so the
+    /// Jacobian costs a few FFTs instead of one per coefficient.
+    pub fn aft_with(
+        &self,
+        basis: &FourierBasis,
+        g_n: &[f64],
+        g_t: &[f64],
+        initial_slip_point: f64,
+        jacobian: bool,
+    ) -> FrictionAft {
+        self.aft_work(basis, g_n, g_t, initial_slip_point, jacobian, true)
+    }
+
+    /// The march of [`Self::aft_with`] on per-thread work arrays; `keep`: return the marched samples
+    /// ([`FrictionAft::periodic`]; the engine does not need them and saves their copy).
+    pub(crate) fn aft_work(
+        &self,
+        basis: &FourierBasis,
+        g_n: &[f64],
+        g_t: &[f64],
+        initial_slip_point: f64,
+        jacobian: bool,
+        keep: bool,
+    ) -> FrictionAft {
+        MARCH_WORK.with(|w| {
+            let w = &mut *w.borrow_mut();
+            self.aft_in(basis, g_n, g_t, initial_slip_point, jacobian, w);
+            let nco = basis.n_coef();
+            FrictionAft {
+                normal_force: w.normal_force.clone(),
+                tangential_force: w.tangential_force.clone(),
+                jac_nn: if jacobian {
+                    w.jac[0].clone()
+                } else {
+                    Vec::new()
+                },
+                jac_tn: if jacobian {
+                    w.jac[1].clone()
+                } else {
+                    Vec::new()
+                },
+                jac_tt: if jacobian {
+                    w.jac[2].clone()
+                } else {
+                    Vec::new()
+                },
+                jac_tv: Vec::new(),
+                tangential_domega: vec![0.0; nco],
+                periodic: keep.then(|| w.p.clone()),
+            }
+        })
+    }
+
+    /// True if the marched period of the Coulomb law has samples in more than one phase (its AFT
+    /// residual then has kinks where a sample changes phase).
+    pub(crate) fn phases_mix(
+        &self,
+        basis: &FourierBasis,
+        g_n: &[f64],
+        g_t: &[f64],
+        initial_slip_point: f64,
+    ) -> bool {
+        MARCH_WORK.with(|w| {
+            let w = &mut *w.borrow_mut();
+            w.gn.resize(basis.samples(), 0.0);
+            w.gt.resize(basis.samples(), 0.0);
+            basis.synthesize(g_n, &mut w.gn);
+            basis.synthesize(g_t, &mut w.gt);
+            self.periodic_into(&w.gn, &w.gt, initial_slip_point, &mut w.p);
+            w.p.phase.iter().any(|&x| x != w.p.phase[0])
+        })
+    }
+
+    fn aft_in(
+        &self,
+        basis: &FourierBasis,
+        g_n: &[f64],
+        g_t: &[f64],
+        initial_slip_point: f64,
+        jacobian: bool,
+        w: &mut MarchWork,
+    ) {
+        let (nn, nco, h) = (basis.samples(), basis.n_coef(), basis.harmonics());
+        w.gn.resize(nn, 0.0);
+        w.gt.resize(nn, 0.0);
+        basis.synthesize(g_n, &mut w.gn);
+        basis.synthesize(g_t, &mut w.gt);
+        self.periodic_into(&w.gn, &w.gt, initial_slip_point, &mut w.p);
+        let p = &w.p;
+        w.normal_force.resize(nco, 0.0);
+        w.tangential_force.resize(nco, 0.0);
+        let (sa, sb) = (&mut w.sa, &mut w.sb);
+        basis.spectrum_pair_low(&p.normal_force, &p.tangential_force, h, sa, sb);
+        basis.analyze_from_spectrum(sa, &mut w.normal_force);
+        basis.analyze_from_spectrum(sb, &mut w.tangential_force);
+        if !jacobian {
+            return;
+        }
+        for jac in &mut w.jac {
+            jac.resize(nco * nco, 0.0);
+        }
+        let [jac_nn, jac_tn, jac_tt] = &mut w.jac;
+        w.own_n.clear();
+        w.own_n.extend(p.tangential.iter().map(|d| d.own_normal));
+        w.own_t.clear();
+        w.own_t
+            .extend(p.tangential.iter().map(|d| d.own_tangential));
+        basis.spectrum_low(&p.dfn_dgn, 2 * h, sa);
+        basis.product_matrix_low(sa, jac_nn);
+        basis.spectrum_pair_low(&w.own_n, &w.own_t, 2 * h, sa, sb);
+        basis.product_matrix_low(sa, jac_tn);
+        basis.product_matrix_low(sb, jac_tt);
+        // Sticking samples grouped by their reset instant r (group slot[r]; the groups' masked arrays
+        // are reused from call to call).
+        w.slot.clear();
+        w.slot.resize(nn, usize::MAX);
+        let mut groups = 0;
+        for (j, d) in p.tangential.iter().enumerate() {
+            let Some(r) = d.reset else { continue };
+            if w.slot[r] == usize::MAX {
+                w.slot[r] = groups;
+                if w.groups.len() == groups {
+                    w.groups.push((0, Vec::new(), Vec::new()));
                 }
-                basis.analyze(&column, &mut coef);
-                for (r, c) in coef.iter().enumerate() {
-                    jac[r * nco + l] = *c;
+                let g = &mut w.groups[groups];
+                g.0 = r;
+                g.1.clear();
+                g.1.resize(nn, 0.0);
+                g.2.clear();
+                g.2.resize(nn, 0.0);
+                groups += 1;
+            }
+            let g = &mut w.groups[w.slot[r]];
+            g.1[j] = d.reset_normal;
+            g.2[j] = d.reset_tangential;
+        }
+        let (mut cn, mut ct) = (vec![0.0; nco], vec![0.0; nco]);
+        let mut e = vec![0.0; nco];
+        for (r, masked_n, masked_t) in &w.groups[..groups] {
+            basis.spectrum_pair_low(masked_n, masked_t, h, sa, sb);
+            basis.analyze_from_spectrum(sa, &mut cn);
+            basis.analyze_from_spectrum(sb, &mut ct);
+            // E[r, l]: the basis functions at tau_r
+            let tau = basis.tau(*r);
+            e[0] = 1.0;
+            for k in 1..=h {
+                let (s, c) = (k as f64 * tau).sin_cos();
+                e[2 * k - 1] = c;
+                e[2 * k] = s;
+            }
+            for row in 0..nco {
+                let (a, b) = (cn[row], ct[row]);
+                let (rn, rt) = (
+                    &mut jac_tn[row * nco..(row + 1) * nco],
+                    &mut jac_tt[row * nco..(row + 1) * nco],
+                );
+                for l in 0..nco {
+                    rn[l] += a * e[l];
+                    rt[l] += b * e[l];
                 }
             }
-        }
-        FrictionAft {
-            normal_force,
-            tangential_force,
-            jac_nn,
-            jac_tn,
-            jac_tt,
-            tangential_domega: vec![0.0; nco],
-            periodic: Some(p),
         }
     }
 
@@ -436,25 +715,11 @@ impl FrictionContact {
             jac_nn,
             jac_tn,
             jac_tt,
+            jac_tv,
             tangential_domega,
             periodic: None,
         }
     }
-}
-
-/// The samples of every basis function: column l of the synthesis matrix E (E[j, l]).
-fn synthesis_columns(basis: &FourierBasis) -> Vec<Vec<f64>> {
-    let (nn, nco) = (basis.samples(), basis.n_coef());
-    let mut unit = vec![0.0; nco];
-    (0..nco)
-        .map(|l| {
-            unit.iter_mut().for_each(|u| *u = 0.0);
-            unit[l] = 1.0;
-            let mut e = vec![0.0; nn];
-            basis.synthesize(&unit, &mut e);
-            e
-        })
-        .collect()
 }
 
 #[cfg(test)]
