@@ -232,6 +232,21 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
             s.open_fraction
         );
     }
+    for s in &r.saddles {
+        if let Some(f) = &s.friction {
+            outln!(
+                out,
+                "friction {}: {:.4} to {:.4} MN on the cargo (+x forward), stick {:.3}, slip {:.3}, slip {:.3} mm per cycle, {:.4e} J per cycle",
+                s.name,
+                f.force_min / 1e6,
+                f.force_max / 1e6,
+                f.stick_fraction,
+                f.slip_fraction,
+                1e3 * f.slip_per_cycle,
+                f.dissipation_per_cycle
+            );
+        }
+    }
     for c in &r.cargo {
         outln!(
             out,

@@ -27,11 +27,13 @@
 
 use crate::oneway::{Base, OneWaySystem, StopperBase};
 use crate::scenario::{
-    CargoFile, ContactLaw, LashingLaw, Mode, SaddleFile, Scenario, ScenarioSource, ScenarioTables,
-    StopperDirection,
+    CargoFile, ContactLaw, FrictionLawFile, LashingLaw, Mode, SaddleFile, Scenario, ScenarioSource,
+    ScenarioTables, StopperDirection,
 };
 use shipcargo_beam::{At, Dof, Model};
-use shipcargo_hbm::{Law, NonlinearElement, Regularization};
+use shipcargo_hbm::{
+    FrictionContact, FrictionElement, FrictionLaw, Law, NonlinearElement, Regularization,
+};
 use shipcargo_vessel::{Placement, ScenarioText, Vessel, VesselError, VesselFile};
 use std::sync::Arc;
 
@@ -137,6 +139,11 @@ pub struct CoupledModel {
     /// The tilt of the static reactions that the linear part carries (cargo with stoppers only).
     pub tilt: Option<ReactionTilt>,
     pub elements: Vec<NonlinearElement>,
+    /// The saddles' friction contacts (docs/coupled.md, "Friction"), in saddle order.
+    pub friction: Vec<FrictionElement>,
+    /// Per saddle, its entry in `friction` (None: frictionless, or the linear variant, where friction is
+    /// the stuck shear spring of the linear part).
+    pub saddle_friction: Vec<Option<usize>>,
     /// Static load (all DOFs of the system): gravity, buoyancy, pretension and the clearance terms of the
     /// closed springs.
     pub static_load: Vec<f64>,
@@ -369,6 +376,20 @@ pub(crate) enum Term {
         cargo_z: f64,
         k: f64,
     },
+    /// The friction of a saddle on the relative axial motion delta of its contact points (`hull_z` above the
+    /// hull's axis, `cargo_z` above the cargo's): its stick spring `k` as an axial link in the linear part;
+    /// unless the variant is linear (every contact stuck), the engine's friction contact adds the
+    /// correction that limits the force to mu times the saddle's normal force.
+    Friction {
+        name: String,
+        saddle: usize,
+        deck: Point,
+        hull_z: f64,
+        cargo: Point,
+        cargo_z: f64,
+        k: f64,
+        stuck: bool,
+    },
     /// The surge of a cargo without stoppers, held to the deck at its first saddle (friction is not
     /// modelled; without the tilt of the reactions, which only cargo with stoppers carries, the axial DOFs
     /// carry no load in head seas on a straight beam): two-way a spring `k` on u, one-way the cargo's u
@@ -448,7 +469,19 @@ pub(crate) fn sea_fastening(t: &ScenarioTables) -> Vec<Term> {
                 c: n * d,
             });
         }
-        if i == first_saddle_of(&t.saddle, &sd.cargo) && !t.has_stoppers(&sd.cargo) {
+        if let Some(kt) = sd.tangential_stiffness.filter(|_| sd.has_friction()) {
+            out.push(Term::Friction {
+                name: format!("{} friction", sd.name),
+                saddle: i,
+                deck: deck.clone(),
+                hull_z: sd.hull_z.expect("validated"),
+                cargo: cargo.clone(),
+                cargo_z: sd.cargo_z.expect("validated"),
+                k: n * kt,
+                stuck: t.linear,
+            });
+        }
+        if i == first_saddle_of(&t.saddle, &sd.cargo) && !t.held_axially(&sd.cargo) {
             out.push(Term::Surge {
                 name: format!("{} surge", sd.name),
                 deck,
@@ -561,6 +594,25 @@ fn enter_on_hull(model: &mut Model, hull: &str, terms: &[Term]) {
                 );
                 model.exclude_from_rayleigh(name);
             }
+            Term::Friction {
+                name,
+                deck,
+                hull_z,
+                cargo,
+                cargo_z,
+                k,
+                ..
+            } => {
+                model.add_offset_axial_link(
+                    name.clone(),
+                    on_hull(hull, deck),
+                    *hull_z,
+                    on_hull(hull, cargo),
+                    *cargo_z,
+                    *k,
+                );
+                model.exclude_from_rayleigh(name);
+            }
             Term::Surge {
                 name,
                 deck,
@@ -636,6 +688,8 @@ impl OnBases<'_> {
                 )),
                 // held in the cargo model (`cargo_model`)
                 Term::Surge { .. } => {}
+                // the one-way model has no axial deck motion under saddles (validated)
+                Term::Friction { .. } => {}
             }
         }
         (springs, links)
@@ -688,12 +742,12 @@ impl CoupledModel {
             Mode::TwoWay => Self::two_way(sc, vf.expect("validated"))?,
             Mode::OneWay => Self::one_way(sc, vf)?,
         };
-        if sc.tables.stopper.is_empty() {
+        if !(sc.tables.cargo.iter()).any(|c| sc.tables.held_axially(&c.beam)) {
             return Ok(model);
         }
         let stat = crate::run::static_coefficients(&model, model.reference_omega())?;
         let t = &sc.tables;
-        let linear = model.elements.is_empty();
+        let linear = model.is_linear();
         let total = |c: &Contact, of_stopper_cargo: bool| {
             if of_stopper_cargo {
                 c.force(c.coordinate(|i| stat[i]), 0.0, linear)
@@ -703,10 +757,10 @@ impl CoupledModel {
         };
         let tilt = ReactionTilt {
             saddles: (model.saddles.iter().zip(&t.saddle))
-                .map(|(c, sd)| total(c, t.has_stoppers(&sd.cargo)))
+                .map(|(c, sd)| total(c, t.held_axially(&sd.cargo)))
                 .collect(),
             lashings: (model.lashings.iter().zip(&t.lashing))
-                .map(|(c, l)| total(c, t.has_stoppers(&l.cargo)))
+                .map(|(c, l)| total(c, t.held_axially(&l.cargo)))
                 .collect(),
         };
         match model.system {
@@ -799,6 +853,12 @@ impl CoupledModel {
     }
 
     /// Name of global DOF `g` of the system: `beam:x:dof`, or `base NAME:w|theta` for a one-way base.
+    /// Whether every contact is linear (the linear variant, or no nonlinear contact at all): the response
+    /// is then one linear solve per harmonic.
+    pub fn is_linear(&self) -> bool {
+        self.elements.is_empty() && self.friction.is_empty()
+    }
+
     /// The names of DOFs 0..n of a solution vector ([`Self::dof_name`]).
     pub fn dof_names(&self, n: usize) -> Vec<String> {
         (0..n).map(|g| self.dof_name(g)).collect()
@@ -927,6 +987,11 @@ impl CoupledModel {
             &mut static_load,
             &mut elements,
         );
+        let (friction, saddle_friction) =
+            friction_elements(t, &terms, &saddles, static_load.len(), |p, d| {
+                let a = on_hull(&vessel.hull_name, p);
+                dofs.dof_at(&a.beam, a.at, d).expect("mesh point")
+            });
         Ok(CoupledModel {
             cargo: tables.cargo.clone(),
             source: sc.source.clone(),
@@ -937,6 +1002,8 @@ impl CoupledModel {
             stoppers,
             tilt: None,
             elements,
+            friction,
+            saddle_friction,
             static_load,
         })
     }
@@ -1092,6 +1159,8 @@ impl CoupledModel {
             stoppers,
             tilt: None,
             elements,
+            friction: Vec::new(),
+            saddle_friction: vec![None; sc.tables.saddle.len()],
             static_load,
         })
     }
@@ -1106,6 +1175,71 @@ fn first_saddle_of(saddles: &[SaddleFile], cargo: &str) -> usize {
 
 /// Adds the nonlinear correction f(u, u') - k u - c u' of a contact (module documentation); None for linear
 /// laws.
+/// The engine's friction contacts of the saddles' friction terms (nonlinear model only; `n_dof` DOFs of the
+/// linear part, free and imposed): the normal
+/// coordinate is the saddle's contact coordinate, whose force the saddle's own contact carries (the friction
+/// contact only reads it for its limit mu f_n); the tangential one the relative axial motion of the contact
+/// points, delta = (u - z theta) of the cargo minus that of the deck. `dof(point, dof)` numbers a point's DOF.
+fn friction_elements(
+    t: &ScenarioTables,
+    terms: &[Term],
+    saddles: &[Contact],
+    n_dof: usize,
+    dof: impl Fn(&Point, Dof) -> usize,
+) -> (Vec<FrictionElement>, Vec<Option<usize>>) {
+    let n = t.saddle.len();
+    let (mut out, mut of_saddle) = (Vec::new(), vec![None; n]);
+    for term in terms {
+        let Term::Friction {
+            saddle,
+            deck,
+            hull_z,
+            cargo,
+            cargo_z,
+            k,
+            stuck: false,
+            ..
+        } = term
+        else {
+            continue;
+        };
+        let (sd, c) = (&t.saddle[*saddle], &saddles[*saddle]);
+        let delta = [
+            (dof(cargo, Dof::U), 1.0),
+            (dof(cargo, Dof::Theta), -cargo_z),
+            (dof(deck, Dof::U), -1.0),
+            (dof(deck, Dof::Theta), *hull_z),
+        ];
+        let dense = |entries: &mut dyn Iterator<Item = (usize, f64)>| {
+            let mut v = vec![0.0; n_dof];
+            for (j, x) in entries {
+                v[j] += x;
+            }
+            v
+        };
+        let mut el = FrictionElement::coulomb(
+            FrictionContact {
+                normal_stiffness: c.stiffness,
+                tangential_stiffness: *k,
+                friction: sd.friction.expect("a friction term"),
+                gap: c.gap,
+            },
+            dense(&mut c.terms.iter().copied()),
+            dense(&mut delta.iter().copied()),
+        );
+        el.applies_normal_force = false;
+        el.stick_spring_in_linear_part = true;
+        if sd.friction_law == FrictionLawFile::Regularized {
+            el.law = FrictionLaw::Regularized {
+                velocity_scale: sd.friction_velocity.expect("validated"),
+            };
+        }
+        of_saddle[*saddle] = Some(out.len());
+        out.push(el);
+    }
+    (out, of_saddle)
+}
+
 fn push_complement(elements: &mut Vec<NonlinearElement>, c: &Contact, n: usize) -> Option<usize> {
     let law = match c.law.as_ref()? {
         Law::Unilateral { stiffness } => Law::Unilateral {

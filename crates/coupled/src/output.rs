@@ -8,7 +8,7 @@ use shipcargo_store::ndarray::Array2;
 use shipcargo_store::{PointColumn, PointTable};
 
 fn contact_json(c: &ContactResult) -> Value {
-    json!({
+    let mut v = json!({
         "name": c.name, "force_max": c.force_max, "force_min": c.force_min, "force_mean": c.force_mean,
         "force_cos": c.force_cos, "force_sin": c.force_sin,
         "damping_force_max": c.damping_force_max, "damping_force_min": c.damping_force_min,
@@ -16,7 +16,26 @@ fn contact_json(c: &ContactResult) -> Value {
         "gap_cos": c.gap_cos, "gap_sin": c.gap_sin, "open_fraction": c.open_fraction,
         "deflection_max": c.deflection_max, "deflection_min": c.deflection_min,
         "deflection_cos": c.deflection_cos, "deflection_sin": c.deflection_sin,
-    })
+    });
+    if let (Some(f), Some(o)) = (&c.friction, v.as_object_mut()) {
+        for (k, x) in [
+            ("friction_force_max", json!(f.force_max)),
+            ("friction_force_min", json!(f.force_min)),
+            ("friction_force_cos", json!(f.force_cos)),
+            ("friction_force_sin", json!(f.force_sin)),
+            ("stick_fraction", json!(f.stick_fraction)),
+            ("slip_fraction", json!(f.slip_fraction)),
+            ("slip_per_cycle", json!(f.slip_per_cycle)),
+            ("dissipation_per_cycle", json!(f.dissipation_per_cycle)),
+            ("axial_displacement_max", json!(f.axial_displacement_max)),
+            ("axial_displacement_min", json!(f.axial_displacement_min)),
+            ("axial_displacement_cos", json!(f.axial_displacement_cos)),
+            ("axial_displacement_sin", json!(f.axial_displacement_sin)),
+        ] {
+            o.insert(k.into(), x);
+        }
+    }
+    v
 }
 
 fn beam_json(b: &BeamResult) -> Value {

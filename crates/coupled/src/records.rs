@@ -63,6 +63,10 @@ fn units_of(field: &str) -> &'static str {
     let f = field;
     if f.contains("fraction") {
         "1"
+    } else if f.contains("dissipation") {
+        "J"
+    } else if f.contains("slip_per_cycle") || f.contains("axial_displacement") {
+        "m"
     } else if f.contains("stress") {
         "Pa"
     } else if f.ends_with("_at") {
@@ -99,6 +103,22 @@ fn description_of(prefix: &str, field: &str) -> String {
         }
         "deflection_cos" | "deflection_sin" => {
             "Fourier coefficients of the support deflection, NaN without a saddle node"
+        }
+        "friction_force_max" | "friction_force_min" => {
+            "friction force on the cargo over the period (N per item, +x forward), NaN without friction"
+        }
+        "friction_force_cos" | "friction_force_sin" => {
+            "Fourier coefficients of the friction force on the cargo (harmonic convention)"
+        }
+        "stick_fraction" => "share of the period the cargo sticks to the saddle, NaN without friction",
+        "slip_fraction" => "share of the period the cargo slips on the saddle, NaN without friction",
+        "slip_per_cycle" => "total travel of the slip over a period (m), NaN without friction",
+        "dissipation_per_cycle" => "energy the friction dissipates over a period (J per item)",
+        "axial_displacement_max" | "axial_displacement_min" => {
+            "the cargo's axial displacement relative to the deck at the saddle (m, +x forward)"
+        }
+        "axial_displacement_cos" | "axial_displacement_sin" => {
+            "Fourier coefficients of the cargo's axial displacement relative to the deck"
         }
         "max_abs_moment" => "largest |M| over the period and the beam, per item",
         "max_abs_moment_at" => {

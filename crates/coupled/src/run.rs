@@ -5,13 +5,14 @@ use crate::assembly::{Contact, CoupledModel, ModelSystem};
 use faer::Mat;
 use num_complex::Complex64 as C64;
 use shipcargo_beam::Dof;
+use shipcargo_hbm::friction::FrictionPhase;
 use shipcargo_hbm::linear::LinearSolver;
 use shipcargo_hbm::reduced::{ReducedModel, ReductionSettings};
-use shipcargo_hbm::Harmonics;
 use shipcargo_hbm::LinearPart;
 use shipcargo_hbm::{
     Excitation, ExcitationSource, HbmError, HbmProblem, HbmSettings, NewtonReport,
 };
+use shipcargo_hbm::{FrictionElement, FrictionLaw, Harmonics};
 use shipcargo_vessel::hull::pitch_from_theta;
 use shipcargo_vessel::Vessel;
 use shipcargo_vessel::VesselError;
@@ -48,6 +49,132 @@ pub struct ContactResult {
     pub deflection_min: Option<f64>,
     pub deflection_cos: Vec<f64>,
     pub deflection_sin: Vec<f64>,
+    /// The friction of a saddle with `friction` (None: frictionless, or the linear variant).
+    pub friction: Option<FrictionResult>,
+}
+
+/// The friction at a saddle over a period (docs/coupled.md, "Friction"), per item of a `count`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrictionResult {
+    /// Friction force on the cargo (N, +x forward): largest, smallest and harmonics k = 0..H.
+    pub force_max: f64,
+    pub force_min: f64,
+    pub force_cos: Vec<f64>,
+    pub force_sin: Vec<f64>,
+    /// Shares of the period sticking and slipping (the rest is open).
+    pub stick_fraction: f64,
+    pub slip_fraction: f64,
+    /// Total travel of the slider over a period (m).
+    pub slip_per_cycle: f64,
+    /// Energy the friction dissipates over a period (J).
+    pub dissipation_per_cycle: f64,
+    /// The cargo's axial displacement relative to the deck at the contact points (m, +x forward): largest,
+    /// smallest and harmonics.
+    pub axial_displacement_max: f64,
+    pub axial_displacement_min: f64,
+    pub axial_displacement_cos: Vec<f64>,
+    pub axial_displacement_sin: Vec<f64>,
+    /// The samples of a period (t_j = j T / ns): friction force on the cargo (N) and relative axial
+    /// displacement (m), for time series and the hysteresis loop.
+    pub force_samples: Vec<f64>,
+    pub displacement_samples: Vec<f64>,
+    /// The state at every sample: "open", "stick" or "slip".
+    pub state_samples: Vec<&'static str>,
+}
+
+/// The friction summary of friction contact `el` of a saddle of `items` items from the DOF coefficients
+/// (`n` DOFs, harmonic-major), marched on the summary's samples (`table`).
+#[allow(clippy::too_many_arguments)]
+fn friction_result(
+    el: &FrictionElement,
+    items: f64,
+    coef: &[f64],
+    n: usize,
+    h: usize,
+    omega: f64,
+    table: &[f64],
+) -> FrictionResult {
+    let nb = Harmonics::new(h).n_coef();
+    let coordinate = |w: &[f64]| {
+        let mut g = vec![0.0; nb];
+        for (i, &c) in w.iter().enumerate().filter(|(_, c)| **c != 0.0) {
+            for (gb, q) in g.iter_mut().zip(dof_row(coef, n, nb, i)) {
+                *gb += c * q;
+            }
+        }
+        g
+    };
+    let (gn_h, gt_h) = (coordinate(&el.normal), coordinate(&el.tangent));
+    let vt_h = rate(&gt_h, omega);
+    let sample =
+        |c: &[f64]| -> Vec<f64> { table.chunks_exact(nb).map(|row| dot(c, row)).collect() };
+    let (gn, gt, vt) = (sample(&gn_h), sample(&gt_h), sample(&vt_h));
+    let ns = gn.len();
+    let (force, travel, state): (Vec<f64>, Vec<f64>, Vec<&'static str>) = match el.law {
+        FrictionLaw::Coulomb => {
+            let p = el.contact.periodic(&gn, &gt, el.initial_slip_point);
+            // the slider's travel at each sample: the change of the slip point since the previous one
+            let travel = (0..ns)
+                .map(|j| p.slip_point[j] - p.slip_point[(j + ns - 1) % ns])
+                .collect();
+            let state = p
+                .phase
+                .iter()
+                .map(|ph| match ph {
+                    FrictionPhase::Open => "open",
+                    FrictionPhase::Stick => "stick",
+                    _ => "slip",
+                })
+                .collect();
+            (p.tangential_force, travel, state)
+        }
+        FrictionLaw::Regularized { .. } => {
+            // no stick: the whole relative motion in contact is slip
+            let (f_n, f_t) = el.period_forces(&gn, &gt, &vt);
+            let travel = (0..ns)
+                .map(|j| {
+                    if f_n[j] > 0.0 {
+                        gt[j] - gt[(j + ns - 1) % ns]
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
+            let state = f_n
+                .iter()
+                .map(|&f| if f > 0.0 { "slip" } else { "open" })
+                .collect();
+            (f_t, travel, state)
+        }
+    };
+    // f_t acts on the cargo along -x (the element's W_t f_t on the left-hand side)
+    let on_cargo: Vec<f64> = force.iter().map(|f| -f / items).collect();
+    let (force_cos, force_sin) = analyze(&on_cargo, table, h);
+    let (disp_cos, disp_sin) = analyze(&gt, table, h);
+    let share = |what: &str| state.iter().filter(|&&s| s == what).count() as f64 / ns as f64;
+    let max = |v: &[f64]| v.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+    let min = |v: &[f64]| v.iter().cloned().fold(f64::INFINITY, f64::min);
+    FrictionResult {
+        force_max: max(&on_cargo),
+        force_min: min(&on_cargo),
+        force_cos,
+        force_sin,
+        stick_fraction: share("stick"),
+        slip_fraction: share("slip"),
+        slip_per_cycle: travel.iter().map(|d| d.abs()).sum(),
+        // the slider's work f_t ds (trapezoidal in the force), per item
+        dissipation_per_cycle: (0..ns)
+            .map(|j| 0.5 * (force[j] + force[(j + ns - 1) % ns]) * travel[j])
+            .sum::<f64>()
+            / items,
+        axial_displacement_max: max(&gt),
+        axial_displacement_min: min(&gt),
+        axial_displacement_cos: disp_cos,
+        axial_displacement_sin: disp_sin,
+        force_samples: on_cargo,
+        displacement_samples: gt,
+        state_samples: state,
+    }
 }
 
 /// Bending of one beam over a period (per item of a `count` for cargo).
@@ -250,6 +377,7 @@ fn contact_result(
         deflection_min: deflection.as_ref().map(|d| d.1),
         deflection_cos: deflection.as_ref().map_or(Vec::new(), |d| d.2.clone()),
         deflection_sin: deflection.map_or(Vec::new(), |d| d.3),
+        friction: None,
     }
 }
 
@@ -392,6 +520,7 @@ pub fn problem(model: &CoupledModel, omega: f64, amplitude: f64) -> Result<HbmPr
         &loads.excitation(),
         settings(model),
     )
+    .and_then(|p| p.with_friction(model.friction.clone()))
     .map_err(|e| VesselError::input("analysis", e.to_string()))
 }
 
@@ -417,6 +546,7 @@ pub fn varying_problem(model: &CoupledModel, omega: f64, amplitude: f64) -> Resu
         omega,
         settings(model),
     )
+    .and_then(|p| p.with_friction(model.friction.clone()))
     .map_err(|e| VesselError::input("analysis", e.to_string()))
 }
 
@@ -426,7 +556,7 @@ pub fn static_coefficients(model: &CoupledModel, omega: f64) -> Result<Vec<f64>>
     let loads = loads(model, omega, 0.0)?;
     let (linear, imposed) = linear_part(model);
     let n = linear.n_dof();
-    if model.elements.is_empty() {
+    if model.is_linear() {
         let solver = LinearSolver::new(linear.as_ref(), &imposed)
             .map_err(|e| VesselError::solve("linear part", e))?;
         let coef = linear_response(linear.as_ref(), &solver, &loads, omega)?;
@@ -452,7 +582,7 @@ pub fn run_with(
 ) -> Result<RunResult> {
     check_sea_state(omega, amplitude)?;
     let loads = loads(model, omega, amplitude)?;
-    if model.elements.is_empty() {
+    if model.is_linear() {
         let (linear, imposed) = linear_part(model);
         let solver = LinearSolver::new(linear.as_ref(), &imposed)
             .map_err(|e| VesselError::solve("linear part", e))?;
@@ -469,7 +599,18 @@ pub fn run_with(
     let stat = st.coefficients[..p.n_dof()].to_vec();
     let sol = match p.solve_with(&mut fd, 1.0, Some(&st.unknowns)) {
         Ok(s) => s,
-        Err(_) => p.solve(omega, 1.0, None).map_err(&err)?,
+        Err(_) => p.solve(omega, 1.0, None).map_err(|e| match neutral_friction(model) {
+            Some(cargo) if !matches!(e, shipcargo_hbm::HbmError::Input { .. }) => VesselError::solve(
+                format!(
+                    "harmonic balance at {omega} rad/s (cargo '{cargo}' is held axially by saddle friction alone: \
+                     once it slips its mean position is neutral, shifted with its slip points it is the same \
+                     periodic state, which this model does not fix; give it stoppers, or friction that holds it \
+                     without slip; docs/coupled.md, \"Friction\")"
+                ),
+                e,
+            ),
+            _ => err(e),
+        })?,
     };
     let mut verdict = None;
     let mut exponents = None;
@@ -513,7 +654,7 @@ pub(crate) fn summarize(
 ) -> Result<RunResult> {
     let h = settings(model).harmonics;
     let n = stat.len();
-    let linear = model.elements.is_empty();
+    let linear = model.is_linear();
     let table = basis_table(h, fine_samples(h));
     let nb = Harmonics::new(h).n_coef();
     let tmat = Mat::<f64>::from_fn(table.len() / nb, nb, |j, b| table[j * nb + b]);
@@ -582,10 +723,15 @@ pub(crate) fn summarize(
             .iter()
             .map(|c| contact_result(c, coef, n, h, omega, linear, &table))
             .collect(),
-        saddles: model
-            .saddles
-            .iter()
-            .map(|c| contact_result(c, coef, n, h, omega, linear, &table))
+        saddles: (model.saddles.iter())
+            .zip(&model.saddle_friction)
+            .map(|(c, fr)| ContactResult {
+                friction: fr.map(|f| {
+                    let el = &model.friction[f];
+                    friction_result(el, c.count as f64, coef, n, h, omega, &table)
+                }),
+                ..contact_result(c, coef, n, h, omega, linear, &table)
+            })
             .collect(),
         lashings: model
             .lashings
@@ -632,6 +778,14 @@ pub(crate) fn check_sea_state(omega: f64, amplitude: f64) -> Result<()> {
 }
 
 /// Engine errors at `omega` as scenario errors: bad input names the analysis, the rest is a failed solve.
+/// A cargo whose axial position only saddle friction holds (no stoppers), if any.
+fn neutral_friction(model: &CoupledModel) -> Option<&str> {
+    let t = &model.tables;
+    (t.cargo.iter())
+        .find(|c| t.has_friction(&c.beam) && !t.has_stoppers(&c.beam))
+        .map(|c| c.beam.as_str())
+}
+
 pub(crate) fn hbm_error(omega: f64) -> impl Fn(shipcargo_hbm::HbmError) -> VesselError {
     move |e| match e {
         shipcargo_hbm::HbmError::Input { .. } => VesselError::input("analysis", e.to_string()),

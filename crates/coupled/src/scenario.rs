@@ -129,9 +129,41 @@ pub struct SaddleFile {
     pub support_stiffness: Option<f64>,
     /// Rotational stiffness of the saddle structure, N m/rad (with `rotary_inertia`).
     pub support_rotational_stiffness: Option<f64>,
+    /// Friction coefficient mu between the cargo and the saddle (absent: frictionless). The friction force
+    /// is limited by mu times the saddle's normal force at every instant (docs/coupled.md, "Friction").
+    pub friction: Option<f64>,
+    /// The saddle's shear stiffness while the cargo sticks, N/m per item (required with `friction`).
+    pub tangential_stiffness: Option<f64>,
+    #[serde(default)]
+    pub friction_law: FrictionLawFile,
+    /// Slip velocity scale v_s of `friction_law = "regularized"`, m/s.
+    pub friction_velocity: Option<f64>,
+    /// Height of the friction contact (the saddle's top) above the hull beam's axis, m (required with
+    /// `friction`: the deck's longitudinal motion there is u - z theta of the hull).
+    pub hull_z: Option<f64>,
+    /// Height of the friction contact relative to the cargo beam's axis, m, negative below it (required
+    /// with `friction`; the bottom of a tube is minus its outer radius).
+    pub cargo_z: Option<f64>,
+}
+
+/// Friction law of a saddle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum FrictionLawFile {
+    /// Coulomb friction with the saddle's shear stiffness while stuck (a Jenkins element whose limit follows
+    /// the normal force).
+    #[default]
+    Coulomb,
+    /// mu f_n tanh(v / v_s) in the slip velocity v, v_s = `friction_velocity`.
+    Regularized,
 }
 
 impl SaddleFile {
+    /// Whether the saddle holds the cargo axially by friction.
+    pub fn has_friction(&self) -> bool {
+        self.friction.is_some()
+    }
+
     /// Whether the saddle has a node of its own (mass or rotary inertia given).
     pub fn has_node(&self) -> bool {
         self.mass.is_some() || self.rotary_inertia.is_some()
@@ -360,9 +392,22 @@ impl ScenarioTables {
         self.cargo_of(beam).map_or(0.0, |c| c.position)
     }
 
-    /// Whether a cargo beam has stoppers (its axial motion is then theirs, not held at its first saddle).
+    /// Whether a cargo beam has stoppers.
     pub fn has_stoppers(&self, beam: &str) -> bool {
         self.stopper.iter().any(|s| s.cargo == beam)
+    }
+
+    /// Whether a cargo beam has a saddle with friction.
+    pub fn has_friction(&self, beam: &str) -> bool {
+        self.saddle
+            .iter()
+            .any(|s| s.cargo == beam && s.has_friction())
+    }
+
+    /// Whether a cargo beam's axial motion is its sea-fastening's (stoppers or saddle friction), with the
+    /// tilt of its reactions, rather than held to the deck at its first saddle.
+    pub fn held_axially(&self, beam: &str) -> bool {
+        self.has_stoppers(beam) || self.has_friction(beam)
     }
 
     /// Items carried by a cargo beam (1 for a beam that is no cargo).
@@ -492,6 +537,14 @@ impl Scenario {
                 }
             }
         }
+        if t.mode == Mode::OneWay {
+            if let Some(sd) = t.saddle.iter().find(|sd| sd.has_friction()) {
+                return Err(input(
+                    format!("saddle '{}'.friction", sd.name),
+                    "friction needs the two-way model (mode = \"two-way\"): the one-way model imposes no axial deck motion at the saddles",
+                ));
+            }
+        }
         if vf.is_none() {
             for (i, dm) in t.deck_motion.iter().enumerate() {
                 t.deck_motion_target(i, dm)?;
@@ -519,9 +572,9 @@ impl ScenarioTables {
             Some(sd) => {
                 sd.rotational_stiffness.is_some_and(|v| v > 0.0)
                     || sd.rotary_inertia.is_some()
-                    || self.has_stoppers(&sd.cargo)
+                    || self.held_axially(&sd.cargo)
             }
-            None => self.has_stoppers(&self.lashing[i - self.saddle.len()].cargo),
+            None => self.held_axially(&self.lashing[i - self.saddle.len()].cargo),
         }
     }
 
@@ -735,7 +788,8 @@ fn check_tables(model: &Model, t: &ScenarioTables, hull: Option<(&str, f64)>) ->
 /// stopper each way (a linear one holds both ways), and no free travel between them, or its axial position
 /// inside the clearance is undetermined (any position is an equilibrium while neither stopper touches).
 fn check_stopper_restraint(t: &ScenarioTables, cargo_len: impl Fn(&str) -> f64) -> Result<()> {
-    for c in t.cargo.iter().filter(|c| t.has_stoppers(&c.beam)) {
+    // friction at the saddles holds a cargo inside its stoppers' clearance
+    for c in (t.cargo.iter()).filter(|c| t.has_stoppers(&c.beam) && !t.has_friction(&c.beam)) {
         let len = cargo_len(&c.beam);
         // the smallest clearance of the stoppers that hold each way
         let mut clearance = [f64::INFINITY; 2];
@@ -848,6 +902,82 @@ fn check_saddle(sd: &SaddleFile, f: &str) -> Result<()> {
             ))
         }
         (false, None) => {}
+    }
+    check_friction(sd, f)
+}
+
+/// The friction of a saddle: mu and the shear stiffness together, a contact that carries compression only,
+/// and the regularised law's velocity scale.
+fn check_friction(sd: &SaddleFile, f: &str) -> Result<()> {
+    let Some(mu) = sd.friction else {
+        for (k, given) in [
+            ("tangential_stiffness", sd.tangential_stiffness.is_some()),
+            ("friction_velocity", sd.friction_velocity.is_some()),
+            (
+                "friction_law",
+                sd.friction_law != FrictionLawFile::default(),
+            ),
+            ("hull_z", sd.hull_z.is_some()),
+            ("cargo_z", sd.cargo_z.is_some()),
+        ] {
+            if given {
+                return Err(input(
+                    format!("{f}.{k}"),
+                    "belongs to a saddle with friction (give friction, mu)",
+                ));
+            }
+        }
+        return Ok(());
+    };
+    non_negative(&format!("{f}.friction"), mu)?;
+    match sd.tangential_stiffness {
+        None => {
+            return Err(input(
+                format!("{f}.tangential_stiffness"),
+                "a saddle with friction needs tangential_stiffness (N/m per item, the saddle's shear stiffness)",
+            ))
+        }
+        Some(k) => positive(&format!("{f}.tangential_stiffness"), k)?,
+    }
+    match (sd.friction_law, sd.friction_velocity) {
+        (FrictionLawFile::Regularized, None) => return Err(input(
+            format!("{f}.friction_velocity"),
+            "friction_law = \"regularized\" needs friction_velocity (m/s, the slip velocity scale)",
+        )),
+        (FrictionLawFile::Regularized, Some(v)) => positive(&format!("{f}.friction_velocity"), v)?,
+        (FrictionLawFile::Coulomb, Some(_)) => {
+            return Err(input(
+                format!("{f}.friction_velocity"),
+                "belongs to friction_law = \"regularized\"",
+            ))
+        }
+        (FrictionLawFile::Coulomb, None) => {}
+    }
+    if sd.law == ContactLaw::Linear {
+        return Err(input(
+            format!("{f}.law"),
+            "\"linear\" carries tension, which cannot limit friction: a saddle with friction needs law = \"unilateral\" or \"regularized\"",
+        ));
+    }
+    if sd.has_node() {
+        return Err(input(
+            format!("{f}.friction"),
+            "friction acts between the cargo and the deck: a saddle with its own node (mass, rotary_inertia) cannot have it",
+        ));
+    }
+    for (k, v) in [("hull_z", sd.hull_z), ("cargo_z", sd.cargo_z)] {
+        match v {
+            None => {
+                return Err(input(
+                    format!("{f}.{k}"),
+                    "a saddle with friction needs hull_z and cargo_z (m, the contact's height above the hull's axis and relative to the cargo's)",
+                ))
+            }
+            Some(v) if !v.is_finite() => {
+                return Err(input(format!("{f}.{k}"), format!("{v} is not finite")))
+            }
+            Some(_) => {}
+        }
     }
     Ok(())
 }

@@ -180,7 +180,7 @@ pub fn sweep(
 ) -> Result<SweepResult> {
     s.validate()?;
     let t0 = Instant::now();
-    if model.elements.is_empty() {
+    if model.is_linear() {
         return linear_sweep(model, s, progress, t0);
     }
     let (omega0, lambda0) = match s.parameter {

@@ -380,6 +380,20 @@ pub struct FrictionElement {
     /// then neutral in it; 0 = the tangential spring is unstressed at g_t = 0, the static state's
     /// position). A period that slips or opens does not depend on it.
     pub initial_slip_point: f64,
+    /// Whether the element's normal force acts on the model (W_n f_n on the left-hand side). False when
+    /// another element carries the normal contact (a saddle's own contact law, with its dashpot and
+    /// regularisation) and the friction contact reads the normal force only for its limit mu f_n.
+    #[serde(default = "applies_normal_force_default")]
+    pub applies_normal_force: bool,
+    /// Whether the linear part holds the stick spring k_t W_t W_t^T: the element then adds the complement
+    /// f_t - k_t g_t (as a contact's correction does), so that a coordinate held only by friction keeps an
+    /// invertible linear part for the condensed balance (docs/hbm.md, "Condensation").
+    #[serde(default)]
+    pub stick_spring_in_linear_part: bool,
+}
+
+fn applies_normal_force_default() -> bool {
+    true
 }
 
 impl FrictionElement {
@@ -391,6 +405,8 @@ impl FrictionElement {
             normal,
             tangent,
             initial_slip_point: 0.0,
+            applies_normal_force: true,
+            stick_spring_in_linear_part: false,
         }
     }
 

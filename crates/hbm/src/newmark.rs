@@ -380,7 +380,7 @@ struct FrictionEval {
 fn friction_eval(el: &FrictionElement, slip: f64, q: &[f64], v: &[f64]) -> FrictionEval {
     let dot = |w: &[f64], x: &[f64]| -> f64 { w.iter().zip(x).map(|(a, b)| a * b).sum() };
     let (gn, gt) = (dot(&el.normal, q), dot(&el.tangent, q));
-    match el.law {
+    let mut ev = match el.law {
         FrictionLaw::Coulomb => {
             let st = el.contact.step(slip, gn, gt);
             FrictionEval {
@@ -407,5 +407,16 @@ fn friction_eval(el: &FrictionElement, slip: f64, q: &[f64], v: &[f64]) -> Frict
                 dft_dvt: c,
             }
         }
+    };
+    // a normal force carried by another element enters only through the friction limit
+    if !el.applies_normal_force {
+        ev.normal_force = 0.0;
+        ev.dfn_dgn = 0.0;
     }
+    // the complement of a stick spring the linear part holds
+    if el.stick_spring_in_linear_part {
+        ev.tangential_force -= el.contact.tangential_stiffness * gt;
+        ev.dft_dgt -= el.contact.tangential_stiffness;
+    }
+    ev
 }

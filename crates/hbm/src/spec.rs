@@ -721,5 +721,7 @@ fn friction_element(el: &NonlinearSpec) -> Option<FrictionElement> {
         normal: normal.clone(),
         tangent: tangent.clone(),
         initial_slip_point: *initial_slip_point,
+        applies_normal_force: true,
+        stick_spring_in_linear_part: false,
     })
 }

@@ -72,7 +72,7 @@ impl PyScenario {
     }
     #[getter]
     fn linear(&self) -> bool {
-        self.model.elements.is_empty()
+        self.model.is_linear()
     }
     /// [waves] omega and amplitude of the file, if given.
     #[getter]

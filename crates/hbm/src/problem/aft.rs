@@ -132,16 +132,39 @@ impl HbmProblem {
             let a = el.aft(&self.basis, &coords[cn], &coords[ct], omega, jacobian);
             let nco = self.basis.n_coef();
             let velocity = jacobian && el.velocity_dependent();
+            // a normal force carried by another element enters only through the friction limit
+            let applied = el.applies_normal_force;
             out.push(ElementAft {
-                force: a.normal_force,
-                jac: if jacobian { a.jac_nn } else { Vec::new() },
+                force: if applied {
+                    a.normal_force
+                } else {
+                    vec![0.0; nco]
+                },
+                jac: match (jacobian, applied) {
+                    (false, _) => Vec::new(),
+                    (true, true) => a.jac_nn,
+                    (true, false) => vec![0.0; nco * nco],
+                },
                 coupling: Vec::new(),
                 jac_velocity: Vec::new(),
                 domega: vec![0.0; nco],
             });
+            let (mut force_t, mut jac_tt) = (a.tangential_force, a.jac_tt);
+            if el.stick_spring_in_linear_part {
+                // the complement f_t - k_t g_t of the stick spring the linear part holds
+                let kt = el.contact.tangential_stiffness;
+                for (f, g) in force_t.iter_mut().zip(&coords[ct]) {
+                    *f -= kt * g;
+                }
+                if jacobian {
+                    for b in 0..nco {
+                        jac_tt[b * nco + b] -= kt;
+                    }
+                }
+            }
             out.push(ElementAft {
-                force: a.tangential_force,
-                jac: if jacobian { a.jac_tt } else { Vec::new() },
+                force: force_t,
+                jac: if jacobian { jac_tt } else { Vec::new() },
                 coupling: if jacobian {
                     vec![(cn, a.jac_tn)]
                 } else {
