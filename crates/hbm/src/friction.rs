@@ -339,7 +339,8 @@ struct MarchWork {
     own_n: Vec<f64>,
     own_t: Vec<f64>,
     slot: Vec<usize>,
-    groups: Vec<(usize, Vec<f64>, Vec<f64>)>,
+    /// per stick group: its reset instant r, df_t/dg_n[r] and the group's indicator over the samples
+    groups: Vec<(usize, f64, Vec<f64>)>,
     sa: Vec<num_complex::Complex64>,
     sb: Vec<num_complex::Complex64>,
     normal_force: Vec<f64>,
@@ -615,8 +616,16 @@ impl FrictionContact {
         basis.spectrum_pair_low(&w.own_n, &w.own_t, 2 * h, sa, sb);
         basis.product_matrix_low(sa, jac_tn);
         basis.product_matrix_low(sb, jac_tt);
-        // Sticking samples grouped by their reset instant r (group slot[r]; the groups' masked arrays
-        // are reused from call to call).
+        // Sticking samples grouped by their reset instant r (group slot[r]). Within a group the reset
+        // derivatives are constant, df_t/dg_t[r] = -k_t and df_t/dg_n[r] = sigma_r mu k_n, so a group needs
+        // only the projection a_g of its indicator; the indicators sum to the stick indicator own_t / k_t
+        // (every sticking sample has a reset once the period has one), whose projection is known from
+        // jac_tt's spectrum: the last group's a_g is the difference, without an FFT of its own. (The
+        // indicator arrays are reused from call to call.)
+        let kt = self.tangential_stiffness;
+        let mut rest = vec![0.0; nco];
+        basis.analyze_from_spectrum(sb, &mut rest);
+        rest.iter_mut().for_each(|x| *x /= kt);
         w.slot.clear();
         w.slot.resize(nn, usize::MAX);
         let mut groups = 0;
@@ -625,26 +634,29 @@ impl FrictionContact {
             if w.slot[r] == usize::MAX {
                 w.slot[r] = groups;
                 if w.groups.len() == groups {
-                    w.groups.push((0, Vec::new(), Vec::new()));
+                    w.groups.push((0, 0.0, Vec::new()));
                 }
                 let g = &mut w.groups[groups];
                 g.0 = r;
-                g.1.clear();
-                g.1.resize(nn, 0.0);
+                g.1 = d.reset_normal;
                 g.2.clear();
                 g.2.resize(nn, 0.0);
                 groups += 1;
             }
-            let g = &mut w.groups[w.slot[r]];
-            g.1[j] = d.reset_normal;
-            g.2[j] = d.reset_tangential;
+            w.groups[w.slot[r]].2[j] = 1.0;
         }
-        let (mut cn, mut ct) = (vec![0.0; nco], vec![0.0; nco]);
+        let mut a = vec![0.0; nco];
         let mut e = vec![0.0; nco];
-        for (r, masked_n, masked_t) in &w.groups[..groups] {
-            basis.spectrum_pair_low(masked_n, masked_t, h, sa, sb);
-            basis.analyze_from_spectrum(sa, &mut cn);
-            basis.analyze_from_spectrum(sb, &mut ct);
+        for (g, (r, reset_normal, indicator)) in w.groups[..groups].iter().enumerate() {
+            if g + 1 < groups {
+                basis.spectrum_low(indicator, h, sa);
+                basis.analyze_from_spectrum(sa, &mut a);
+                for (x, y) in rest.iter_mut().zip(&a) {
+                    *x -= y;
+                }
+            } else {
+                a.copy_from_slice(&rest);
+            }
             // E[r, l]: the basis functions at tau_r
             let tau = basis.tau(*r);
             e[0] = 1.0;
@@ -654,14 +666,14 @@ impl FrictionContact {
                 e[2 * k] = s;
             }
             for row in 0..nco {
-                let (a, b) = (cn[row], ct[row]);
+                let (an, at) = (reset_normal * a[row], -kt * a[row]);
                 let (rn, rt) = (
                     &mut jac_tn[row * nco..(row + 1) * nco],
                     &mut jac_tt[row * nco..(row + 1) * nco],
                 );
                 for l in 0..nco {
-                    rn[l] += a * e[l];
-                    rt[l] += b * e[l];
+                    rn[l] += an * e[l];
+                    rt[l] += at * e[l];
                 }
             }
         }

@@ -377,7 +377,8 @@ fn zero_friction_equals_the_frictionless_model() {
 }
 
 /// The Jacobians of the full and the condensed residual with a friction contact (stick, slip and open
-/// samples in the period) against central differences.
+/// samples in the period) against central differences, alone and after a single-coordinate element (a
+/// cubic spring across both DOFs: the contact's coordinates then come second and third).
 #[test]
 fn jacobians_match_finite_differences() {
     let c = Case {
@@ -393,8 +394,23 @@ fn jacobians_match_finite_differences() {
             velocity_scale: 0.05,
         },
     ] {
-        for formulation in [Formulation::Full, Formulation::Condensed] {
-            let p = problem(c, law, 5, formulation, Vec::new());
+        for (formulation, extra) in [
+            (Formulation::Full, false),
+            (Formulation::Condensed, false),
+            (Formulation::Full, true),
+            (Formulation::Condensed, true),
+        ] {
+            let extra = if extra {
+                vec![NonlinearElement {
+                    law: Law::Cubic { stiffness: 50.0 },
+                    direction: vec![1.0, 0.3],
+                    gap: 0.0,
+                }]
+            } else {
+                Vec::new()
+            };
+            let with_extra = !extra.is_empty();
+            let p = problem(c, law, 5, formulation, extra);
             let mut fd = p.frequency_data(omega).unwrap();
             // a point off the solution: the linear response with a tangential offset
             let mut x = p.linear_guess(&fd, 1.0);
@@ -420,7 +436,7 @@ fn jacobians_match_finite_differences() {
                     worst = worst.max((d - jac[(i, j)]).abs() / jmax);
                 }
             }
-            println!("{law:?} {formulation:?}: Jacobian error {worst:.2e} of the largest entry");
+            println!("{law:?} {formulation:?} (cubic spring too: {with_extra}): Jacobian error {worst:.2e} of the largest entry");
             assert!(worst < 1e-5, "{law:?} {formulation:?}: {worst:e}");
         }
     }
