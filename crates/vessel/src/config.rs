@@ -77,6 +77,27 @@ pub enum FrequencyDependence {
     Frozen,
 }
 
+/// The hull's surge (its axial rigid-body motion).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Surge {
+    /// The hull's axial motion held at the reference point; no surge radiation or excitation.
+    #[default]
+    Held,
+    /// Surge released with the database's surge added mass, damping and excitation and their coupling
+    /// with heave and pitch (docs/vessel.md, "Surge"); held for the static solve only.
+    Free,
+}
+
+impl Surge {
+    pub fn name(self) -> &'static str {
+        match self {
+            Surge::Held => "held",
+            Surge::Free => "free",
+        }
+    }
+}
+
 /// Format of the hydrodynamic database file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "lowercase")]
@@ -157,6 +178,12 @@ pub struct VesselFile {
     /// Run a loaded ship whose weight or LCG is off the buoyancy or LCB (the imbalance is reported).
     #[serde(default)]
     pub allow_unbalanced: bool,
+    /// The hull's surge: `"held"` (default) or `"free"`.
+    #[serde(default)]
+    pub surge: Surge,
+    /// Height of the hull beam's axis above the database reference point, m (default 0): the lever
+    /// between the database's surge at the reference point and the beam's axial motion.
+    pub axis_height: Option<f64>,
 }
 
 /// Rayleigh coefficients of the hull's structural damping.
@@ -253,6 +280,15 @@ impl ScenarioText {
 
     /// The `[vessel]` table, if present.
     pub fn vessel(&self) -> Result<Option<VesselFile>> {
+        // The surge key's own message: serde's would name the table, not the field.
+        if let Some(v) = self.vessel_table.as_ref().and_then(|t| t.get("surge")) {
+            if !matches!(v.as_str(), Some("held" | "free")) {
+                return Err(VesselError::input(
+                    "vessel.surge",
+                    format!("{v} is not \"held\" or \"free\""),
+                ));
+            }
+        }
         match &self.vessel_table {
             None => Ok(None),
             Some(v) => v

@@ -431,6 +431,18 @@ pub fn add_ballast(
     }
 }
 
+/// True when the model restrains the hull beam's axial motion (a support or a prescribed u on it).
+pub fn restrains_surge(model: &Model, hull: &str) -> bool {
+    model
+        .supports
+        .iter()
+        .any(|s| s.at.beam == hull && s.kind.dofs().contains(&Dof::U))
+        || model
+            .prescribed
+            .iter()
+            .any(|p| p.at.beam == hull && p.dof == Dof::U)
+}
+
 /// Adds buoyancy, the hydrostatic foundation, the surge restraint and mesh points to the model.
 /// `origin`: x on the hull beam of the database reference point.
 #[allow(clippy::too_many_arguments)]
@@ -489,15 +501,7 @@ pub fn add_still_water(
         let q1 = rho * g * st.section_area(i + 1);
         model.add_distributed_load(hull, xs[i], xs[i + 1], Dof::W, q0, q1);
     }
-    let surge_fixed = model
-        .supports
-        .iter()
-        .any(|s| s.at.beam == hull && s.kind.dofs().contains(&Dof::U))
-        || model
-            .prescribed
-            .iter()
-            .any(|p| p.at.beam == hull && p.dof == Dof::U);
-    if !surge_fixed {
+    if !restrains_surge(model, hull) {
         // Surge has no restoring: hold the hull's axial motion at the reference point.
         model.add_prescribed(At::new(hull, origin), Dof::U, 0.0);
     }

@@ -22,11 +22,12 @@ pub mod linear;
 pub mod loading;
 pub mod radiation;
 pub mod sections;
+pub mod surge;
 mod vessel;
 
 pub use config::{
     Ballast, ExcitationKind, FrequencyDependence, HydroFormat, Hydrostatics, Radiation,
-    ScenarioText, VesselFile,
+    ScenarioText, Surge, VesselFile,
 };
 pub use distribution::Distribution;
 pub use error::{Result, VesselError};

@@ -149,6 +149,10 @@ pub struct VesselLinear {
     /// Exponents of the tail beyond the grid (from the radiation model).
     pub(crate) tail: TailExponents,
     pub(crate) frozen: bool,
+    /// A free surge's hold in harmonic 0 only: (pattern position of the reference node's u, stiffness N/m).
+    /// The mean surge has no restoring; the spring makes Z_0 regular and carries the mean horizontal load,
+    /// which this model does not have (docs/vessel.md, "Surge").
+    pub(crate) static_hold: Option<(usize, f64)>,
 }
 
 impl VesselLinear {
@@ -229,6 +233,11 @@ impl VesselLinear {
         &self.k
     }
 
+    /// The harmonic-0 surge hold (pattern position, stiffness N/m) of a free surge; None when held.
+    pub fn static_hold(&self) -> Option<(usize, f64)> {
+        self.static_hold
+    }
+
     /// True when the radiation terms depend on frequency.
     pub fn has_radiation(&self) -> bool {
         !self.grid.is_empty()
@@ -250,6 +259,10 @@ impl LinearPart for VesselLinear {
         if self.grid.is_empty() || s <= 0.0 {
             for (p, o) in out.iter_mut().enumerate() {
                 *o = C64::new(self.k[p] - kw * kw * self.m[p], kw * self.d[p]);
+            }
+            // harmonic 0 is always this branch (its radiation frequency is 0)
+            if let (0, Some((p, ks))) = (k, self.static_hold) {
+                out[p].re += ks;
             }
             return;
         }

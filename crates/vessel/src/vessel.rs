@@ -1,6 +1,8 @@
 //! The flexible hull in waves: construction from a scenario, wave loads, still water, RAOs and modes.
 
-use crate::config::{ExcitationKind, FrequencyDependence, Radiation, ScenarioText, VesselFile};
+use crate::config::{
+    ExcitationKind, FrequencyDependence, Radiation, ScenarioText, Surge, VesselFile,
+};
 use crate::distribution::Distribution;
 use crate::error::{Result, VesselError};
 use crate::hull::{self, pitch_from_theta, rigid_motion};
@@ -8,6 +10,7 @@ use crate::linear::{PatternBuilder, PatternIndex, VesselLinear};
 use crate::loading::{self, HullLoading, LoadingCondition, Placement};
 use crate::radiation::{radiation_model, RadiationModel};
 use crate::sections::SectionTable;
+use crate::surge::{self, Block3, SurgeModel, STATIC_HOLD_FREQUENCY};
 use num_complex::Complex64 as C64;
 use shipcargo_beam::assembly::for_each_entry;
 use shipcargo_beam::element::{self, Dof};
@@ -55,6 +58,8 @@ pub struct Vessel {
     pub loading: LoadingCondition,
     /// The hydrostatic springs per metre at the stations.
     pub hydrostatic_springs: hull::HydrostaticSprings,
+    /// The released surge (`surge = "free"`): where the database's surge terms enter; None when held.
+    pub surge: Option<SurgeModel>,
     index: PatternIndex,
     /// Indices into `assembly.elements` of the hull's elements, ascending x.
     hull_elements: Vec<usize>,
@@ -75,6 +80,9 @@ pub struct WaveLoad {
     /// The database's X3, X5 at this frequency (pressure variants).
     pub database_heave: Option<C64>,
     pub database_pitch: Option<C64>,
+    /// Surge force the nodal loads carry (zero with the surge held) and the database's X1 (free surge).
+    pub surge_force: C64,
+    pub database_surge: Option<C64>,
 }
 
 /// One point of a hull RAO.
@@ -86,9 +94,14 @@ pub struct RaoPoint {
     pub pitch: C64,
     /// Bending moment at midship, N m per m (sagging positive).
     pub midship_moment: C64,
-    /// Rigid-body heave-pitch RAO from the database's A, B, C, X and the hull's own mass matrix.
+    /// Rigid-body heave-pitch RAO from the database's A, B, C, X and the hull's own mass matrix
+    /// (surge-heave-pitch with `surge = "free"`).
     pub database_heave: C64,
     pub database_pitch: C64,
+    /// Surge (m/m) at the reference point, u + axis_height theta of the hull node there (zero when held
+    /// with the default axis height), and the database's rigid-body surge (zero when held).
+    pub surge: C64,
+    pub database_surge: C64,
 }
 
 /// Which added mass the modes carry.
@@ -238,6 +251,33 @@ impl Vessel {
         if vf.excitation == ExcitationKind::Sections {
             sections.as_ref().expect("checked").force_for(heading)?;
         }
+        let axis_height = vf.axis_height.unwrap_or(0.0);
+        if !axis_height.is_finite() {
+            return Err(VesselError::input(
+                "vessel.axis_height",
+                format!("{axis_height} is not finite"),
+            ));
+        }
+        if vf.surge == Surge::Free {
+            let excitation = db.excitation.as_ref().is_some_and(|x| x.dofs[0]);
+            if !(db.dofs[0] && excitation) {
+                return Err(VesselError::input(
+                    "vessel.surge",
+                    format!(
+                        "\"free\" needs the database's surge radiation and excitation; {} has radiation DOFs {} and {}",
+                        scenario.resolve(&vf.hydro).display(),
+                        shipcargo_hydro::database::dof_list(&db.dofs),
+                        db.excitation.as_ref().map_or("no excitation".into(), |x| format!(
+                            "excitation DOFs {}",
+                            shipcargo_hydro::database::dof_list(&x.dofs)
+                        ))
+                    ),
+                ));
+            }
+            db.heading_index(heading).map_err(|e| {
+                VesselError::input("vessel.heading_deg", format!("{}: {e}", vf.heading_deg))
+            })?;
+        }
         let (mut model, hull_name) = hull::base_model(&vf, scenario, &stations, db.g)?;
         let length = model.beam(&hull_name).expect("hull").length;
         let origin = vf.origin.unwrap_or(-stations.x[0]);
@@ -281,6 +321,12 @@ impl Vessel {
                 ));
             }
             mesh.extend(t.a33[0].breakpoints());
+        }
+        if vf.surge == Surge::Free && hull::restrains_surge(&model, &hull_name) {
+            return Err(VesselError::input(
+                "vessel.surge",
+                format!("\"free\", but the file restrains the axial motion of the hull beam '{hull_name}' (a support or prescribed u on it)"),
+            ));
         }
         hull::add_still_water(
             &mut model, &hull_name, origin, &stations, &springs, rho, db.g, &mesh,
@@ -346,7 +392,28 @@ impl Vessel {
         let hull_elements: Vec<usize> = (0..assembly.elements.len())
             .filter(|&i| assembly.elements[i].beam == hull)
             .collect();
-        let fixed: Vec<usize> = assembly.constraints.iter().map(|c| c.0).collect();
+        let mut fixed: Vec<usize> = assembly.constraints.iter().map(|c| c.0).collect();
+        let surge_model = if vf.surge == Surge::Free {
+            // The assembly keeps the hold at the reference point for the still-water solve and the modes;
+            // the per-harmonic linear part releases it.
+            let node = assembly
+                .dofs
+                .node_at(hull, origin)
+                .expect("mesh node at the reference point");
+            let dofs = [Dof::U, Dof::W, Dof::Theta].map(|d| assembly.dofs.index(hull, node, d));
+            fixed.retain(|&i| i != dofs[0]);
+            Some(surge_model(
+                &db,
+                &radiation,
+                &stations,
+                &assembly,
+                hull,
+                axis_height,
+                dofs,
+            )?)
+        } else {
+            None
+        };
         let settings = VesselSettings {
             heading,
             rho,
@@ -362,6 +429,7 @@ impl Vessel {
             &radiation,
             &settings,
             &[],
+            surge_model.as_ref(),
         );
         Ok(Vessel {
             settings,
@@ -379,6 +447,7 @@ impl Vessel {
             notes,
             loading,
             hydrostatic_springs: springs,
+            surge: surge_model,
             index,
             hull_elements,
             extra_stiffness: Vec::new(),
@@ -400,6 +469,7 @@ impl Vessel {
             &self.radiation,
             &self.settings,
             &self.extra_stiffness,
+            self.surge.as_ref(),
         );
     }
 
@@ -411,6 +481,7 @@ impl Vessel {
         rad: &RadiationModel,
         settings: &VesselSettings,
         extra: &[(usize, usize, f64)],
+        surge: Option<&SurgeModel>,
     ) -> (VesselLinear, PatternIndex) {
         let n = asm.dofs.len();
         let mut pb = PatternBuilder::new(n);
@@ -462,17 +533,67 @@ impl Vessel {
         for &(i, j, x) in extra {
             k[index.get(i, j).expect("in pattern")] += x;
         }
+        let mut a: Vec<Vec<f64>> = rad.added_mass.iter().map(foundation).collect();
+        let mut b: Vec<Vec<f64>> = rad.damping.iter().map(foundation).collect();
+        let mut a_inf = rad.added_mass_infinite.as_ref().map(foundation);
+        let mut a_zero = rad.added_mass_zero.as_ref().map(foundation);
+        let mut static_hold = None;
+        if let Some(sm) = surge {
+            // The surge foundation of unit A11 on u + z_a theta (module `surge`), then A11 times it plus the
+            // reference node's coupling block at every grid frequency and limit.
+            let mut unit = vec![0.0; index.len()];
+            for (&e, slot) in hull_elements.iter().zip(&slots) {
+                let el = &asm.elements[e];
+                let (c0, c1) = sm.shape.on_interval(el.x[0] - origin, el.x[1] - origin);
+                if c0 == 0.0 && c1 == 0.0 {
+                    continue;
+                }
+                let m = sm.element_matrix(el.length(), el.phi, c0, c1);
+                for (rc, &p) in slot.iter().enumerate() {
+                    unit[p] += m[rc / 6][rc % 6];
+                }
+            }
+            let d = sm.reference_dofs;
+            let at: [[usize; 3]; 3] = std::array::from_fn(|r| {
+                std::array::from_fn(|c| index.get(d[r], d[c]).expect("in pattern"))
+            });
+            let add = |v: &mut Vec<f64>, blk: &Block3| {
+                for (x, u) in v.iter_mut().zip(&unit) {
+                    *x += blk[0][0] * u;
+                }
+                let pb = sm.reference_block(blk);
+                for r in 0..3 {
+                    for c in 0..3 {
+                        v[at[r][c]] += pb[r][c];
+                    }
+                }
+            };
+            for (v, blk) in a.iter_mut().zip(&sm.added_mass) {
+                add(v, blk);
+            }
+            for (v, blk) in b.iter_mut().zip(&sm.damping) {
+                add(v, blk);
+            }
+            if let (Some(v), Some(blk)) = (a_inf.as_mut(), sm.added_mass_infinite.as_ref()) {
+                add(v, blk);
+            }
+            if let (Some(v), Some(blk)) = (a_zero.as_mut(), sm.added_mass_zero.as_ref()) {
+                add(v, blk);
+            }
+            static_hold = Some((at[0][0], sm.hold_stiffness));
+        }
         let linear = VesselLinear {
             k,
             m: scatter(&asm.mass),
             d: scatter(&asm.damping),
             grid: rad.omega.clone(),
-            a: rad.added_mass.iter().map(foundation).collect(),
-            b: rad.damping.iter().map(foundation).collect(),
-            a_inf: rad.added_mass_infinite.as_ref().map(foundation),
-            a_zero: rad.added_mass_zero.as_ref().map(foundation),
+            a,
+            b,
+            a_inf,
+            a_zero,
             tail: rad.tail,
             frozen: settings.file.frequency_dependence == FrequencyDependence::Frozen,
+            static_hold,
             pattern,
         };
         (linear, index)
@@ -517,6 +638,74 @@ impl Vessel {
             }
         });
         out
+    }
+
+    /// Height of the hull beam's axis above the database reference point, m (`axis_height`, default 0).
+    pub fn axis_height(&self) -> f64 {
+        self.settings.file.axis_height.unwrap_or(0.0)
+    }
+
+    /// Unit rigid surge, heave and pitch (bow down) of the hull about the database reference point as DOF
+    /// vectors: surge u = 1; heave w = 1; pitch u = z_a (the axis lies z_a above the reference point),
+    /// w = -x_db, theta = -1 (docs/vessel.md, "Surge").
+    pub fn rigid_modes3(&self) -> [Vec<f64>; 3] {
+        let [heave, mut pitch] = self.rigid_modes();
+        let mut surge = vec![0.0; heave.len()];
+        let za = self.axis_height();
+        let b = &self.assembly.dofs.beams[self.hull];
+        for i in 0..b.x.len() {
+            let u = self.assembly.dofs.index(self.hull, i, Dof::U);
+            surge[u] = 1.0;
+            pitch[u] = za;
+        }
+        [surge, heave, pitch]
+    }
+
+    /// The hull's rigid-body surge-heave-pitch mass matrix about the reference point, from its mass matrix.
+    pub fn rigid_mass_matrix3(&self) -> [[f64; 3]; 3] {
+        let r = self.rigid_modes3();
+        let mut out = [[0.0; 3]; 3];
+        for_each_entry(&self.assembly.mass, |i, j, m| {
+            for a in 0..3 {
+                for b in 0..3 {
+                    out[a][b] += r[a][i] * m * r[b][j];
+                }
+            }
+        });
+        out
+    }
+
+    /// The longitudinal motion of the deck at `x` on the hull beam (m from the beam's start, as
+    /// `Assembly::dof_at`) and height `z` above the beam axis as terms (global DOF, coefficient):
+    /// u(x) - z theta(x) with the hull element's own shape functions (plane sections; docs/vessel.md,
+    /// "Surge"). At a node it is u_i - z theta_i.
+    pub fn deck_axial_dofs(&self, x: f64, z: f64) -> Result<Vec<(usize, f64)>> {
+        let length = self.assembly.dofs.beams[self.hull].length;
+        let tol = 1e-9 * length.max(1.0);
+        if !(x.is_finite() && z.is_finite() && x >= -tol && x <= length + tol) {
+            return Err(VesselError::input(
+                "deck position",
+                format!(
+                    "x = {x} m, z = {z} m: x must lie on the hull beam '{}' (0 to {length} m)",
+                    self.hull_name
+                ),
+            ));
+        }
+        let e = self
+            .hull_elements
+            .iter()
+            .copied()
+            .find(|&e| x <= self.assembly.elements[e].x[1] + tol)
+            .unwrap_or(*self.hull_elements.last().expect("hull elements"));
+        let el = &self.assembly.elements[e];
+        let le = el.length();
+        let xi = ((x - el.x[0]) / le).clamp(0.0, 1.0);
+        let nu = element::shape_vector(Dof::U, xi, le, el.phi);
+        let nt = element::shape_vector(Dof::Theta, xi, le, el.phi);
+        Ok((0..6)
+            .map(|r| (el.dofs[r], nu[r] - z * nt[r]))
+            .filter(|&(_, c)| c != 0.0)
+            .collect())
     }
 
     /// Node index on the hull at x_db (the mesh has one at the reference point and at midship).
@@ -656,17 +845,94 @@ impl Vessel {
                 nodal[i] = c0 * n0[i] + c1 * n1[i];
             }
         }
-        let r = self.rigid_modes();
+        let database_surge = match &self.surge {
+            Some(sm) => Some(self.add_surge_load(sm, omega, k, &mut nodal)?),
+            None => None,
+        };
+        let r = self.rigid_modes3();
         let dot = |v: &[f64]| nodal.iter().zip(v).map(|(f, x)| f * x).sum::<C64>();
+        // the pitch about the reference point is the held model's rigid pitch (u = 0) when z_a = 0; with
+        // a held surge the nodal loads have no axial part, so either vector gives the same moment
+        let pitch = if self.surge.is_some() {
+            dot(&r[2])
+        } else {
+            dot(&self.rigid_modes()[1])
+        };
         Ok(WaveLoad {
             omega,
             wave_number: k,
-            heave_force: dot(&r[0]),
-            pitch_moment: dot(&r[1]),
+            heave_force: dot(&r[1]),
+            pitch_moment: pitch,
+            surge_force: dot(&r[0]),
             nodal,
             database_heave: db3,
             database_pitch: db5,
+            database_surge,
         })
+    }
+
+    /// Adds the surge wave load to `nodal`: f1(x) = c b(x) int_{-d}^0 D(k, z) dz e^{-i k x cos beta} on
+    /// u + z_a theta, c such that int f1 dx = X1 (module `surge`). Returns the database's X1.
+    fn add_surge_load(
+        &self,
+        sm: &SurgeModel,
+        omega: f64,
+        k: f64,
+        nodal: &mut [C64],
+    ) -> Result<C64> {
+        let x1 = self
+            .database
+            .excitation_at(omega, self.settings.heading, Interpolation::default())
+            .map_err(|e| VesselError::input("omega", e.to_string()))?[0];
+        let origin = self.settings.origin;
+        let kc = k * self.settings.heading.cos();
+        let st = &self.stations;
+        let bdist = Distribution::linear(&st.x, &st.breadth);
+        let ddist = Distribution::linear(&st.x, &st.draught);
+        let mut total = C64::new(0.0, 0.0);
+        let mut scale = 0.0;
+        let mut shape = vec![C64::new(0.0, 0.0); nodal.len()];
+        for &e in &self.hull_elements {
+            let el = &self.assembly.elements[e];
+            let le = el.length();
+            let (xa, xb) = (el.x[0] - origin, el.x[1] - origin);
+            let (b0, b1) = bdist.on_interval(xa, xb);
+            let (d0, d1) = ddist.on_interval(xa, xb);
+            let m = ((k * le).ceil() as usize).max(1);
+            for sub in 0..m {
+                let (s0, s1) = (sub as f64 / m as f64, (sub + 1) as f64 / m as f64);
+                for (g, wg) in GL6 {
+                    let xi = s0 + 0.5 * (g + 1.0) * (s1 - s0);
+                    let wq = wg * 0.5 * (s1 - s0) * le;
+                    let xq = xa + xi * le;
+                    let b = b0 + (b1 - b0) * xi;
+                    let d = d0 + (d1 - d0) * xi;
+                    let a = b * surge::depth_integral(k, d, self.settings.depth);
+                    let f = C64::from_polar(a, -kc * xq) * wq;
+                    total += f;
+                    scale += a * wq;
+                    let nr = sm.reference_height_shape(xi, le, el.phi);
+                    for r in 0..6 {
+                        shape[el.dofs[r]] += f * nr[r];
+                    }
+                }
+            }
+        }
+        if !(total.norm() >= 1e-9 * scale) {
+            return Err(VesselError::solve(
+                format!("surge wave load at {omega} rad/s"),
+                format!(
+                    "the surge pressure shape's integral is {:.3e} ({:.1e} of its scale): the distribution would need an unbounded pressure",
+                    total.norm(),
+                    total.norm() / scale
+                ),
+            ));
+        }
+        let c = x1 / total;
+        for (f, s) in nodal.iter_mut().zip(&shape) {
+            *f += c * s;
+        }
+        Ok(x1)
     }
 
     /// Linear response to a regular wave of unit amplitude at omega: all DOFs (complex) and the load.
@@ -739,6 +1005,37 @@ impl Vessel {
         Ok(((f3 * z22 - z12 * f5) / det, (z11 * f5 - z21 * f3) / det))
     }
 
+    /// Rigid-body surge-heave-pitch RAO [surge, heave, pitch] from the database at omega with the hull's own
+    /// mass matrix ([`Self::rigid_mass_matrix3`]).
+    pub fn database_rao3(&self, omega: f64) -> Result<[C64; 3]> {
+        let db = &self.database;
+        let i = Interpolation::default();
+        let err = |e: shipcargo_hydro::HydroError| VesselError::input("omega", e.to_string());
+        let a = db.added_mass_at(omega, i).map_err(err)?;
+        let b = db.damping_at(omega, i).map_err(err)?;
+        let c = db.hydrostatic.unwrap_or([[0.0; 6]; 6]);
+        let x = db
+            .excitation_at(omega, self.settings.heading, i)
+            .map_err(err)?;
+        let m = self.rigid_mass_matrix3();
+        let idx = surge::SURGE_HEAVE_PITCH;
+        let z = std::array::from_fn(|r| {
+            std::array::from_fn(|s| {
+                let (p, q) = (idx[r], idx[s]);
+                C64::new(
+                    -omega * omega * (m[r][s] + a[p][q]) + c[p][q],
+                    omega * b[p][q],
+                )
+            })
+        });
+        surge::solve3(z, idx.map(|d| x[d])).ok_or_else(|| {
+            VesselError::solve(
+                format!("database rigid-body RAO at {omega} rad/s"),
+                "singular surge-heave-pitch system",
+            )
+        })
+    }
+
     /// Hull RAO at each omega (one factorisation per frequency).
     pub fn rao(&self, omegas: &[f64]) -> Result<Vec<RaoPoint>> {
         let solver = LinearSolver::new(&self.linear, &self.fixed)
@@ -748,13 +1045,21 @@ impl Vessel {
         let mid_node = self.hull_node_at(0.5 * b.length);
         let w_ref = self.assembly.dofs.index(self.hull, ref_node, Dof::W);
         let t_ref = self.assembly.dofs.index(self.hull, ref_node, Dof::Theta);
+        let u_ref = self.assembly.dofs.index(self.hull, ref_node, Dof::U);
+        let za = self.axis_height();
         omegas
             .iter()
             .map(|&w| {
                 let load = self.wave_load(w)?;
                 let q = self.solve_harmonic(&solver, 1, w, &load.nodal)?;
                 let (_, m) = self.moment_along(&q);
-                let (dh, dp) = self.database_rao(w)?;
+                let (ds, dh, dp) = if self.surge.is_some() {
+                    let [s, h, p] = self.database_rao3(w)?;
+                    (s, h, p)
+                } else {
+                    let (h, p) = self.database_rao(w)?;
+                    (C64::new(0.0, 0.0), h, p)
+                };
                 Ok(RaoPoint {
                     omega: w,
                     heave: q[w_ref],
@@ -762,6 +1067,9 @@ impl Vessel {
                     midship_moment: m[mid_node],
                     database_heave: dh,
                     database_pitch: dp,
+                    // the reference point sits z_a below the axis: u - (-z_a) theta
+                    surge: q[u_ref] + za * q[t_ref],
+                    database_surge: ds,
                 })
             })
             .collect()
@@ -776,9 +1084,16 @@ impl Vessel {
             for_each_entry(&asm.mass, |i, j, v| {
                 trip.push(faer::sparse::Triplet::new(i, j, v))
             });
+            // A free surge's couplings carry the database's A13/A31, A15/A51 pairs, which differ by the
+            // panel code's discretisation; the symmetric eigensolver takes their mean.
+            let sym = self.surge.is_some();
             for (i, j, p) in self.index.entries() {
-                if a[p] != 0.0 {
-                    trip.push(faer::sparse::Triplet::new(i, j, a[p]));
+                let v = match (sym, self.index.get(j, i)) {
+                    (true, Some(q)) => 0.5 * (a[p] + a[q]),
+                    _ => a[p],
+                };
+                if v != 0.0 {
+                    trip.push(faer::sparse::Triplet::new(i, j, v));
                 }
             }
             asm.mass = shipcargo_beam::assembly::sparse_from_triplets(asm.dofs.len(), &trip);
@@ -905,6 +1220,94 @@ impl Vessel {
             loading: self.loading.clone(),
         })
     }
+}
+
+/// The released surge of a built hull: the database's (surge, heave, pitch) blocks at the radiation grid and
+/// its limits, the shape S(x) / int S dx of the surge radiation, and the harmonic-0 hold
+/// k_s = (m + A11(w_1)) w_h^2, m the hull's rigid surge mass, w_h = [`STATIC_HOLD_FREQUENCY`].
+fn surge_model(
+    db: &HydroDatabase,
+    rad: &RadiationModel,
+    st: &StationTable,
+    asm: &Assembly,
+    hull: usize,
+    axis_height: f64,
+    reference_dofs: [usize; 3],
+) -> Result<SurgeModel> {
+    let at = |w: f64, damping: bool| -> Result<Block3> {
+        if let Some(i) = db.omega.iter().position(|&g| (g - w).abs() <= 1e-12 * w) {
+            return Ok(surge::block(if damping {
+                &db.damping[i]
+            } else {
+                &db.added_mass[i]
+            }));
+        }
+        let m = if damping {
+            db.damping_at(w, Interpolation::default())
+        } else {
+            db.added_mass_at(w, Interpolation::default())
+        };
+        m.map(|m| surge::block(&m)).map_err(|e| {
+            VesselError::input(
+                "vessel.surge",
+                format!("surge radiation at the radiation grid's {w} rad/s: {e}"),
+            )
+        })
+    };
+    let added_mass = rad
+        .omega
+        .iter()
+        .map(|&w| at(w, false))
+        .collect::<Result<Vec<_>>>()?;
+    let damping = rad
+        .omega
+        .iter()
+        .map(|&w| at(w, true))
+        .collect::<Result<Vec<_>>>()?;
+    // A limit of the radiation model needs the surge terms' own limit; a database without it holds the
+    // end frequency's surge terms (as the tail does for a missing limit).
+    let infinite = rad.added_mass_infinite.as_ref().map(|_| {
+        db.added_mass_infinite
+            .as_ref()
+            .map(surge::block)
+            .unwrap_or_else(|| *added_mass.last().expect("grid"))
+    });
+    let zero = rad.added_mass_zero.as_ref().map(|_| {
+        db.added_mass_zero
+            .as_ref()
+            .map(surge::block)
+            .unwrap_or_else(|| added_mass[0])
+    });
+    let area = st.section_areas();
+    let total = Distribution::linear(&st.x, &area).raw_moments()[0];
+    if !(total > 0.0) {
+        return Err(VesselError::input(
+            "vessel.surge",
+            "\"free\" needs a submerged volume (the station table's section areas integrate to zero)",
+        ));
+    }
+    let shape = Distribution::linear(&st.x, &area.iter().map(|s| s / total).collect::<Vec<_>>());
+    let b = &asm.dofs.beams[hull];
+    let u: std::collections::HashSet<usize> = (0..b.x.len())
+        .map(|i| asm.dofs.index(hull, i, Dof::U))
+        .collect();
+    let mut mass = 0.0;
+    for_each_entry(&asm.mass, |i, j, m| {
+        if u.contains(&i) && u.contains(&j) {
+            mass += m;
+        }
+    });
+    let a11 = added_mass.first().map_or(0.0, |a| a[0][0]);
+    Ok(SurgeModel {
+        axis_height,
+        reference_dofs,
+        added_mass,
+        damping,
+        added_mass_infinite: infinite,
+        added_mass_zero: zero,
+        shape,
+        hold_stiffness: (mass + a11) * STATIC_HOLD_FREQUENCY * STATIC_HOLD_FREQUENCY,
+    })
 }
 
 /// The hydrodynamic database and the radiation fits of a vessel depend only on the files and the options

@@ -13,6 +13,15 @@ pub fn reference_dir() -> PathBuf {
 
 /// The reference vessel's station table with EI and GA multiplied by `factor`.
 pub fn stiffened_stations(dir: &Path, factor: f64) -> PathBuf {
+    stiffened_columns(dir, factor, &["ei_n_m2", "ga_n"])
+}
+
+/// The reference vessel's station table with EI, GA and EA multiplied by `factor`.
+pub fn stiffened_stations_axially(dir: &Path, factor: f64) -> PathBuf {
+    stiffened_columns(dir, factor, &["ei_n_m2", "ga_n", "ea_n"])
+}
+
+fn stiffened_columns(dir: &Path, factor: f64, columns: &[&str]) -> PathBuf {
     let text = std::fs::read_to_string(reference_dir().join("stations.csv")).unwrap();
     let mut out = String::new();
     let mut header: Vec<String> = vec![];
@@ -27,7 +36,7 @@ pub fn stiffened_stations(dir: &Path, factor: f64) -> PathBuf {
                 .split(',')
                 .zip(&header)
                 .map(|(v, h)| {
-                    if h == "ei_n_m2" || h == "ga_n" {
+                    if columns.contains(&h.as_str()) {
                         format!("{:e}", v.trim().parse::<f64>().unwrap() * factor)
                     } else {
                         v.to_string()
