@@ -14,9 +14,11 @@
 //! - A11(w), B11(w) distributed along the hull like the submerged sectional area S(x), as a foundation on
 //!   u_r(x) = u + z_a theta (the surge of the section at the reference height). For the rigid modes u_r
 //!   is 1 in surge and 0 in heave and pitch, so the foundation's rigid-body block is A11 alone;
-//! - the couplings A13, A31, A15, A51 (and B) at the reference node as a 3 x 3 block G^T Delta G on its
-//!   (u, w, theta), Delta the database's (surge, heave, pitch) block with A11 and the heave-pitch terms
-//!   removed, G the map (u, w, theta) -> (xi_1, xi_3, xi_5);
+//! - the couplings as local cross terms between u_r(x) and w(x) distributed along the hull: the surge force
+//!   per metre due to the section's vertical motion, c13(x) = (alpha + beta x) sigma(x) with
+//!   int c13 dx = A13 and -int x c13 dx = A15 (a unit pitch is w = -x), and the vertical force per metre
+//!   due to the section's surge, c31(x), with int c31 dx = A31 and -int x c31 dx = A51; sigma(x) =
+//!   S(x) / int S dx. Distributed, they put no point moment into the hull girder's bending moment;
 //! - the surge wave force X1 distributed like the Froude-Krylov surge force of a wall-sided section,
 //!   f1(x) ~ b(x) int_{-d}^0 D(k, z) dz e^{-i k x cos beta}, scaled to X1, on u_r.
 //!
@@ -61,33 +63,52 @@ pub struct SurgeModel {
     pub added_mass_zero: Option<Block3>,
     /// Shape of the surge radiation along the hull, database axes, unit integral (S(x) / int S dx).
     pub shape: Distribution,
+    /// First and second moments of `shape` about the reference point, m and m^2.
+    pub shape_moments: [f64; 2],
     /// Stiffness of the spring on the reference node's u in harmonic 0 only, N/m.
     pub hold_stiffness: f64,
 }
 
 impl SurgeModel {
-    /// G^T Delta G: the coupling block of the reference node over its (u, w, theta) from the database's
-    /// (surge, heave, pitch) block (A11 and the heave-pitch terms removed: they are carried elsewhere).
-    pub fn reference_block(&self, m: &Block3) -> Block3 {
-        let za = self.axis_height;
-        // xi = G q, q = (u, w, theta): xi_1 = u + z_a theta, xi_3 = w, xi_5 = -theta.
-        let g = [[1.0, 0.0, za], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]];
-        let mut delta = [[0.0; 3]; 3];
-        for r in 1..3 {
-            delta[0][r] = m[0][r];
-            delta[r][0] = m[r][0];
-        }
-        std::array::from_fn(|a| {
-            std::array::from_fn(|b| {
-                let mut s = 0.0;
-                for i in 0..3 {
-                    for j in 0..3 {
-                        s += g[i][a] * delta[i][j] * g[j][b];
-                    }
+    /// (alpha, beta) of a coupling distribution (alpha + beta x) sigma(x) whose integral is `force` and
+    /// whose pitch moment -int x (.) dx is `moment`.
+    pub fn coupling(&self, force: f64, moment: f64) -> (f64, f64) {
+        let [m1, m2] = self.shape_moments;
+        // alpha + beta m1 = force, alpha m1 + beta m2 = -moment; m2 - m1^2 > 0 (the shape's variance)
+        let det = m2 - m1 * m1;
+        (
+            (force * m2 + moment * m1) / det,
+            (-moment - m1 * force) / det,
+        )
+    }
+
+    /// The surge terms of one element: [int sigma N_r N_r^T, int sigma N_r N_w^T, int x sigma N_r N_w^T]
+    /// with sigma linear from c0 to c1 and x = xa + xi le in database axes (6-point Gauss: exact for the
+    /// polynomial degrees involved, at most 7).
+    pub fn element_matrices(
+        &self,
+        le: f64,
+        phi: f64,
+        xa: f64,
+        c0: f64,
+        c1: f64,
+    ) -> [[[f64; 6]; 6]; 3] {
+        let mut out = [[[0.0; 6]; 6]; 3];
+        for (g, wg) in GL6 {
+            let xi = 0.5 * (g + 1.0);
+            let nr = self.reference_height_shape(xi, le, phi);
+            let nw = element::shape_vector(Dof::W, xi, le, phi);
+            let w = 0.5 * wg * le * (c0 + (c1 - c0) * xi);
+            let x = xa + xi * le;
+            for r in 0..6 {
+                for c in 0..6 {
+                    out[0][r][c] += w * nr[r] * nr[c];
+                    out[1][r][c] += w * nr[r] * nw[c];
+                    out[2][r][c] += w * x * nr[r] * nw[c];
                 }
-                s
-            })
-        })
+            }
+        }
+        out
     }
 
     /// Shape vector of u_r = u + z_a theta on an element at local coordinate xi.
@@ -95,23 +116,6 @@ impl SurgeModel {
         let nu = element::shape_vector(Dof::U, xi, le, phi);
         let nt = element::shape_vector(Dof::Theta, xi, le, phi);
         std::array::from_fn(|r| nu[r] + self.axis_height * nt[r])
-    }
-
-    /// int c(x) N_r N_r^T dx over an element, c linear from c0 to c1 (6-point Gauss: exact for the cubic
-    /// rotation shape squared times a linear c).
-    pub fn element_matrix(&self, le: f64, phi: f64, c0: f64, c1: f64) -> [[f64; 6]; 6] {
-        let mut out = [[0.0; 6]; 6];
-        for (g, wg) in GL6 {
-            let xi = 0.5 * (g + 1.0);
-            let n = self.reference_height_shape(xi, le, phi);
-            let w = 0.5 * wg * le * (c0 + (c1 - c0) * xi);
-            for r in 0..6 {
-                for c in 0..6 {
-                    out[r][c] += w * n[r] * n[c];
-                }
-            }
-        }
-        out
     }
 }
 

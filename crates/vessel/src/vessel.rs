@@ -539,32 +539,35 @@ impl Vessel {
         let mut a_zero = rad.added_mass_zero.as_ref().map(foundation);
         let mut static_hold = None;
         if let Some(sm) = surge {
-            // The surge foundation of unit A11 on u + z_a theta (module `surge`), then A11 times it plus the
-            // reference node's coupling block at every grid frequency and limit.
-            let mut unit = vec![0.0; index.len()];
+            // Unit surge terms on the pattern (module `surge`): the A11 foundation on u_r = u + z_a theta,
+            // and the u_r-w cross terms of sigma and x sigma in both orders; every grid frequency and limit
+            // is then A11 times the first plus the couplings' (alpha, beta) times the others.
+            let mut unit = vec![vec![0.0; index.len()]; 5];
             for (&e, slot) in hull_elements.iter().zip(&slots) {
                 let el = &asm.elements[e];
-                let (c0, c1) = sm.shape.on_interval(el.x[0] - origin, el.x[1] - origin);
+                let xa = el.x[0] - origin;
+                let (c0, c1) = sm.shape.on_interval(xa, el.x[1] - origin);
                 if c0 == 0.0 && c1 == 0.0 {
                     continue;
                 }
-                let m = sm.element_matrix(el.length(), el.phi, c0, c1);
+                let [rr, rw0, rw1] = sm.element_matrices(el.length(), el.phi, xa, c0, c1);
                 for (rc, &p) in slot.iter().enumerate() {
-                    unit[p] += m[rc / 6][rc % 6];
+                    let (r, c) = (rc / 6, rc % 6);
+                    unit[0][p] += rr[r][c];
+                    unit[1][p] += rw0[r][c];
+                    unit[2][p] += rw1[r][c];
+                    unit[3][p] += rw0[c][r];
+                    unit[4][p] += rw1[c][r];
                 }
             }
-            let d = sm.reference_dofs;
-            let at: [[usize; 3]; 3] = std::array::from_fn(|r| {
-                std::array::from_fn(|c| index.get(d[r], d[c]).expect("in pattern"))
-            });
             let add = |v: &mut Vec<f64>, blk: &Block3| {
-                for (x, u) in v.iter_mut().zip(&unit) {
-                    *x += blk[0][0] * u;
-                }
-                let pb = sm.reference_block(blk);
-                for r in 0..3 {
-                    for c in 0..3 {
-                        v[at[r][c]] += pb[r][c];
+                // (surge, heave, pitch) indexing: c13 from A13, A15; c31 from A31, A51
+                let (a13, b13) = sm.coupling(blk[0][1], blk[0][2]);
+                let (a31, b31) = sm.coupling(blk[1][0], blk[2][0]);
+                let f = [blk[0][0], a13, b13, a31, b31];
+                for (k, u) in unit.iter().enumerate() {
+                    for (x, y) in v.iter_mut().zip(u) {
+                        *x += f[k] * y;
                     }
                 }
             };
@@ -580,7 +583,8 @@ impl Vessel {
             if let (Some(v), Some(blk)) = (a_zero.as_mut(), sm.added_mass_zero.as_ref()) {
                 add(v, blk);
             }
-            static_hold = Some((at[0][0], sm.hold_stiffness));
+            let u0 = sm.reference_dofs[0];
+            static_hold = Some((index.get(u0, u0).expect("diagonal"), sm.hold_stiffness));
         }
         let linear = VesselLinear {
             k,
@@ -1287,6 +1291,7 @@ fn surge_model(
         ));
     }
     let shape = Distribution::linear(&st.x, &area.iter().map(|s| s / total).collect::<Vec<_>>());
+    let m = shape.raw_moments();
     let b = &asm.dofs.beams[hull];
     let u: std::collections::HashSet<usize> = (0..b.x.len())
         .map(|i| asm.dofs.index(hull, i, Dof::U))
@@ -1306,6 +1311,7 @@ fn surge_model(
         added_mass_infinite: infinite,
         added_mass_zero: zero,
         shape,
+        shape_moments: [m[1], m[2]],
         hold_stiffness: (mass + a11) * STATIC_HOLD_FREQUENCY * STATIC_HOLD_FREQUENCY,
     })
 }
