@@ -2,7 +2,8 @@
 //! 1. building the reference vessel (station table, 41 database frequencies, 83 sectional fits, assembly);
 //! 2. the linear part: all Z_k(omega), k = 0..15, at one frequency (values on the pattern), and the same
 //!    with the sparse LU of each Z_k; the 300-point sweep figure is 300 times the first;
-//! 3. the hull RAO per frequency (wave load + one factorisation + solve).
+//! 3. the hull RAO per frequency (wave load + one factorisation + solve);
+//! each with the surge held (default) and free (`surge = "free"`, docs/vessel.md section 2a).
 use shipcargo_hbm::linear::LinearSolver;
 use shipcargo_hbm::{Complex64, LinearPart};
 use shipcargo_vessel::Vessel;
@@ -18,12 +19,35 @@ fn main() {
     let dir = std::env::temp_dir().join(format!("shipcargo-vessel-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let r = root.join("data/reference-vessel");
-    for element_size in [4.275, 1.71] {
+    // The first build fits the radiation distributions; later ones take them from the hydro cache, so the
+    // held and free figures below compare like with like.
+    let cold = dir.join("cold.toml");
+    std::fs::write(
+        &cold,
+        format!(
+            "[vessel]\nstations = {:?}\nhydro = {:?}\n",
+            r.join("stations.csv").display().to_string(),
+            r.join("mc_like").display().to_string()
+        ),
+    )
+    .unwrap();
+    let t = Instant::now();
+    Vessel::from_path(&cold).unwrap();
+    println!(
+        "first build (83 radiation fits): {:.1} ms",
+        1e3 * t.elapsed().as_secs_f64()
+    );
+    for (element_size, surge) in [
+        (4.275, "held"),
+        (4.275, "free"),
+        (1.71, "held"),
+        (1.71, "free"),
+    ] {
         let scen = dir.join("s.toml");
         std::fs::write(
             &scen,
             format!(
-                "[vessel]\nstations = {:?}\nhydro = {:?}\nelement_size = {element_size}\n",
+                "[vessel]\nstations = {:?}\nhydro = {:?}\nelement_size = {element_size}\nsurge = \"{surge}\"\n",
                 r.join("stations.csv").display().to_string(),
                 r.join("mc_like").display().to_string()
             ),
@@ -64,7 +88,7 @@ fn main() {
         v.rao(&omegas).unwrap();
         let rao = t.elapsed().as_secs_f64() / omegas.len() as f64;
         println!(
-            "hull of {ne} elements ({} DOFs, {nnz} pattern entries): build {:.1} ms; Z_k and dZ_k/dw for k = 0..{h} at one \
+            "surge {surge}, hull of {ne} elements ({} DOFs, {nnz} pattern entries): build {:.1} ms; Z_k and dZ_k/dw for k = 0..{h} at one \
              frequency {:.3} ms (300-point sweep {:.3} s); with the LU of every Z_k {:.2} ms; RAO {:.2} ms per frequency",
             v.assembly.dofs.len(),
             1e3 * build,
