@@ -3,7 +3,8 @@
 //! 2. the linear part: all Z_k(omega), k = 0..15, at one frequency (values on the pattern), and the same
 //!    with the sparse LU of each Z_k; the 300-point sweep figure is 300 times the first;
 //! 3. the hull RAO per frequency (wave load + one factorisation + solve);
-//! each with the surge held (default) and free (`surge = "free"`, docs/vessel.md section 2a).
+//!
+//! Each with the surge held (default) and free (`surge = "free"`, docs/vessel.md section 2a).
 use shipcargo_hbm::linear::LinearSolver;
 use shipcargo_hbm::{Complex64, LinearPart};
 use shipcargo_vessel::Vessel;

@@ -148,3 +148,52 @@ pub fn solve3(z: [[C64; 3]; 3], f: [C64; 3]) -> Option<[C64; 3]> {
     let x = m.lu().solve(&nalgebra::Vector3::new(f[0], f[1], f[2]))?;
     Some([x[0], x[1], x[2]])
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn depth_integral_is_the_integral_of_the_attenuation() {
+        let (k, d) = (0.04, 6.5);
+        for depth in [WaterDepth::Infinite, WaterDepth::Finite(30.0)] {
+            // midpoint rule on the attenuation of the hydro crate
+            let n = 20_000;
+            let h = d / n as f64;
+            let num: f64 = (0..n)
+                .map(|i| {
+                    let z = (i as f64 + 0.5) * h;
+                    h * shipcargo_hydro::pressure::attenuation(k, z, depth)
+                })
+                .sum();
+            let got = depth_integral(k, d, depth);
+            assert!((got - num).abs() < 1e-8 * d, "{depth:?}: {got} vs {num}");
+        }
+        assert_eq!(depth_integral(0.0, d, WaterDepth::Infinite), d);
+    }
+
+    #[test]
+    fn coupling_distribution_has_the_asked_force_and_moment() {
+        let x = [-80.0, -20.0, 0.0, 30.0, 85.0];
+        let s = [20.0, 250.0, 270.0, 260.0, 15.0];
+        let total = Distribution::linear(&x, &s).raw_moments()[0];
+        let shape = Distribution::linear(&x, &s.map(|v| v / total));
+        let m = shape.raw_moments();
+        let sm = SurgeModel {
+            axis_height: 0.0,
+            reference_dofs: [0, 1, 2],
+            added_mass: vec![],
+            damping: vec![],
+            added_mass_infinite: None,
+            added_mass_zero: None,
+            shape,
+            shape_moments: [m[1], m[2]],
+            hold_stiffness: 0.0,
+        };
+        let (f, mo) = (2.6e6, 4.2e8);
+        let (a, b) = sm.coupling(f, mo);
+        let force = a * m[0] + b * m[1];
+        let moment = -(a * m[1] + b * m[2]);
+        assert!((force - f).abs() < 1e-9 * f && (moment - mo).abs() < 1e-9 * mo);
+    }
+}

@@ -228,11 +228,16 @@ fn held_surge_is_todays_model_and_the_static_problem_is_the_same() {
     // the modes keep the hold at the reference point; the surge added mass and its couplings change the
     // wet heave-pitch modes only slightly (A13, A15 act through the held reference node's neighbours)
     let (m0, m1) = (
-        held.modes(2, shipcargo_vessel::ModeKind::Frozen(0.6)).unwrap(),
-        free.modes(2, shipcargo_vessel::ModeKind::Frozen(0.6)).unwrap(),
+        held.modes(2, shipcargo_vessel::ModeKind::Frozen(0.6))
+            .unwrap(),
+        free.modes(2, shipcargo_vessel::ModeKind::Frozen(0.6))
+            .unwrap(),
     );
     for (a, b) in m0.iter().zip(&m1) {
-        println!("wet mode at 0.6 rad/s: held {:.4}, free {:.4} rad/s", a.omega, b.omega);
+        println!(
+            "wet mode at 0.6 rad/s: held {:.4}, free {:.4} rad/s",
+            a.omega, b.omega
+        );
         assert!((a.omega - b.omega).abs() < 0.05 * a.omega);
     }
     // the linear part releases the reference node's u; harmonic 0 holds it by the documented spring alone
