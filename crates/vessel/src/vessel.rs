@@ -414,6 +414,14 @@ impl Vessel {
         } else {
             None
         };
+        if let Some(sm) = &surge_model {
+            notes.push(format!(
+                "surge free: the database's A11, B11, X1 and the surge-heave-pitch couplings on the hull's axial motion at \
+                 the reference point's height (beam axis {:.3} m above it); still water and modes hold it at the reference \
+                 point, harmonic 0 by a {:.4e} N/m spring (docs/vessel.md section 2a)",
+                sm.axis_height, sm.hold_stiffness
+            ));
+        }
         let settings = VesselSettings {
             heading,
             rho,
