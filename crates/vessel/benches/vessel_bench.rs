@@ -26,7 +26,7 @@ fn main() {
     std::fs::write(
         &cold,
         format!(
-            "[vessel]\nstations = {:?}\nhydro = {:?}\n",
+            "[vessel]\nstations = {:?}\nhydro = {:?}\nballast = \"auto\"\n",
             r.join("stations.csv").display().to_string(),
             r.join("mc_like").display().to_string()
         ),
@@ -48,7 +48,7 @@ fn main() {
         std::fs::write(
             &scen,
             format!(
-                "[vessel]\nstations = {:?}\nhydro = {:?}\nelement_size = {element_size}\nsurge = \"{surge}\"\n",
+                "[vessel]\nstations = {:?}\nhydro = {:?}\nballast = \"auto\"\nelement_size = {element_size}\nsurge = \"{surge}\"\n",
                 r.join("stations.csv").display().to_string(),
                 r.join("mc_like").display().to_string()
             ),
