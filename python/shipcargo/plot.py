@@ -243,6 +243,33 @@ def saddle_forces(
     return ax
 
 
+def friction_loop(run: Any, saddle: str, axes: Any = None) -> Any:
+    """A saddle's friction over one period (docs/coupled.md section 12): the hysteresis loop (friction force
+    on the cargo against the cargo's axial displacement relative to the deck, mm and kN per item) and the
+    contact state (open / stick / slip) against t / T. ``axes``: two matplotlib axes, or None for a new
+    figure."""
+    import matplotlib.pyplot as plt
+
+    if axes is None:
+        _, axes = plt.subplots(1, 2, figsize=(10, 4))
+    f = run.friction_samples(saddle)
+    a, b = axes
+    a.plot(1e3 * np.append(f.displacement, f.displacement[0]), 1e-3 * np.append(f.force, f.force[0]), "-")
+    a.axhline(0.0, color="0.6", lw=0.8)
+    a.set_xlabel("cargo relative to the deck [mm] (+x forward)")
+    a.set_ylabel("friction force on the cargo per item [kN]")
+    a.set_title(f"{saddle}: hysteresis loop")
+    a.grid(True, alpha=0.3)
+    levels = {"open": 0, "stick": 1, "slip": 2}
+    state = np.array([levels[s] for s in f.state])
+    b.step(f.t / run.period, state, where="post")
+    b.set_yticks([0, 1, 2], ["open", "stick", "slip"])
+    b.set_xlabel("time over the wave period t / T [-]")
+    b.set_title(f"{saddle}: contact state")
+    b.grid(True, alpha=0.3)
+    return axes
+
+
 def moment_envelope(run: Any, beam: str, linear: Any = None, ax: Any = None) -> Any:
     """Bending moment along a cargo beam or the ``"hull"`` over one wave period: the mean line and the
     band between the smallest and largest moment (MN m, sagging positive, per item); ``linear`` (the same

@@ -33,7 +33,8 @@ ProgressCallback = Callable[[Dict[str, Any]], Optional[bool]]
 class Run(AttrDict):
     """One sea state: the keys of ``shipcargo run --json`` (``static``, ``saddles``, ``stoppers``, ``cargo``,
     ``hull``, ``newton``, ...) plus ``saddle_force(t)``, ``saddle_gap(t)``, ``stopper_force(t)``,
-    ``stopper_gap(t)``, ``coefficients``, ``to_hdf5(path)``."""
+    ``stopper_gap(t)``, ``friction_force(saddle, t)``, ``slip(saddle, t)``, ``friction_samples(saddle)``,
+    ``coefficients``, ``to_hdf5(path)``."""
 
     def __init__(self, core: Any):
         super().__init__(json.loads(core.summary_json()))
@@ -68,6 +69,28 @@ class Run(AttrDict):
     def coefficients(self) -> np.ndarray:
         """Harmonics of all DOFs, (n_dof, 2H+1), [Q0, Qc1, Qs1, ...]."""
         return self._core.coefficients
+
+    def friction_samples(self, saddle: str) -> AttrDict:
+        """The friction of saddle ``saddle`` over one period as sampled by the run (docs/coupled.md section
+        12): ``t`` (s), ``force`` (N per item on the cargo, +x forward), ``displacement`` (m, the cargo
+        relative to the deck at the contact), ``slip`` (m, the slip point), ``state`` ("open", "stick",
+        "slip")."""
+        return AttrDict(self._core.friction_samples(str(saddle)))
+
+    def _periodic(self, saddle: str, key: str, t: "Sequence[float] | float") -> np.ndarray:
+        f = self.friction_samples(saddle)
+        tt = np.mod(np.atleast_1d(np.asarray(t, dtype=float)), self.period)
+        ts = np.append(f.t, self.period)
+        return np.interp(tt, ts, np.append(f[key], f[key][0]))
+
+    def friction_force(self, saddle: str, t: "Sequence[float] | float") -> np.ndarray:
+        """Friction force of saddle ``saddle`` on the cargo at times ``t`` (s), N per item, +x forward
+        (linear between the run's samples of the period)."""
+        return self._periodic(saddle, "force", t)
+
+    def slip(self, saddle: str, t: "Sequence[float] | float") -> np.ndarray:
+        """Slip point of saddle ``saddle``'s friction at times ``t`` (s), m (linear between samples)."""
+        return self._periodic(saddle, "slip", t)
 
     def moment_envelope(self, beam: str) -> AttrDict:
         """Bending-moment envelope of cargo beam ``beam`` or of the ``"hull"``: ``x`` (m on the beam; database

@@ -46,8 +46,9 @@ class Vessel:
         return self._core.heading_deg
 
     def rao(self, omega: "Sequence[float] | float") -> AttrDict:
-        """Hull RAO at ``omega`` (rad/s): ``omega``, complex ``heave`` (m/m), ``pitch`` (rad/m),
-        ``midship_moment`` (N m/m) and the database's rigid-body ``database_heave``, ``database_pitch``."""
+        """Hull RAO at ``omega`` (rad/s): ``omega``, complex ``heave`` (m/m), ``pitch`` (rad/m), ``surge``
+        (m/m; zero unless ``[vessel] surge = "free"``), ``midship_moment`` (N m/m) and the database's
+        rigid-body ``database_heave``, ``database_pitch``, ``database_surge``."""
         w = np.atleast_1d(np.asarray(omega, dtype=float)).tolist()
         return AttrDict(self._core.rao(w))
 

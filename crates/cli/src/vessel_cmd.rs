@@ -138,13 +138,15 @@ fn run_rao(a: &RaoArgs) -> Result<(), CliError> {
         col(|r| r.midship_moment),
     );
     let (dh, dp) = (col(|r| r.database_heave), col(|r| r.database_pitch));
+    let (surge, ds) = (col(|r| r.surge), col(|r| r.database_surge));
     if a.json {
         let out = json!({
             "omega": omegas,
             "heave": amp_phase(&heave),
             "pitch": amp_phase(&pitch),
+            "surge": amp_phase(&surge),
             "midship_moment": amp_phase(&moment),
-            "database": {"heave": amp_phase(&dh), "pitch": amp_phase(&dp)},
+            "database": {"heave": amp_phase(&dh), "pitch": amp_phase(&dp), "surge": amp_phase(&ds)},
         });
         return emit(&(out.to_string() + "\n"));
     }

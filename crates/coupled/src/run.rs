@@ -78,6 +78,9 @@ pub struct FrictionResult {
     /// displacement (m), for time series and the hysteresis loop.
     pub force_samples: Vec<f64>,
     pub displacement_samples: Vec<f64>,
+    /// The slip point (m, the slider's position on the delta axis; the regularised law: delta while in
+    /// contact) at every sample.
+    pub slip_samples: Vec<f64>,
     /// The state at every sample: "open", "stick" or "slip".
     pub state_samples: Vec<&'static str>,
 }
@@ -110,43 +113,44 @@ fn friction_result(
         |c: &[f64]| -> Vec<f64> { table.chunks_exact(nb).map(|row| dot(c, row)).collect() };
     let (gn, gt, vt) = (sample(&gn_h), sample(&gt_h), sample(&vt_h));
     let ns = gn.len();
-    let (force, travel, state): (Vec<f64>, Vec<f64>, Vec<&'static str>) = match el.law {
-        FrictionLaw::Coulomb => {
-            let p = el.contact.periodic(&gn, &gt, el.initial_slip_point);
-            // the slider's travel at each sample: the change of the slip point since the previous one
-            let travel = (0..ns)
-                .map(|j| p.slip_point[j] - p.slip_point[(j + ns - 1) % ns])
-                .collect();
-            let state = p
-                .phase
-                .iter()
-                .map(|ph| match ph {
-                    FrictionPhase::Open => "open",
-                    FrictionPhase::Stick => "stick",
-                    _ => "slip",
-                })
-                .collect();
-            (p.tangential_force, travel, state)
-        }
-        FrictionLaw::Regularized { .. } => {
-            // no stick: the whole relative motion in contact is slip
-            let (f_n, f_t) = el.period_forces(&gn, &gt, &vt);
-            let travel = (0..ns)
-                .map(|j| {
-                    if f_n[j] > 0.0 {
-                        gt[j] - gt[(j + ns - 1) % ns]
-                    } else {
-                        0.0
-                    }
-                })
-                .collect();
-            let state = f_n
-                .iter()
-                .map(|&f| if f > 0.0 { "slip" } else { "open" })
-                .collect();
-            (f_t, travel, state)
-        }
-    };
+    let (force, travel, state, slip): (Vec<f64>, Vec<f64>, Vec<&'static str>, Vec<f64>) =
+        match el.law {
+            FrictionLaw::Coulomb => {
+                let p = el.contact.periodic(&gn, &gt, el.initial_slip_point);
+                // the slider's travel at each sample: the change of the slip point since the previous one
+                let travel = (0..ns)
+                    .map(|j| p.slip_point[j] - p.slip_point[(j + ns - 1) % ns])
+                    .collect();
+                let state = p
+                    .phase
+                    .iter()
+                    .map(|ph| match ph {
+                        FrictionPhase::Open => "open",
+                        FrictionPhase::Stick => "stick",
+                        _ => "slip",
+                    })
+                    .collect();
+                (p.tangential_force, travel, state, p.slip_point)
+            }
+            FrictionLaw::Regularized { .. } => {
+                // no stick: the whole relative motion in contact is slip
+                let (f_n, f_t) = el.period_forces(&gn, &gt, &vt);
+                let travel = (0..ns)
+                    .map(|j| {
+                        if f_n[j] > 0.0 {
+                            gt[j] - gt[(j + ns - 1) % ns]
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect();
+                let state = f_n
+                    .iter()
+                    .map(|&f| if f > 0.0 { "slip" } else { "open" })
+                    .collect();
+                (f_t, travel, state, gt.clone())
+            }
+        };
     // f_t acts on the cargo along -x (the element's W_t f_t on the left-hand side)
     let on_cargo: Vec<f64> = force.iter().map(|f| -f / items).collect();
     let (force_cos, force_sin) = analyze(&on_cargo, table, h);
@@ -173,6 +177,7 @@ fn friction_result(
         axial_displacement_sin: disp_sin,
         force_samples: on_cargo,
         displacement_samples: gt,
+        slip_samples: slip,
         state_samples: state,
     }
 }

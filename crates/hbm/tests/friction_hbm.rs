@@ -717,3 +717,56 @@ fn tangent_held_only_by_friction_is_reported() {
         assert!(matches!(e, HbmError::Singular { harmonic: 0, .. }), "{e:?}");
     }
 }
+
+/// A friction contact that leaves its normal force to a unilateral spring of the model
+/// (`applies_normal_force = false`) and its stick spring to the linear part (`stick_spring_in_linear_part`,
+/// the element adds f_t - k_t g_t) is the same contact: the stick-slip orbit of both forms agrees.
+#[test]
+fn shared_normal_force_and_stick_spring_give_the_same_orbit() {
+    let c = Case {
+        mu: 0.3,
+        n0: 1.0,
+        n1: 0.3,
+        t1: 0.22,
+    };
+    let (omega, h) = (0.7, 15);
+    let alone = problem(
+        c,
+        FrictionLaw::Coulomb,
+        h,
+        Formulation::Condensed,
+        Vec::new(),
+    );
+    let a = alone.solve(omega, 1.0, None).unwrap();
+    let (m, d, mut k) = matrices();
+    k[0][0] += KT;
+    let mut el = element(c.mu, FrictionLaw::Coulomb);
+    el.applies_normal_force = false;
+    el.stick_spring_in_linear_part = true;
+    for formulation in [Formulation::Condensed, Formulation::Full] {
+        let mut s = HbmSettings::new(h);
+        s.samples = (64 * h).next_power_of_two();
+        s.formulation = formulation;
+        let normal = NonlinearElement {
+            law: Law::Unilateral { stiffness: KN },
+            direction: vec![0.0, 1.0],
+            gap: 0.0,
+        };
+        let shared = HbmProblem::new(
+            Arc::new(ConstantMdk::from_dense(&m, &d, &k).unwrap()),
+            vec![normal],
+            &excitation(c),
+            s,
+        )
+        .unwrap()
+        .with_friction(vec![el.clone()])
+        .unwrap();
+        let b = shared.solve(omega, 1.0, None).unwrap();
+        let scale = a.coefficients.iter().fold(0.0f64, |x, v| x.max(v.abs()));
+        let diff = (a.coefficients.iter().zip(&b.coefficients))
+            .fold(0.0f64, |x, (p, q)| x.max((p - q).abs()))
+            / scale;
+        println!("{formulation:?}: shared normal force and stick spring against the contact alone: {diff:.2e}");
+        assert!(diff < 1e-8, "{diff}");
+    }
+}

@@ -294,6 +294,39 @@ impl PyRun {
         Ok(d)
     }
 
+    /// The friction of saddle `saddle` over one period, sampled at t_j = j T / n: `t` (s), `force` (N per
+    /// item on the cargo, +x forward), `displacement` (m, the cargo relative to the deck), `slip` (m, the
+    /// slip point), `state` ("open", "stick", "slip").
+    fn friction_samples<'py>(&self, py: Python<'py>, saddle: &str) -> PyResult<Bound<'py, PyDict>> {
+        let r = &self.result;
+        let Some(s) = r.saddles.iter().find(|s| s.name == saddle) else {
+            let have: Vec<&str> = r.saddles.iter().map(|s| s.name.as_str()).collect();
+            return Err(input_error(
+                "saddle",
+                format!("'{saddle}' is none of {have:?}"),
+            ));
+        };
+        let Some(f) = &s.friction else {
+            return Err(input_error(
+                "saddle",
+                format!("'{saddle}' has no friction (or the run is the linear variant)"),
+            ));
+        };
+        let ns = f.force_samples.len();
+        let period = 2.0 * std::f64::consts::PI / r.omega;
+        let d = PyDict::new(py);
+        let t: Vec<f64> = (0..ns).map(|j| period * j as f64 / ns as f64).collect();
+        d.set_item("t", t.into_pyarray(py))?;
+        d.set_item("force", f.force_samples.clone().into_pyarray(py))?;
+        d.set_item(
+            "displacement",
+            f.displacement_samples.clone().into_pyarray(py),
+        )?;
+        d.set_item("slip", f.slip_samples.clone().into_pyarray(py))?;
+        d.set_item("state", f.state_samples.clone())?;
+        Ok(d)
+    }
+
     /// Writes the run record (labelled HDF5, docs/store.md).
     #[pyo3(signature = (path, overwrite = false))]
     fn to_hdf5(&self, path: std::path::PathBuf, overwrite: bool) -> PyResult<()> {

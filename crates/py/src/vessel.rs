@@ -98,7 +98,8 @@ impl PyVessel {
     }
 
     /// Hull RAO at `omega` (rad/s): dict of complex arrays `heave` (m/m), `pitch` (rad/m, bow down),
-    /// `midship_moment` (N m/m, sagging), `database_heave`, `database_pitch`, and `omega`.
+    /// `surge` (m/m at the reference point; zero while held), `midship_moment` (N m/m, sagging),
+    /// `database_heave`, `database_pitch`, `database_surge`, and `omega`.
     fn rao<'py>(&self, py: Python<'py>, omega: Vec<f64>) -> PyResult<Bound<'py, PyDict>> {
         let p = py
             .detach(|| self.vessel.rao(&omega))
@@ -106,12 +107,14 @@ impl PyVessel {
         let d = PyDict::new(py);
         d.set_item("omega", omega.into_pyarray(py))?;
         type Get = fn(&shipcargo_vessel::RaoPoint) -> num_complex::Complex64;
-        let cols: [(&str, Get); 5] = [
+        let cols: [(&str, Get); 7] = [
             ("heave", |r| r.heave),
             ("pitch", |r| r.pitch),
+            ("surge", |r| r.surge),
             ("midship_moment", |r| r.midship_moment),
             ("database_heave", |r| r.database_heave),
             ("database_pitch", |r| r.database_pitch),
+            ("database_surge", |r| r.database_surge),
         ];
         for (name, f) in cols {
             d.set_item(name, complex_array(py, p.iter().map(f).collect()))?;
