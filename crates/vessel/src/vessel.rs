@@ -67,6 +67,16 @@ pub struct Vessel {
     extra_stiffness: Vec<(usize, usize, f64)>,
 }
 
+/// A quadrature point along the hull ([`Vessel::hull_quadrature`]): local coordinate on its element, x
+/// (database axes, m), weight (m), breadth and draught (m).
+struct HullPoint {
+    xi: f64,
+    x: f64,
+    w: f64,
+    b: f64,
+    d: f64,
+}
+
 /// Wave load on the hull at one frequency, per metre of wave amplitude.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WaveLoad {
@@ -779,41 +789,22 @@ impl Vessel {
             // int x^j s dx and the consistent loads of s and x s, by Gauss-Legendre on sub-intervals no longer
             // than 1/k.
             let kc = k * self.settings.heading.cos();
-            let st = &self.stations;
-            let bdist = Distribution::linear(&st.x, &st.breadth);
-            let ddist = Distribution::linear(&st.x, &st.draught);
+            let bdist = Distribution::linear(&self.stations.x, &self.stations.breadth);
             let mut s = [C64::new(0.0, 0.0); 3];
             let mut n0 = vec![C64::new(0.0, 0.0); n];
             let mut n1 = vec![C64::new(0.0, 0.0); n];
-            for &e in &self.hull_elements {
-                let el = &self.assembly.elements[e];
-                let le = el.length();
-                let (xa, xb) = (el.x[0] - origin, el.x[1] - origin);
-                let (b0, b1) = bdist.on_interval(xa, xb);
-                let (d0, d1) = ddist.on_interval(xa, xb);
-                let m = ((k * le).ceil() as usize).max(1);
-                for sub in 0..m {
-                    let (s0, s1) = (sub as f64 / m as f64, (sub + 1) as f64 / m as f64);
-                    for (g, wg) in GL6 {
-                        let xi = s0 + 0.5 * (g + 1.0) * (s1 - s0);
-                        let wq = wg * 0.5 * (s1 - s0) * le;
-                        let xq = xa + xi * le;
-                        let b = b0 + (b1 - b0) * xi;
-                        let d = d0 + (d1 - d0) * xi;
-                        let f =
-                            C64::from_polar(b * attenuation(k, d, self.settings.depth), -kc * xq)
-                                * wq;
-                        s[0] += f;
-                        s[1] += f * xq;
-                        s[2] += f * xq * xq;
-                        let nv = element::shape_vector(Dof::W, xi, le, el.phi);
-                        for r in 0..6 {
-                            n0[el.dofs[r]] += f * nv[r];
-                            n1[el.dofs[r]] += f * xq * nv[r];
-                        }
-                    }
+            self.hull_quadrature(k, |el, q| {
+                let f = C64::from_polar(q.b * attenuation(k, q.d, self.settings.depth), -kc * q.x)
+                    * q.w;
+                s[0] += f;
+                s[1] += f * q.x;
+                s[2] += f * q.x * q.x;
+                let nv = element::shape_vector(Dof::W, q.xi, el.length(), el.phi);
+                for r in 0..6 {
+                    n0[el.dofs[r]] += f * nv[r];
+                    n1[el.dofs[r]] += f * q.x * nv[r];
                 }
-            }
+            });
             let degenerate = |what: &str, v: C64, scale: f64| {
                 VesselError::solve(
                     format!("wave load at {omega} rad/s"),
@@ -833,7 +824,8 @@ impl Vessel {
                     (x3 / s[0], C64::new(0.0, 0.0))
                 }
                 ExcitationKind::PressurePitch => {
-                    if s[1].norm() < 1e-9 * area * st.x[st.x.len() - 1].abs() {
+                    if s[1].norm() < 1e-9 * area * self.stations.x[self.stations.x.len() - 1].abs()
+                    {
                         return Err(degenerate("pitch", s[1], area));
                     }
                     (-x5 / s[1], C64::new(0.0, 0.0))
@@ -883,6 +875,40 @@ impl Vessel {
         })
     }
 
+    /// Gauss-Legendre points along the hull's elements on sub-intervals no longer than 1/k (the wave load's
+    /// pressure shapes vary as e^{-i k x cos beta}): `visit(element, point)` with the point's local
+    /// coordinate, database x, weight (m) and the station table's breadth and draught there.
+    fn hull_quadrature(&self, k: f64, mut visit: impl FnMut(&shipcargo_beam::Element, HullPoint)) {
+        let origin = self.settings.origin;
+        let st = &self.stations;
+        let bdist = Distribution::linear(&st.x, &st.breadth);
+        let ddist = Distribution::linear(&st.x, &st.draught);
+        for &e in &self.hull_elements {
+            let el = &self.assembly.elements[e];
+            let le = el.length();
+            let (xa, xb) = (el.x[0] - origin, el.x[1] - origin);
+            let (b0, b1) = bdist.on_interval(xa, xb);
+            let (d0, d1) = ddist.on_interval(xa, xb);
+            let m = ((k * le).ceil() as usize).max(1);
+            for sub in 0..m {
+                let (s0, s1) = (sub as f64 / m as f64, (sub + 1) as f64 / m as f64);
+                for (g, wg) in GL6 {
+                    let xi = s0 + 0.5 * (g + 1.0) * (s1 - s0);
+                    visit(
+                        el,
+                        HullPoint {
+                            xi,
+                            x: xa + xi * le,
+                            w: wg * 0.5 * (s1 - s0) * le,
+                            b: b0 + (b1 - b0) * xi,
+                            d: d0 + (d1 - d0) * xi,
+                        },
+                    );
+                }
+            }
+        }
+    }
+
     /// Adds the surge wave load to `nodal`: f1(x) = c b(x) int_{-d}^0 D(k, z) dz e^{-i k x cos beta} on
     /// u + z_a theta, c such that int f1 dx = X1 (module `surge`). Returns the database's X1.
     fn add_surge_load(
@@ -896,40 +922,20 @@ impl Vessel {
             .database
             .excitation_at(omega, self.settings.heading, Interpolation::default())
             .map_err(|e| VesselError::input("omega", e.to_string()))?[0];
-        let origin = self.settings.origin;
         let kc = k * self.settings.heading.cos();
-        let st = &self.stations;
-        let bdist = Distribution::linear(&st.x, &st.breadth);
-        let ddist = Distribution::linear(&st.x, &st.draught);
         let mut total = C64::new(0.0, 0.0);
         let mut scale = 0.0;
         let mut shape = vec![C64::new(0.0, 0.0); nodal.len()];
-        for &e in &self.hull_elements {
-            let el = &self.assembly.elements[e];
-            let le = el.length();
-            let (xa, xb) = (el.x[0] - origin, el.x[1] - origin);
-            let (b0, b1) = bdist.on_interval(xa, xb);
-            let (d0, d1) = ddist.on_interval(xa, xb);
-            let m = ((k * le).ceil() as usize).max(1);
-            for sub in 0..m {
-                let (s0, s1) = (sub as f64 / m as f64, (sub + 1) as f64 / m as f64);
-                for (g, wg) in GL6 {
-                    let xi = s0 + 0.5 * (g + 1.0) * (s1 - s0);
-                    let wq = wg * 0.5 * (s1 - s0) * le;
-                    let xq = xa + xi * le;
-                    let b = b0 + (b1 - b0) * xi;
-                    let d = d0 + (d1 - d0) * xi;
-                    let a = b * surge::depth_integral(k, d, self.settings.depth);
-                    let f = C64::from_polar(a, -kc * xq) * wq;
-                    total += f;
-                    scale += a * wq;
-                    let nr = sm.reference_height_shape(xi, le, el.phi);
-                    for r in 0..6 {
-                        shape[el.dofs[r]] += f * nr[r];
-                    }
-                }
+        self.hull_quadrature(k, |el, q| {
+            let a = q.b * surge::depth_integral(k, q.d, self.settings.depth);
+            let f = C64::from_polar(a, -kc * q.x) * q.w;
+            total += f;
+            scale += a * q.w;
+            let nr = sm.reference_height_shape(q.xi, el.length(), el.phi);
+            for r in 0..6 {
+                shape[el.dofs[r]] += f * nr[r];
             }
-        }
+        });
         if !(total.norm() >= 1e-9 * scale) {
             return Err(VesselError::solve(
                 format!("surge wave load at {omega} rad/s"),
