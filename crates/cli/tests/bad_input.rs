@@ -280,6 +280,38 @@ fn cases() -> Vec<Case> {
             .into_bytes()
         }),
         run(
+            "negative saddle friction",
+            scenario(
+                "at = 37.0\n",
+                "at = 37.0\nfriction = -0.2\ntangential_stiffness = 1e8\nhull_z = 8.0\ncargo_z = -4.0\n",
+            ),
+        ),
+        run(
+            "saddle friction without its shear stiffness",
+            scenario("at = 37.0\n", "at = 37.0\nfriction = 0.2\nhull_z = 8.0\ncargo_z = -4.0\n"),
+        ),
+        run(
+            "saddle friction on a linear contact law",
+            scenario("at = 37.0\n", "at = 37.0\nfriction = 0.2\ntangential_stiffness = 1e8\nhull_z = 8.0\ncargo_z = -4.0\nlaw = \"linear\"\n"),
+        ),
+        run(
+            "regularized saddle friction without a velocity scale",
+            scenario("at = 37.0\n", "at = 37.0\nfriction = 0.2\ntangential_stiffness = 1e8\nhull_z = 8.0\ncargo_z = -4.0\nfriction_law = \"regularized\"\n"),
+        ),
+        run(
+            "non-finite saddle shear stiffness",
+            scenario(
+                "at = 37.0\n",
+                "at = 37.0\nfriction = 0.2\ntangential_stiffness = inf\nhull_z = 8.0\ncargo_z = -4.0\n",
+            ),
+        ),
+        c(
+            "saddle friction in one-way mode",
+            vec![("s.toml", scenario("at = 37.0\n", "at = 37.0\nfriction = 0.2\ntangential_stiffness = 1e8\nhull_z = 8.0\ncargo_z = -4.0\n"))],
+            &["run", "{dir}/s.toml", "--mode", "one-way", "--no-stability"],
+            2,
+        ),
+        run(
             "stopper against aft motion only",
             scenario(
                 "[waves]",

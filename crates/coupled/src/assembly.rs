@@ -852,7 +852,6 @@ impl CoupledModel {
         self.vessel().map(|v| v.notes.clone()).unwrap_or_default()
     }
 
-    /// Name of global DOF `g` of the system: `beam:x:dof`, or `base NAME:w|theta` for a one-way base.
     /// Whether every contact is linear (the linear variant, or no nonlinear contact at all): the response
     /// is then one linear solve per harmonic.
     pub fn is_linear(&self) -> bool {
@@ -864,6 +863,7 @@ impl CoupledModel {
         (0..n).map(|g| self.dof_name(g)).collect()
     }
 
+    /// Name of global DOF `g` of the system: `beam:x:dof`, or `base NAME:w|theta` for a one-way base.
     pub fn dof_name(&self, g: usize) -> String {
         let dofs = &self.cargo_assembly().dofs;
         if let Some((b, node, d)) = dofs.describe(g) {
@@ -1173,13 +1173,12 @@ fn first_saddle_of(saddles: &[SaddleFile], cargo: &str) -> usize {
         .unwrap_or(usize::MAX)
 }
 
-/// Adds the nonlinear correction f(u, u') - k u - c u' of a contact (module documentation); None for linear
-/// laws.
 /// The engine's friction contacts of the saddles' friction terms (nonlinear model only; `n_dof` DOFs of the
-/// linear part, free and imposed): the normal
-/// coordinate is the saddle's contact coordinate, whose force the saddle's own contact carries (the friction
-/// contact only reads it for its limit mu f_n); the tangential one the relative axial motion of the contact
-/// points, delta = (u - z theta) of the cargo minus that of the deck. `dof(point, dof)` numbers a point's DOF.
+/// linear part, free and imposed). The normal coordinate is the saddle's contact coordinate, whose force
+/// the saddle's own contact carries (the friction contact reads it for its limit mu f_n only); the
+/// tangential one is the relative axial motion of the contact points, delta = (u - z theta) of the cargo
+/// minus that of the deck, whose stick spring the linear part holds (the element adds f_t - k_t delta).
+/// `dof(point, dof)` numbers a point's DOF.
 fn friction_elements(
     t: &ScenarioTables,
     terms: &[Term],
@@ -1240,6 +1239,8 @@ fn friction_elements(
     (out, of_saddle)
 }
 
+/// Adds the nonlinear correction f(u, u') - k u - c u' of a contact (module documentation); None for linear
+/// laws.
 fn push_complement(elements: &mut Vec<NonlinearElement>, c: &Contact, n: usize) -> Option<usize> {
     let law = match c.law.as_ref()? {
         Law::Unilateral { stiffness } => Law::Unilateral {

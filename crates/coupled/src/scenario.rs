@@ -784,7 +784,7 @@ fn check_tables(model: &Model, t: &ScenarioTables, hull: Option<(&str, f64)>) ->
     check_stopper_restraint(t, |b| cargo_len(b).unwrap_or(0.0))
 }
 
-/// A cargo with stoppers is held axially by them alone (the saddles' friction is not modelled): it needs a
+/// A cargo with stoppers and frictionless saddles is held axially by the stoppers alone: it needs a
 /// stopper each way (a linear one holds both ways), and no free travel between them, or its axial position
 /// inside the clearance is undetermined (any position is an equilibrium while neither stopper touches).
 fn check_stopper_restraint(t: &ScenarioTables, cargo_len: impl Fn(&str) -> f64) -> Result<()> {
@@ -813,7 +813,7 @@ fn check_stopper_restraint(t: &ScenarioTables, cargo_len: impl Fn(&str) -> f64) 
                 return Err(input(
                     "stopper",
                     format!(
-                        "cargo '{}' has no stopper against {name} motion: the stoppers alone hold it axially (add one with direction = \"{name}\", or law = \"linear\")",
+                        "cargo '{}' has no stopper against {name} motion: the stoppers alone hold it axially (add one with direction = \"{name}\", or law = \"linear\", or give its saddles friction)",
                         c.beam
                     ),
                 ));
@@ -824,7 +824,7 @@ fn check_stopper_restraint(t: &ScenarioTables, cargo_len: impl Fn(&str) -> f64) 
             return Err(input(
                 "stopper",
                 format!(
-                    "cargo '{}' would move freely over {travel} m between its stoppers (the saddles' friction is not modelled): give clearances whose sum over an aft and a forward stopper is <= 0 (a negative gap is a preload)",
+                    "cargo '{}' would move freely over {travel} m between its stoppers: give clearances whose sum over an aft and a forward stopper is <= 0 (a negative gap is a preload), or its saddles friction",
                     c.beam
                 ),
             ));
