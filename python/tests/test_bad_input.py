@@ -61,6 +61,8 @@ def cases(tmp):
          lambda: scenario.load(BASE, linear=True).sweep(0.6, 0.6, 0.01, progress=False)),
         ("saddle off its beam", "scenario.load(file with saddle at = 80 m on a 74 m pile)",
          lambda: scenario.load(_scenario_file(tmp, "at = 37.0", "at = 80.0"))),
+        ("saddle friction without its shear stiffness", "scenario.load(file with friction = 0.2 on a saddle)",
+         lambda: scenario.load(_scenario_file(tmp, "at = 37.0\n", "at = 37.0\nfriction = 0.2\nhull_z = 8.0\ncargo_z = -4.0\n"))),
         ("unknown key in [vessel]", "vessel.load(file with [vessel] speed = 12)",
          lambda: vessel.load(_scenario_file(tmp, "heading_deg = 180", "heading_deg = 180\nspeed = 12.0"))),
         ("unknown top-level key", "vessel.load(file with top-level speed = 12)",
