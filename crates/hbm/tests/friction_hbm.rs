@@ -109,6 +109,43 @@ fn load(c: Case, omega: f64) -> HarmonicLoad {
     }
 }
 
+/// Newmark of the friction model from the state `start` = (q, q') at T/`steps` over `periods` periods, the
+/// slip point starting at q_x (the tangential spring unstressed): per DOF, the samples of the last period.
+fn newmark_last_period(
+    nm: &NewmarkSystem,
+    friction: &[FrictionElement],
+    c: Case,
+    omega: f64,
+    (q0, v0): (&[f64], &[f64]),
+    steps: usize,
+    periods: usize,
+) -> Vec<Vec<f64>> {
+    let period = 2.0 * std::f64::consts::PI / omega;
+    let total = periods * steps;
+    let mut tail = vec![Vec::new(); 2];
+    let mut k = 0usize;
+    let mut slip_points = vec![q0[0]];
+    nm.integrate_friction(
+        friction,
+        &mut slip_points,
+        &load(c, omega),
+        q0,
+        v0,
+        period / steps as f64,
+        total,
+        &mut |_, q, _| {
+            if k >= total - steps {
+                for i in 0..2 {
+                    tail[i].push(q[i]);
+                }
+            }
+            k += 1;
+        },
+    )
+    .unwrap();
+    tail
+}
+
 /// Per DOF: max |q| over the period and the amplitudes |Q_k| of harmonics 0..=3, from samples of one
 /// period.
 fn measures(samples: &[Vec<f64>]) -> Vec<(f64, Vec<f64>)> {
@@ -185,30 +222,15 @@ fn compare_law(
         / steps as f64;
     let q0: Vec<f64> = ts.q.iter().map(|q| q[0]).collect();
     let v0: Vec<f64> = ts.qdot.iter().map(|q| q[0]).collect();
-    let nm = newmark();
-    let period = 2.0 * std::f64::consts::PI / omega;
-    let total = periods * steps;
-    let mut tail = vec![Vec::new(); 2];
-    let mut k = 0usize;
-    let mut slip_points = vec![q0[0]];
-    nm.integrate_friction(
+    let tail = newmark_last_period(
+        &newmark(),
         p.friction(),
-        &mut slip_points,
-        &load(c, omega),
-        &q0,
-        &v0,
-        period / steps as f64,
-        total,
-        &mut |_, q, _| {
-            if k >= total - steps {
-                for i in 0..2 {
-                    tail[i].push(q[i]);
-                }
-            }
-            k += 1;
-        },
-    )
-    .unwrap();
+        c,
+        omega,
+        (&q0, &v0),
+        steps,
+        periods,
+    );
     let (a, b) = (measures(&ts.q), measures(&tail));
     let mut worst = 0.0f64;
     for i in 0..2 {
@@ -648,29 +670,7 @@ fn continuation_with_stability_agrees_with_dense_hill_and_newmark() {
         let ts = time::reconstruct(&problem, omega, &pt.coefficients, steps).unwrap();
         let q0: Vec<f64> = ts.q.iter().map(|q| 1.02 * q[0]).collect();
         let v0: Vec<f64> = ts.qdot.iter().map(|q| q[0]).collect();
-        let period = 2.0 * std::f64::consts::PI / omega;
-        let total = 80 * steps;
-        let mut tail = vec![Vec::new(); 2];
-        let mut k = 0usize;
-        let mut slip = vec![q0[0]];
-        nm.integrate_friction(
-            problem.friction(),
-            &mut slip,
-            &load(c, omega),
-            &q0,
-            &v0,
-            period / steps as f64,
-            total,
-            &mut |_, q, _| {
-                if k >= total - steps {
-                    for i in 0..2 {
-                        tail[i].push(q[i]);
-                    }
-                }
-                k += 1;
-            },
-        )
-        .unwrap();
+        let tail = newmark_last_period(&nm, problem.friction(), c, omega, (&q0, &v0), steps, 80);
         for i in 0..2 {
             let peak = ts.q[i].iter().fold(0.0f64, |m, v| m.max(v.abs()));
             let misfit = (0..steps)
