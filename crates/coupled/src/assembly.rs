@@ -1209,9 +1209,9 @@ fn friction_elements(
             (dof(deck, Dof::U), -1.0),
             (dof(deck, Dof::Theta), *hull_z),
         ];
-        let dense = |entries: &mut dyn Iterator<Item = (usize, f64)>| {
+        let dense = |entries: &[(usize, f64)]| {
             let mut v = vec![0.0; n_dof];
-            for (j, x) in entries {
+            for &(j, x) in entries {
                 v[j] += x;
             }
             v
@@ -1223,8 +1223,8 @@ fn friction_elements(
                 friction: sd.friction.expect("a friction term"),
                 gap: c.gap,
             },
-            dense(&mut c.terms.iter().copied()),
-            dense(&mut delta.iter().copied()),
+            dense(&c.terms),
+            dense(&delta),
         );
         el.applies_normal_force = false;
         el.stick_spring_in_linear_part = true;

@@ -99,13 +99,8 @@ fn friction_result(
 ) -> FrictionResult {
     let nb = Harmonics::new(h).n_coef();
     let coordinate = |w: &[f64]| {
-        let mut g = vec![0.0; nb];
-        for (i, &c) in w.iter().enumerate().filter(|(_, c)| **c != 0.0) {
-            for (gb, q) in g.iter_mut().zip(dof_row(coef, n, nb, i)) {
-                *gb += c * q;
-            }
-        }
-        g
+        let terms = w.iter().copied().enumerate().filter(|&(_, c)| c != 0.0);
+        coordinate_harmonics(terms, coef, n, nb)
     };
     let (gn_h, gt_h) = (coordinate(&el.normal), coordinate(&el.tangent));
     let vt_h = rate(&gt_h, omega);
@@ -287,6 +282,23 @@ fn dof_row(coef: &[f64], n: usize, nb: usize, dof: usize) -> Vec<f64> {
     (0..nb).map(|b| coef[b * n + dof]).collect()
 }
 
+/// The harmonics [c0, c1, s1, ...] of a coordinate g = sum c_i q_i with `terms` (i, c_i) over the DOF
+/// coefficients `coef` (`n` DOFs, `nb` coefficients, harmonic-major).
+fn coordinate_harmonics(
+    terms: impl IntoIterator<Item = (usize, f64)>,
+    coef: &[f64],
+    n: usize,
+    nb: usize,
+) -> Vec<f64> {
+    let mut g = vec![0.0; nb];
+    for (i, c) in terms {
+        for (gb, q) in g.iter_mut().zip(dof_row(coef, n, nb, i)) {
+            *gb += c * q;
+        }
+    }
+    g
+}
+
 /// Fourier coefficients k = 0..H (cos, sin) of samples on the grid of `table` (ns rows of 2H+1).
 fn analyze(v: &[f64], table: &[f64], h: usize) -> (Vec<f64>, Vec<f64>) {
     let nb = Harmonics::new(h).n_coef();
@@ -329,12 +341,7 @@ fn contact_result(
 ) -> ContactResult {
     let nb = Harmonics::new(h).n_coef();
     // the contact coordinate's harmonics and those of its rate
-    let mut coordinate = vec![0.0; nb];
-    for &(i, c) in &ct.terms {
-        for (g, q) in coordinate.iter_mut().zip(dof_row(coef, n, nb, i)) {
-            *g += c * q;
-        }
-    }
+    let coordinate = coordinate_harmonics(ct.terms.iter().copied(), coef, n, nb);
     let velocity = rate(&coordinate, omega);
     let ns = table.len() / nb;
     let items = ct.count as f64;

@@ -650,11 +650,15 @@ impl Vessel {
 
     /// The hull's rigid-body heave-pitch mass matrix about the reference point, from its mass matrix.
     pub fn rigid_mass_matrix(&self) -> [[f64; 2]; 2] {
-        let r = self.rigid_modes();
-        let mut out = [[0.0; 2]; 2];
+        self.mass_projection(&self.rigid_modes())
+    }
+
+    /// r_a^T M r_b of the hull model's mass matrix M for the DOF vectors `r`.
+    fn mass_projection<const N: usize>(&self, r: &[Vec<f64>; N]) -> [[f64; N]; N] {
+        let mut out = [[0.0; N]; N];
         for_each_entry(&self.assembly.mass, |i, j, m| {
-            for a in 0..2 {
-                for b in 0..2 {
+            for a in 0..N {
+                for b in 0..N {
                     out[a][b] += r[a][i] * m * r[b][j];
                 }
             }
@@ -685,16 +689,7 @@ impl Vessel {
 
     /// The hull's rigid-body surge-heave-pitch mass matrix about the reference point, from its mass matrix.
     pub fn rigid_mass_matrix3(&self) -> [[f64; 3]; 3] {
-        let r = self.rigid_modes3();
-        let mut out = [[0.0; 3]; 3];
-        for_each_entry(&self.assembly.mass, |i, j, m| {
-            for a in 0..3 {
-                for b in 0..3 {
-                    out[a][b] += r[a][i] * m * r[b][j];
-                }
-            }
-        });
-        out
+        self.mass_projection(&self.rigid_modes3())
     }
 
     /// The longitudinal motion of the deck at `x` on the hull beam (m from the beam's start, as
